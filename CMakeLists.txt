@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.21)
+project(warpkit VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(WARPKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WARPKIT_RENDER "Build the OSMesa renderer (warpkit_render) and `warpkit render`" ON)
+option(WARPKIT_TESTS "Build the tests" ON)
+option(WARPKIT_BENCH "Build the benchmarks" ON)
+option(WARPKIT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+if(WARPKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenMP)
+
+include(GNUInstallDirs)
+
+# --- the core library: portable C++17, no platform calls (builds for WebAssembly later) ---
+file(GLOB_RECURSE WARPKIT_CORE_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/core/*.cpp ${PROJECT_SOURCE_DIR}/src/curves/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp ${PROJECT_SOURCE_DIR}/src/warps/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/mesh/*.cpp ${PROJECT_SOURCE_DIR}/src/implicit/*.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+add_library(warpkit ${WARPKIT_CORE_SOURCES})
+add_library(warpkit::warpkit ALIAS warpkit)
+target_include_directories(warpkit PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(warpkit PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(warpkit PUBLIC WARPKIT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(warpkit PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(warpkit PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(warpkit PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(warpkit PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# --- the renderer: OSMesa (headless OpenGL) + libpng; optional, never needed by the core ---
+if(WARPKIT_RENDER)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  find_package(PNG REQUIRED)
+  file(GLOB_RECURSE WARPKIT_RENDER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/render/*.cpp)
+  add_library(warpkit_render ${WARPKIT_RENDER_SOURCES})
+  add_library(warpkit::render ALIAS warpkit_render)
+  target_link_libraries(warpkit_render PUBLIC warpkit PRIVATE PkgConfig::OSMESA PNG::PNG)
+  target_compile_options(warpkit_render PRIVATE -Wall -Wextra)
+endif()
+
+add_subdirectory(apps/warpkit)
+
+if(WARPKIT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WARPKIT_BENCH)
+  add_subdirectory(bench)
+endif()
+if(WARPKIT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# --- install + exported package config: find_package(warpkit) ---
+install(TARGETS warpkit EXPORT warpkitTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/warpkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT warpkitTargets NAMESPACE warpkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/warpkit)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/warpkitConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/warpkitConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/warpkit)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/warpkitConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/warpkitConfig.cmake ${PROJECT_BINARY_DIR}/warpkitConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/warpkit)
+install(TARGETS warpkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

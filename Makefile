@@ -1,0 +1,32 @@
+# The two set-up commands: `make run` (demo) and `make test` (every test).
+# Both install missing Debian packages first, then build with CMake presets.
+JOBS ?= $(shell nproc)
+BUILD_RELEASE := build/release
+.PHONY: run test deps build bench test-asan fuzz clean format
+
+deps:
+	@./scripts/install-deps.sh
+
+build: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS)
+
+run: build
+	$(BUILD_RELEASE)/apps/warpkit/warpkit demo out
+
+test: build
+	ctest --preset release -j $(JOBS)
+
+bench: build
+	$(BUILD_RELEASE)/bench/warpkit_io_bench --benchmark_min_time=0.5
+
+test-asan: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -j $(JOBS)
+
+clean:
+	rm -rf build out
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cpp')

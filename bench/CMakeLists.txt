@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB WARPKIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${WARPKIT_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(warpkit_${name} ${src})
+  target_link_libraries(warpkit_${name} PRIVATE warpkit benchmark::benchmark)
+endforeach()

@@ -1,0 +1,103 @@
+#include "warpkit/core/warp.h"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+
+namespace warpkit {
+
+void Warp::inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage) const {
+  invert_numerically(*this, in, out, has_preimage);
+}
+
+DomainReport Warp::check_domain(ConstPointsView) const { return {}; }
+
+Vec3 Warp::apply_point(const Vec3& p) const {
+  Vec3 q;
+  apply(ConstPointsView(p.data(), 1, 3), PointsView(q.data(), 1, 3));
+  return q;
+}
+
+Mat3 Warp::jacobian_point(const Vec3& p) const {
+  Mat3 j;
+  jacobian(ConstPointsView(p.data(), 1, 3), &j);
+  return j;
+}
+
+std::optional<Vec3> Warp::inverse_point(const Vec3& p) const {
+  Vec3 q;
+  std::uint8_t ok = 0;
+  inverse(ConstPointsView(p.data(), 1, 3), PointsView(q.data(), 1, 3), &ok);
+  if (!ok) return std::nullopt;
+  return q;
+}
+
+void invert_numerically(const Warp& warp, ConstPointsView in, PointsView out,
+                        std::uint8_t* has_preimage, const InverseOptions& options) {
+  const Eigen::Index n = in.rows();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+#pragma omp parallel for schedule(dynamic, 256) if (n > 1024)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 y = in.row(i).transpose();
+    const double tol = options.tolerance * (1.0 + y.norm());
+    // Fixed-point seed: if D(x) = x + Δ(x), then x ≈ y − Δ(y).
+    Vec3 x = y - (warp.apply_point(y) - y);
+    Vec3 r = warp.apply_point(x) - y;
+    if (!r.allFinite()) {
+      x = y;
+      r = warp.apply_point(x) - y;
+    }
+    bool converged = r.norm() <= tol;
+    for (int it = 0; it < options.max_iterations && !converged; ++it) {
+      const Mat3 j = warp.jacobian_point(x);
+      const Eigen::FullPivLU<Mat3> lu(j);
+      if (!lu.isInvertible()) break;
+      Vec3 step = lu.solve(r);
+      // Damped Newton: halve the step while the residual does not decrease.
+      double t = 1.0;
+      Vec3 x_next = x - step;
+      Vec3 r_next = warp.apply_point(x_next) - y;
+      for (int h = 0; h < 30 && !(r_next.norm() < r.norm()); ++h) {
+        t *= 0.5;
+        x_next = x - t * step;
+        r_next = warp.apply_point(x_next) - y;
+      }
+      if (!(r_next.norm() < r.norm())) break;
+      x = x_next;
+      r = r_next;
+      converged = r.norm() <= tol;
+    }
+    has_preimage[i] = converged;
+    if (!converged) x = Vec3::Constant(nan);
+    out.row(i) = x.transpose();
+  }
+}
+
+void jacobian_by_differences(const Warp& warp, ConstPointsView in, Mat3* jacobians,
+                             double relative_step) {
+  const Eigen::Index n = in.rows();
+  // Six evaluations per point, batched so bound deformers see whole arrays.
+  PointMatrix probes(6 * n, 3);
+  std::vector<double> steps(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 p = in.row(i).transpose();
+    const double h = relative_step * std::max(1.0, p.cwiseAbs().maxCoeff());
+    steps[static_cast<std::size_t>(i)] = h;
+    for (int a = 0; a < 3; ++a) {
+      Vec3 e = Vec3::Zero();
+      e[a] = h;
+      probes.row(6 * i + 2 * a) = (p + e).transpose();
+      probes.row(6 * i + 2 * a + 1) = (p - e).transpose();
+    }
+  }
+  PointMatrix mapped(6 * n, 3);
+  warp.apply(ConstPointsView(probes.data(), probes.rows(), 3), PointsView(mapped.data(), mapped.rows(), 3));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = steps[static_cast<std::size_t>(i)];
+    for (int a = 0; a < 3; ++a)
+      jacobians[i].col(a) =
+          (mapped.row(6 * i + 2 * a) - mapped.row(6 * i + 2 * a + 1)).transpose() / (2.0 * h);
+  }
+}
+
+}  // namespace warpkit

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB_RECURSE WARPKIT_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/curves/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/surfaces/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/warps/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/implicit/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+if(WARPKIT_RENDER)
+  file(GLOB_RECURSE WARPKIT_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  list(APPEND WARPKIT_TEST_SOURCES ${WARPKIT_RENDER_TEST_SOURCES})
+endif()
+add_executable(warpkit_tests test_main.cpp ${WARPKIT_TEST_SOURCES})
+target_include_directories(warpkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(warpkit_tests PRIVATE warpkit GTest::gtest nlohmann_json::nlohmann_json)
+if(WARPKIT_RENDER)
+  target_link_libraries(warpkit_tests PRIVATE warpkit_render)
+endif()
+target_compile_definitions(warpkit_tests PRIVATE
+  WARPKIT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  WARPKIT_CLI="$<TARGET_FILE:warpkit_cli>")
+add_dependencies(warpkit_tests warpkit_cli)
+gtest_discover_tests(warpkit_tests DISCOVERY_TIMEOUT 60)
