@@ -1,9 +1,33 @@
-#include <CLI/CLI.hpp>
+// warpkit command line: a thin layer over the library; see commands.h for the exit-code contract.
 #include <iostream>
 
+#include "commands.h"
+#include "warpkit/core/errors.h"
+
+namespace warpkit::cli {
+void warn(const GlobalOptions& global, const std::string& message) {
+  if (!global.quiet) std::cerr << "warpkit: warning: " << message << "\n";
+}
+}  // namespace warpkit::cli
+
 int main(int argc, char** argv) {
-  CLI::App app{"warpkit: space warps for meshes, parametric and implicit surfaces"};
+  using namespace warpkit::cli;
+  CLI::App app{"warpkit: space warps (Barr, Wires, point and surface warps) for polygon meshes, "
+               "parametric and implicit surfaces"};
   app.set_version_flag("--version", std::string("warpkit ") + WARPKIT_VERSION);
-  CLI11_PARSE(app, argc, argv);
+  app.require_subcommand(1);
+  GlobalOptions global;
+  app.add_flag("-q,--quiet", global.quiet, "No progress indicator or warnings on stderr");
+  add_deform_command(app, global);
+  add_info_command(app, global);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
   return 0;
 }

@@ -1,0 +1,22 @@
+#pragma once
+// The subcommands of `warpkit`. Each add_*_command registers one subcommand whose callback does
+// the work by calling library functions; errors are thrown and mapped to exit codes by main.cpp:
+//   warpkit::InputError, warpkit::Error, std::exception -> one line on stderr, exit 1
+//   CLI11 usage errors                                  -> usage message, exit 2
+
+#include <CLI/CLI.hpp>
+
+namespace warpkit::cli {
+
+/// Options every subcommand shares.
+struct GlobalOptions {
+  bool quiet = false;  ///< no progress or warnings on stderr
+};
+
+void add_deform_command(CLI::App& app, const GlobalOptions& global);
+void add_info_command(CLI::App& app, const GlobalOptions& global);
+
+/// Prints a warning line on stderr unless --quiet.
+void warn(const GlobalOptions& global, const std::string& message);
+
+}  // namespace warpkit::cli
