@@ -15,11 +15,10 @@ int main(int argc, char** argv) {
   CLI::App app{"warpkit: space warps (Barr, Wires, point and surface warps) for polygon meshes, "
                "parametric and implicit surfaces"};
   app.set_version_flag("--version", std::string("warpkit ") + WARPKIT_VERSION);
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress indicator or warnings on stderr");
-  add_deform_command(app, global);
-  add_info_command(app, global);
+  // Subcommands are registered here as they land (commands.h).
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
