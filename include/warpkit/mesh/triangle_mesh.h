@@ -1,0 +1,23 @@
+#pragma once
+/// \file triangle_mesh.h
+/// A plain indexed triangle mesh: what polygonisation and tessellation produce and what the
+/// renderer draws. (Files with all their attributes go through warpkit::Mesh, mesh/mesh.h.)
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "warpkit/core/types.h"
+
+namespace warpkit {
+
+struct TriangleMesh {
+  PointMatrix positions;                               ///< V×3 vertex positions, model units
+  PointMatrix normals;                                 ///< V×3 unit vertex normals, or 0 rows if none
+  std::vector<std::array<std::uint32_t, 3>> triangles; ///< counter-clockwise seen from outside
+  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> uvs;  ///< V×2 texture coordinates, or 0 rows
+
+  std::size_t vertex_count() const { return static_cast<std::size_t>(positions.rows()); }
+};
+
+}  // namespace warpkit
