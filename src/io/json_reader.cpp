@@ -48,7 +48,11 @@ nlohmann::json parse(std::string_view text, const std::string& file) {
   } catch (const std::length_error&) {
     throw InputError::in_file(file, "JSON nested deeper than " + std::to_string(max_depth) + " levels");
   } catch (const nlohmann::json::exception& e) {
-    throw InputError::in_file(file, std::string("invalid JSON: ") + e.what());
+    // Drop nlohmann's "[json.exception.out_of_range.406] " prefix.
+    std::string what = e.what();
+    const std::size_t close = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && close != std::string::npos) what = what.substr(close + 2);
+    throw InputError::in_file(file, "invalid JSON: " + what);
   }
 }
 
