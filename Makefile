@@ -25,6 +25,9 @@ test-asan: deps
 	@cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)
 
+fuzz:
+	./scripts/fuzz.sh
+
 clean:
 	rm -rf build out
 
