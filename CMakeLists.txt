@@ -55,6 +55,7 @@ if(WARPKIT_RENDER)
 endif()
 
 add_subdirectory(apps/warpkit)
+add_subdirectory(examples)
 
 if(WARPKIT_TESTS)
   enable_testing()

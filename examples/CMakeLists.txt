@@ -1,0 +1,10 @@
+# Each example is a small program using the public API; each runs as a test so the docs cannot drift.
+file(GLOB WARPKIT_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${WARPKIT_EXAMPLES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  target_link_libraries(example_${name} PRIVATE warpkit)
+  if(WARPKIT_TESTS)
+    add_test(NAME example.${name} COMMAND example_${name})
+  endif()
+endforeach()
