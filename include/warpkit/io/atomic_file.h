@@ -1,0 +1,23 @@
+#pragma once
+/// \file atomic_file.h
+/// Writing a file so that it is either completely written or not changed at all.
+
+#include <string>
+#include <string_view>
+
+namespace warpkit {
+
+/// Writes `bytes` to a temporary file beside `path` (same directory, name `.NAME.warpkit-XXXXXX`)
+/// and renames it onto `path` once everything is written and closed. On any failure the
+/// temporary file is removed and whatever was at `path` before is left untouched. Writing onto
+/// the file a mesh was read from is safe: the reader holds the whole input in memory, and the
+/// rename replaces the directory entry, never the old file's contents in place. A new file gets
+/// mode 0666 minus the umask; an existing one keeps its mode. (No fsync: a crash of the whole
+/// machine may lose the new contents, never leave a half-written file under `path`.)
+/// \throw Error with the reason ("cannot write out.obj: No space left on device").
+void write_file_atomically(const std::string& path, std::string_view bytes);
+
+/// The whole contents of a file. \throw InputError (in_file) when it cannot be opened or read.
+std::string read_file(const std::string& path);
+
+}  // namespace warpkit

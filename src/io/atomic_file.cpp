@@ -1,0 +1,105 @@
+// Atomic file writing (temporary file beside the target + rename) and whole-file reading.
+// POSIX calls live here only: the rest of the library stays portable.
+#include "warpkit/io/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "warpkit/core/errors.h"
+
+namespace warpkit {
+namespace {
+
+std::string reason(int error) { return std::strerror(error); }
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, std::string_view bytes) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (name.empty()) throw Error("cannot write " + path + ": the path names a directory");
+
+  struct stat existing {};
+  const bool exists = ::stat(path.c_str(), &existing) == 0;
+  if (exists && S_ISDIR(existing.st_mode)) throw Error("cannot write " + path + ": it is a directory");
+
+  std::vector<char> temp(dir.begin(), dir.end());
+  const std::string pattern = "." + name + ".warpkit-XXXXXX";
+  temp.insert(temp.end(), pattern.begin(), pattern.end());
+  temp.push_back('\0');
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) throw Error("cannot write " + path + ": cannot create a temporary file beside it: " + reason(errno));
+  const std::string temp_path(temp.data());
+
+  const auto fail = [&](const std::string& what, int error) {
+    ::unlink(temp_path.c_str());
+    throw Error("cannot write " + path + ": " + what + reason(error) + "; the previous file (if any) is unchanged");
+  };
+
+  // Mode: an existing file keeps its own; a new one gets 0666 minus the umask, as open() gives.
+  mode_t mode;
+  if (exists) {
+    mode = existing.st_mode & 07777;
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    mode = 0666 & ~mask;
+  }
+  if (::fchmod(fd, mode) != 0) {
+    const int error = errno;
+    ::close(fd);
+    fail("", error);
+  }
+
+  const char* p = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      fail("", error);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail("", errno);
+  if (::rename(temp_path.c_str(), path.c_str()) != 0) fail("", errno);
+}
+
+std::string read_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw InputError::in_file(path, "cannot open: " + reason(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || S_ISDIR(info.st_mode)) {
+    const int error = S_ISDIR(info.st_mode) ? EISDIR : errno;
+    ::close(fd);
+    throw InputError::in_file(path, "cannot read: " + reason(error));
+  }
+  std::string bytes;
+  if (info.st_size > 0) bytes.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      throw InputError::in_file(path, "cannot read: " + reason(error));
+    }
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return bytes;
+}
+
+}  // namespace warpkit

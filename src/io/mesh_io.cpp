@@ -1,0 +1,393 @@
+// Mesh file dispatch: format by extension, reading, the lossless rewrite of the source format,
+// and fresh files (with loss checks) for conversions. See docs/mesh-formats.md.
+#include "warpkit/io/mesh_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "io/mesh_source.h"
+#include "warpkit/io/atomic_file.h"
+
+namespace warpkit {
+namespace mesh_io_detail {
+
+std::size_t replace_tokens(const std::string& bytes, std::size_t cursor, std::size_t record,
+                           const int* indices, const std::string* replacements, int count,
+                           std::string& out) {
+  const char* b = bytes.data();
+  const char* e = b + bytes.size();
+  const char* p = b + record;
+  int token = 0;
+  for (int k = 0; k < count; ++k) {
+    const char* te = p;
+    for (;;) {
+      while (p < e && is_blank(*p)) ++p;
+      te = p;
+      while (te < e && !is_blank(*te)) ++te;
+      if (token == indices[k]) break;
+      ++token;
+      p = te;
+    }
+    out.append(b + cursor, static_cast<std::size_t>(p - (b + cursor)));
+    out += replacements[k];
+    cursor = static_cast<std::size_t>(te - b);
+    p = te;
+    ++token;
+  }
+  return cursor;
+}
+
+void triangle_normal(const double* a, const double* b, const double* c, double* n) {
+  const Vec3 pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pc(c[0], c[1], c[2]);
+  const Vec3 cross = (pb - pa).cross(pc - pa);
+  const double length = cross.norm();
+  // A degenerate (or overflowing) triangle has no normal: write zero rather than NaN.
+  const Vec3 unit = (length > 0.0 && std::isfinite(length)) ? Vec3(cross / length) : Vec3::Zero();
+  n[0] = unit.x();
+  n[1] = unit.y();
+  n[2] = unit.z();
+}
+
+namespace {
+
+const char* upper_name(MeshFormat f) {
+  switch (f) {
+    case MeshFormat::obj: return "OBJ";
+    case MeshFormat::ply: return "PLY";
+    case MeshFormat::stl: return "STL";
+    case MeshFormat::off: return "OFF";
+  }
+  return "?";
+}
+
+/// The attribute (normals or uvs, `width` numbers each) of each vertex when every corner at a
+/// vertex carries the same values and every vertex has one; false otherwise.
+bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, Binding binding,
+                       const std::vector<std::uint32_t>& corner_index, int width, std::vector<double>& out) {
+  const std::size_t n = mesh.vertex_count();
+  if (binding == Binding::per_vertex) {
+    out = values;
+    return values.size() == width * n;
+  }
+  out.assign(width * n, 0.0);
+  std::vector<std::uint8_t> set(n, 0);
+  for (std::size_t c = 0; c < mesh.corner_count(); ++c) {
+    const std::uint32_t v = mesh.corner_positions[c];
+    const std::uint32_t a = corner_index[c];
+    if (a == kNoIndex) return false;
+    const double* src = &values[width * a];
+    if (!set[v]) {
+      std::copy(src, src + width, &out[width * v]);
+      set[v] = 1;
+    } else {
+      for (int k = 0; k < width; ++k)
+        if (!same_bits(out[width * v + k], src[k])) return false;
+    }
+  }
+  return std::all_of(set.begin(), set.end(), [](std::uint8_t s) { return s != 0; });
+}
+
+/// What writing `mesh` as a fresh `target` file would lose (empty: nothing).
+std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
+  std::vector<std::string> lost;
+  const bool obj = mesh.format == MeshFormat::obj;
+  const auto add = [&](bool condition, const std::string& what) {
+    if (condition) lost.push_back(what);
+  };
+  add(mesh.colored_vertices > 0, "vertex colours");
+  add(mesh.colored_faces > 0, "face colours");
+  add(mesh.lines > 0, "polylines (l)");
+  add(mesh.points > 0, "point elements (p)");
+  add(!mesh.objects.empty(), "objects (o)");
+  add(!mesh.groups.empty(), "groups (g)");
+  add(!mesh.materials.empty() || !mesh.material_libraries.empty(), "materials (usemtl, mtllib)");
+  add(mesh.smoothing_statements > 0, "smoothing groups (s)");
+  for (const std::string& e : mesh.extra_data) lost.push_back(e);
+  const std::string uv_name = obj ? "texture coordinates (vt)" : "texture coordinates";
+  const std::string normal_name = obj ? "normals (vn)" : "normals";
+  std::vector<double> scratch;
+  switch (target) {
+    case MeshFormat::obj:
+      break;
+    case MeshFormat::stl: {
+      add(mesh.uv_binding != Binding::none, uv_name);
+      add(mesh.normal_binding != Binding::none, normal_name + " (STL has only facet normals)");
+      std::vector<std::uint8_t> used(mesh.vertex_count(), 0);
+      for (std::uint32_t v : mesh.corner_positions) used[v] = 1;
+      add(std::find(used.begin(), used.end(), 0) != used.end(), "vertices used by no face");
+      break;
+    }
+    case MeshFormat::off:
+      add(mesh.uv_binding != Binding::none, uv_name);
+      add(mesh.normal_binding != Binding::none &&
+              !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3, scratch),
+          "per-corner " + normal_name);
+      break;
+    case MeshFormat::ply:
+      add(mesh.uv_binding != Binding::none &&
+              !per_vertex_values(mesh, mesh.uvs, mesh.uv_binding, mesh.corner_uvs, 2, scratch),
+          "per-corner " + uv_name);
+      add(mesh.normal_binding != Binding::none &&
+              !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3, scratch),
+          "per-corner " + normal_name);
+      break;
+  }
+  return lost;
+}
+
+bool lossless_path(const Mesh& mesh, MeshFormat target) {
+  if (!mesh.source || mesh.source->format != target) return false;
+  const MeshSource& s = *mesh.source;
+  const bool normals_ok = target == MeshFormat::obj ? mesh.normals.size() >= s.normals.size()
+                                                     : mesh.normals.size() == s.normals.size();
+  return mesh.positions.size() == s.positions.size() && normals_ok && mesh.face_count() == s.face_count &&
+         mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count &&
+         (target != MeshFormat::obj || mesh.corner_normals.size() == s.corner_count ||
+          mesh.normals.size() == s.normals.size());
+}
+
+void append_xyz(std::string& out, const double* v) {
+  append_number(out, v[0]);
+  out += ' ';
+  append_number(out, v[1]);
+  out += ' ';
+  append_number(out, v[2]);
+}
+
+std::string fresh_obj(const Mesh& m) {
+  std::string out;
+  for (const std::string& c : m.comments) out += "# " + c + "\n";
+  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+    out += "v ";
+    append_xyz(out, &m.positions[3 * i]);
+    out += '\n';
+  }
+  for (std::size_t i = 0; i < m.uv_count(); ++i) {
+    out += "vt ";
+    append_number(out, m.uvs[2 * i]);
+    out += ' ';
+    append_number(out, m.uvs[2 * i + 1]);
+    out += '\n';
+  }
+  for (std::size_t i = 0; i < m.normal_count(); ++i) {
+    out += "vn ";
+    append_xyz(out, &m.normals[3 * i]);
+    out += '\n';
+  }
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += 'f';
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {
+      const std::uint32_t v = m.corner_positions[c];
+      std::uint32_t vt = kNoIndex, vn = kNoIndex;
+      if (m.uv_binding == Binding::per_corner) vt = m.corner_uvs[c];
+      if (m.uv_binding == Binding::per_vertex) vt = v;
+      if (m.normal_binding == Binding::per_corner) vn = m.corner_normals[c];
+      if (m.normal_binding == Binding::per_vertex) vn = v;
+      out += ' ';
+      out += std::to_string(v + 1ULL);
+      if (vt != kNoIndex || vn != kNoIndex) out += '/';
+      if (vt != kNoIndex) out += std::to_string(vt + 1ULL);
+      if (vn != kNoIndex) out += '/' + std::to_string(vn + 1ULL);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string fresh_ply(const Mesh& m) {
+  std::vector<double> normals, uvs;
+  const bool has_normals = m.normal_binding != Binding::none &&
+                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
+  const bool has_uvs = m.uv_binding != Binding::none && per_vertex_values(m, m.uvs, m.uv_binding, m.corner_uvs, 2, uvs);
+  std::uint32_t largest = 0;
+  for (std::size_t f = 0; f < m.face_count(); ++f) largest = std::max(largest, m.face_offsets[f + 1] - m.face_offsets[f]);
+  std::string out = "ply\nformat ascii 1.0\n";
+  for (const std::string& c : m.comments) out += "comment " + c + "\n";
+  out += "element vertex " + std::to_string(m.vertex_count()) + "\n";
+  out += "property double x\nproperty double y\nproperty double z\n";
+  if (has_normals) out += "property double nx\nproperty double ny\nproperty double nz\n";
+  if (has_uvs) out += "property double u\nproperty double v\n";
+  out += "element face " + std::to_string(m.face_count()) + "\n";
+  out += largest > 255 ? "property list uint uint vertex_indices\n" : "property list uchar uint vertex_indices\n";
+  out += "end_header\n";
+  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+    append_xyz(out, &m.positions[3 * i]);
+    if (has_normals) {
+      out += ' ';
+      append_xyz(out, &normals[3 * i]);
+    }
+    if (has_uvs) {
+      out += ' ';
+      append_number(out, uvs[2 * i]);
+      out += ' ';
+      append_number(out, uvs[2 * i + 1]);
+    }
+    out += '\n';
+  }
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string fresh_off(const Mesh& m) {
+  std::vector<double> normals;
+  const bool has_normals = m.normal_binding != Binding::none &&
+                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
+  std::string out = has_normals ? "NOFF\n" : "OFF\n";
+  for (const std::string& c : m.comments) out += "# " + c + "\n";
+  out += std::to_string(m.vertex_count()) + " " + std::to_string(m.face_count()) + " 0\n";
+  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+    append_xyz(out, &m.positions[3 * i]);
+    if (has_normals) {
+      out += ' ';
+      append_xyz(out, &normals[3 * i]);
+    }
+    out += '\n';
+  }
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string fresh_stl(const Mesh& m) {
+  std::string out = "solid warpkit\n";
+  double n[3];
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    const std::uint32_t first = m.face_offsets[f];
+    for (std::uint32_t c = first + 1; c + 1 < m.face_offsets[f + 1]; ++c) {
+      // Fan triangulation (corner 0, k, k+1), as triangulate() does.
+      const double* p[3] = {&m.positions[3 * m.corner_positions[first]], &m.positions[3 * m.corner_positions[c]],
+                            &m.positions[3 * m.corner_positions[c + 1]]};
+      triangle_normal(p[0], p[1], p[2], n);
+      out += "facet normal ";
+      append_xyz(out, n);
+      out += "\n outer loop\n";
+      for (const double* q : p) {
+        out += "  vertex ";
+        append_xyz(out, q);
+        out += '\n';
+      }
+      out += " endloop\nendfacet\n";
+    }
+  }
+  out += "endsolid warpkit\n";
+  return out;
+}
+
+}  // namespace
+}  // namespace mesh_io_detail
+
+using namespace mesh_io_detail;
+
+const char* format_name(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::obj: return "obj";
+    case MeshFormat::ply: return "ply";
+    case MeshFormat::stl: return "stl";
+    case MeshFormat::off: return "off";
+  }
+  return "?";
+}
+
+MeshFormat format_from_path(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  std::string ext;
+  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == "obj") return MeshFormat::obj;
+  if (ext == "ply") return MeshFormat::ply;
+  if (ext == "stl") return MeshFormat::stl;
+  if (ext == "off") return MeshFormat::off;
+  throw InputError::in_file(path, "unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
+}
+
+namespace {
+
+Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source_name) {
+  auto source = std::make_shared<MeshSource>();
+  source->format = format;
+  source->bytes = std::move(bytes);
+  Mesh mesh;
+  mesh.format = format;
+  mesh.source_name = source_name;
+  switch (format) {
+    case MeshFormat::obj: parse_obj(mesh, *source); break;
+    case MeshFormat::ply: parse_ply(mesh, *source); break;
+    case MeshFormat::stl: parse_stl(mesh, *source); break;
+    case MeshFormat::off: parse_off(mesh, *source); break;
+  }
+  mesh.encoding = !source->binary ? "ascii" : source->big_endian ? "binary_big_endian" : "binary_little_endian";
+  source->positions = mesh.positions;
+  source->normals = mesh.normals;
+  source->face_count = mesh.face_count();
+  source->corner_count = mesh.corner_count();
+  source->uv_count = mesh.uv_count();
+  mesh.source = std::move(source);
+  return mesh;
+}
+
+}  // namespace
+
+Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& source_name) {
+  return parse_owned(std::string(bytes), format, source_name);
+}
+
+Mesh read_mesh(const std::string& path) {
+  const MeshFormat format = format_from_path(path);
+  return parse_owned(read_file(path), format, path);
+}
+
+std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
+  if (lossless_path(mesh, format)) {
+    switch (format) {
+      case MeshFormat::obj: return write_obj_lossless(mesh);
+      case MeshFormat::ply: return write_ply_lossless(mesh);
+      case MeshFormat::stl: return write_stl_lossless(mesh);
+      case MeshFormat::off: return write_off_lossless(mesh);
+    }
+  }
+  const std::vector<std::string> lost = losses(mesh, format);
+  if (!lost.empty()) {
+    std::string message = std::string(upper_name(format)) + " cannot hold ";
+    for (std::size_t i = 0; i < lost.size(); ++i) message += (i ? ", " : "") + lost[i];
+    message += " of " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name);
+    // Suggest the formats that can: the source's own, and any other that loses nothing.
+    std::vector<std::string> can;
+    for (MeshFormat f : {MeshFormat::obj, MeshFormat::ply, MeshFormat::off, MeshFormat::stl})
+      if (f != format && ((mesh.source && mesh.source->format == f && lossless_path(mesh, f)) || losses(mesh, f).empty()))
+        can.push_back(std::string(".") + format_name(f));
+    if (!can.empty()) {
+      message += "; write ";
+      for (std::size_t i = 0; i < can.size(); ++i) message += (i == 0 ? "" : i + 1 == can.size() ? " or " : ", ") + can[i];
+    }
+    throw LossError(message);
+  }
+  switch (format) {
+    case MeshFormat::obj: return fresh_obj(mesh);
+    case MeshFormat::ply: return fresh_ply(mesh);
+    case MeshFormat::stl: return fresh_stl(mesh);
+    case MeshFormat::off: return fresh_off(mesh);
+  }
+  return {};
+}
+
+void write_mesh(const Mesh& mesh, const std::string& path) {
+  const MeshFormat format = format_from_path(path);
+  std::string bytes;
+  try {
+    bytes = serialize_mesh(mesh, format);
+  } catch (const LossError& e) {
+    throw LossError(path + ": " + e.what());
+  }
+  write_file_atomically(path, bytes);
+}
+
+}  // namespace warpkit

@@ -1,0 +1,189 @@
+#pragma once
+/// \file mesh_source.h (internal)
+/// warpkit::MeshSource, the file behind a Mesh (where each record lies in it), and the small
+/// text helpers the four format readers and writers share.
+
+#include <charconv>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "warpkit/core/errors.h"
+#include "warpkit/mesh/mesh.h"
+
+namespace warpkit {
+
+namespace mesh_io_detail {
+
+enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::float32;        ///< value type (of the items, for a list)
+  bool is_list = false;
+  PlyType count_type = PlyType::uint8;    ///< type of a list's length
+};
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+  std::size_t line = 0;                   ///< header line of the `element` statement
+};
+
+/// Which vertex properties warpkit reads, by slot: x y z nx ny nz u v.
+enum PlySlot { kX, kY, kZ, kNx, kNy, kNz, kU, kV, kSlotCount };
+
+}  // namespace mesh_io_detail
+
+struct MeshSource {
+  MeshFormat format = MeshFormat::obj;
+  bool binary = false;
+  bool big_endian = false;
+  std::string bytes;                   ///< the file exactly as read
+
+  // The geometry as parsed, to tell what changed.
+  std::vector<double> positions;
+  std::vector<double> normals;
+  std::size_t face_count = 0, corner_count = 0, uv_count = 0;
+
+  /// Text formats: byte offset where vertex i's record starts (OBJ/STL `v`/`vertex` line, OFF
+  /// vertex line, ascii PLY first token). Binary PLY with variable-size vertex records: the
+  /// record's offset. Empty for binary STL and fixed-size binary PLY records.
+  std::vector<std::size_t> vertex_record;
+  std::vector<std::size_t> normal_record;  ///< OBJ: where each `vn` line starts
+  std::vector<std::size_t> face_record;    ///< OBJ: `f` line starts; ascii STL: `facet` line starts
+
+  // OBJ: where split normals are inserted (after the last vn line), the line ending to use,
+  // and the faces that name normals by relative (negative) index after that point.
+  std::size_t normal_insert_at = 0;
+  std::string eol = "\n";
+  std::vector<std::uint32_t> relative_normal_faces;
+
+  // PLY
+  std::vector<mesh_io_detail::PlyElement> elements;
+  std::size_t vertex_element = 0;          ///< index into elements
+  int slot_property[mesh_io_detail::kSlotCount] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  std::size_t vertex_data_begin = 0;       ///< binary: offset of the first vertex record
+  std::size_t vertex_stride = 0;           ///< binary: fixed vertex record size, 0 if variable
+};
+
+namespace mesh_io_detail {
+
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool is_blank(char c) { return is_space(c) || c == '\n'; }
+
+/// One line of a text file, without its line ending.
+struct Line {
+  const char* begin = nullptr;
+  const char* end = nullptr;
+  std::size_t number = 0;    ///< 1-based
+};
+
+/// Walks a buffer line by line ('\n' or "\r\n"; a lone '\r' stays part of the line).
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {}
+  bool next(Line& line) {
+    if (p_ >= end_) return false;
+    const char* nl = static_cast<const char*>(std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_)));
+    const char* stop = nl ? nl : end_;
+    line.begin = p_;
+    line.end = (stop > p_ && stop[-1] == '\r') ? stop - 1 : stop;
+    line.number = ++number_;
+    p_ = nl ? nl + 1 : end_;
+    return true;
+  }
+  std::size_t offset(const char* p) const { return static_cast<std::size_t>(p - base_); }
+  std::size_t line_number() const { return number_; }
+  const char* position() const { return p_; }
+
+ private:
+  const char* base_;
+  const char* p_;
+  const char* end_;
+  std::size_t number_ = 0;
+};
+
+inline const char* skip_space(const char* p, const char* e) {
+  while (p < e && is_space(*p)) ++p;
+  return p;
+}
+inline const char* token_end(const char* p, const char* e) {
+  while (p < e && !is_space(*p)) ++p;
+  return p;
+}
+
+/// The token text for messages, shortened to 32 characters, in double quotes.
+inline std::string quoted(std::string_view token) {
+  if (token.size() > 32) return "\"" + std::string(token.substr(0, 32)) + "…\"";
+  return "\"" + std::string(token) + "\"";
+}
+
+/// Parses a whole token as a double (a leading '+' allowed). False if it is not a number.
+inline bool parse_double(const char* b, const char* e, double& out) {
+  if (b < e && *b == '+') ++b;
+  if (b == e) return false;
+  const auto r = std::from_chars(b, e, out);
+  if (r.ec == std::errc::result_out_of_range) {
+    // from_chars leaves `out` unchanged on overflow/underflow; the text is a number, so keep its
+    // value as strtod would (±inf or ±0), which the finite check then reports or keeps.
+    std::string s(b, e);
+    out = std::strtod(s.c_str(), nullptr);
+    return true;
+  }
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+/// Parses a whole token as a signed 64-bit integer (a leading '+' allowed).
+inline bool parse_int(const char* b, const char* e, long long& out) {
+  if (b < e && *b == '+') ++b;
+  if (b == e) return false;
+  const auto r = std::from_chars(b, e, out);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+/// Appends the shortest decimal text that reads back as exactly `v`.
+inline void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+/// Appends the shortest decimal text that reads back as exactly the float `v`.
+inline void append_number(std::string& out, float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+/// Bitwise equality (so 0.0 and -0.0 differ and the empty rig changes nothing).
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+inline bool same_point(const double* a, const double* b) { return std::memcmp(a, b, 3 * sizeof(double)) == 0; }
+
+/// Replaces whitespace-separated tokens of one record: `replacements[k]` (if non-empty) for
+/// token `indices[k]` (increasing) of the record starting at `record`. Appends the bytes from
+/// `cursor` up to the last replaced token's end to `out`, and returns the new cursor.
+std::size_t replace_tokens(const std::string& bytes, std::size_t cursor, std::size_t record,
+                           const int* indices, const std::string* replacements, int count,
+                           std::string& out);
+
+/// Per-format parsers (obj_format.cpp, …): fill `mesh` and its source from `source->bytes`.
+void parse_obj(Mesh& mesh, MeshSource& source);
+void parse_ply(Mesh& mesh, MeshSource& source);
+void parse_stl(Mesh& mesh, MeshSource& source);
+void parse_off(Mesh& mesh, MeshSource& source);
+
+/// Lossless writers: `mesh.source` is of their format and the faces are as read.
+std::string write_obj_lossless(const Mesh& mesh);
+std::string write_ply_lossless(const Mesh& mesh);
+std::string write_stl_lossless(const Mesh& mesh);
+std::string write_off_lossless(const Mesh& mesh);
+
+/// Unit normal of triangle (a, b, c) by the right-hand rule; zero for a degenerate triangle.
+void triangle_normal(const double* a, const double* b, const double* c, double* n);
+
+}  // namespace mesh_io_detail
+}  // namespace warpkit

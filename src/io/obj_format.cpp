@@ -1,0 +1,424 @@
+// OBJ (Wavefront) reading and lossless writing. See docs/mesh-formats.md.
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "io/mesh_source.h"
+#include "warpkit/io/mesh_io.h"
+
+namespace warpkit::mesh_io_detail {
+namespace {
+
+/// What an index in a face, line or point statement refers to, for messages.
+struct IndexKind {
+  const char* what;    ///< "face index", "face texture index", …
+  const char* counted; ///< "vertices", "texture coordinates", "normals"
+};
+
+/// The largest positive index seen beyond what was defined at that point (OBJ allows forward
+/// references in practice; checked against the final count at the end of the file).
+struct ForwardReference {
+  long long index = 0;
+  std::size_t line = 0;
+  IndexKind kind{"", ""};
+};
+
+class ObjParser {
+ public:
+  ObjParser(Mesh& mesh, MeshSource& source) : mesh_(mesh), source_(source), file_(mesh.source_name) {}
+
+  void run() {
+    const std::string_view text = source_.bytes;
+    if (text.empty()) throw InputError::in_file(file_, "empty file");
+    LineReader reader(text);
+    Line line;
+    bool eol_known = false;
+    mesh_.face_offsets.push_back(0);
+    while (reader.next(line)) {
+      if (!eol_known && line.end < text.data() + text.size()) {
+        source_.eol = (*line.end == '\r') ? "\r\n" : "\n";
+        eol_known = true;
+      }
+      line_ = line.number;
+      const char* p = skip_space(line.begin, line.end);
+      if (p == line.end) continue;
+      if (*p == '#') {
+        mesh_.comments.emplace_back(skip_space(p + 1, line.end), line.end);
+        continue;
+      }
+      const char* ke = token_end(p, line.end);
+      const std::string_view key(p, static_cast<std::size_t>(ke - p));
+      const std::size_t record = reader.offset(line.begin);
+      if (key == "v") {
+        vertex(ke, line.end, record);
+      } else if (key == "vt") {
+        texture_coordinate(ke, line.end);
+      } else if (key == "vn") {
+        normal(ke, line.end, record);
+        source_.normal_insert_at = reader.offset(reader.position());
+      } else if (key == "f") {
+        face(ke, line.end, record);
+      } else if (key == "l") {
+        polyline(ke, line.end);
+      } else if (key == "p") {
+        point(ke, line.end);
+      } else if (key == "o") {
+        name_once(std::string(skip_space(ke, line.end), trim_end(ke, line.end)), mesh_.objects, objects_);
+      } else if (key == "g") {
+        for (const char* q = skip_space(ke, line.end); q < line.end; q = skip_space(q, line.end)) {
+          const char* qe = token_end(q, line.end);
+          name_once(std::string(q, qe), mesh_.groups, groups_);
+          q = qe;
+        }
+      } else if (key == "usemtl") {
+        name_once(std::string(skip_space(ke, line.end), trim_end(ke, line.end)), mesh_.materials, materials_);
+      } else if (key == "mtllib") {
+        mesh_.material_libraries.emplace_back(skip_space(ke, line.end), trim_end(ke, line.end));
+      } else if (key == "s") {
+        ++mesh_.smoothing_statements;
+      } else {
+        // vp, cstype, curv, surf, … and anything unknown: kept as text, never converted.
+        const std::string what = "OBJ statement '" + std::string(key) + "'";
+        if (extra_.insert(what).second) mesh_.extra_data.push_back(what);
+      }
+    }
+    check_forward(forward_v_, mesh_.vertex_count());
+    check_forward(forward_vt_, mesh_.uv_count());
+    check_forward(forward_vn_, mesh_.normal_count());
+    finish();
+  }
+
+ private:
+  static const char* trim_end(const char* b, const char* e) {
+    while (e > b && is_space(e[-1])) --e;
+    return e;
+  }
+  static void name_once(std::string name, std::vector<std::string>& names, std::unordered_set<std::string>& seen) {
+    if (seen.insert(name).second) names.push_back(std::move(name));
+  }
+  [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
+
+  /// Reads up to `max` numbers to the end of the line (or a `#` comment); returns how many.
+  int numbers(const char* p, const char* e, double* out, int max, const char* what) {
+    int n = 0;
+    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      const char* te = token_end(p, e);
+      double v;
+      if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+      if (!std::isfinite(v))
+        fail(std::string(what) + " is not finite: " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+      if (n == max) fail(std::string("too many numbers for ") + what + " (at most " + std::to_string(max) + ")");
+      out[n++] = v;
+      p = te;
+    }
+    return n;
+  }
+
+  void vertex(const char* p, const char* e, std::size_t record) {
+    double v[7];
+    const int n = numbers(p, e, v, 7, "vertex coordinate");
+    if (n < 3) fail("vertex needs 3 coordinates, got " + std::to_string(n));
+    if (n == 5) fail("vertex needs 3, 4 (x y z w) or 6-7 (x y z r g b [a]) numbers, got 5");
+    if (n == 4 && extra_.insert("vertex weights (v x y z w)").second) mesh_.extra_data.push_back("vertex weights (v x y z w)");
+    if (n >= 6) ++mesh_.colored_vertices;
+    if (mesh_.vertex_count() >= kNoIndex - 1) fail("more than 4294967294 vertices");
+    mesh_.positions.insert(mesh_.positions.end(), v, v + 3);
+    source_.vertex_record.push_back(record);
+  }
+
+  void texture_coordinate(const char* p, const char* e) {
+    double v[3];
+    const int n = numbers(p, e, v, 3, "texture coordinate");
+    if (n < 1) fail("texture coordinate needs 1 to 3 numbers, got 0");
+    if (n == 3 && extra_.insert("3D texture coordinates (vt u v w)").second)
+      mesh_.extra_data.push_back("3D texture coordinates (vt u v w)");
+    mesh_.uvs.push_back(v[0]);
+    mesh_.uvs.push_back(n > 1 ? v[1] : 0.0);
+  }
+
+  void normal(const char* p, const char* e, std::size_t record) {
+    double v[3];
+    const int n = numbers(p, e, v, 3, "normal");
+    if (n != 3) fail("normal needs 3 numbers, got " + std::to_string(n));
+    mesh_.normals.insert(mesh_.normals.end(), v, v + 3);
+    source_.normal_record.push_back(record);
+  }
+
+  /// Parses a (possibly negative) decimal index at p; returns the end of its digits or nullptr.
+  static const char* parse_index(const char* p, const char* e, long long& out) {
+    bool negative = false;
+    if (p < e && (*p == '-' || *p == '+')) negative = (*p++ == '-');
+    const char* start = p;
+    unsigned long long v = 0;
+    while (p < e && *p >= '0' && *p <= '9') {
+      if (v > 1'000'000'000'000ULL) return nullptr;  // absurdly long: not an index we can hold
+      v = v * 10 + static_cast<unsigned>(*p - '0');
+      ++p;
+    }
+    if (p == start) return nullptr;
+    out = negative ? -static_cast<long long>(v) : static_cast<long long>(v);
+    return p;
+  }
+
+  /// 0-based index of a 1-based or relative OBJ index, checked against `count` defined so far.
+  std::uint32_t resolve(long long index, std::size_t count, const IndexKind& kind, ForwardReference& forward) {
+    if (index > 0) {
+      if (static_cast<unsigned long long>(index) > count) {
+        if (index >= static_cast<long long>(kNoIndex))
+          fail(std::string(kind.what) + " " + std::to_string(index) + " out of range (" + std::to_string(count) + " " + kind.counted + ")");
+        if (index > forward.index) forward = {index, line_, kind};
+      }
+      return static_cast<std::uint32_t>(index - 1);
+    }
+    if (index == 0) fail(std::string(kind.what) + " 0 is invalid (OBJ indices start at 1)");
+    if (static_cast<unsigned long long>(-index) > count)
+      fail(std::string(kind.what) + " " + std::to_string(index) + " out of range (" + std::to_string(count) + " " + kind.counted + ")");
+    return static_cast<std::uint32_t>(static_cast<long long>(count) + index);
+  }
+
+  void check_forward(const ForwardReference& f, std::size_t count) {
+    if (f.index > 0 && static_cast<unsigned long long>(f.index) > count) {
+      line_ = f.line;
+      fail(std::string(f.kind.what) + " " + std::to_string(f.index) + " out of range (" + std::to_string(count) + " " + f.kind.counted + ")");
+    }
+  }
+
+  /// One `v`, `v/vt`, `v//vn` or `v/vt/vn` corner; `element` names the statement for messages.
+  void corner(const char* p, const char* te, const char* element, bool allow_normal, std::uint32_t& v,
+              std::uint32_t& vt, std::uint32_t& vn, bool& relative_normal) {
+    long long index = 0;
+    const char* q = parse_index(p, te, index);
+    if (!q) bad_corner(p, te, element);
+    v = resolve(index, mesh_.vertex_count(), {element_kind(element, 0), "vertices"}, forward_v_);
+    vt = vn = kNoIndex;
+    if (q == te) return;
+    if (*q != '/') bad_corner(p, te, element);
+    ++q;
+    if (q < te && *q != '/') {
+      q = parse_index(q, te, index);
+      if (!q) bad_corner(p, te, element);
+      vt = resolve(index, mesh_.uv_count(), {element_kind(element, 1), "texture coordinates"}, forward_vt_);
+      if (q == te) return;
+      if (*q != '/') bad_corner(p, te, element);
+    } else if (q == te) {
+      bad_corner(p, te, element);
+    }
+    if (*q != '/' || !allow_normal) bad_corner(p, te, element);
+    ++q;
+    q = parse_index(q, te, index);
+    if (!q || q != te) bad_corner(p, te, element);
+    relative_normal = index < 0;
+    vn = resolve(index, mesh_.normal_count(), {element_kind(element, 2), "normals"}, forward_vn_);
+  }
+
+  static const char* element_kind(const char* element, int which) {
+    static const char* const names[3][3] = {{"face index", "face texture index", "face normal index"},
+                                            {"line index", "line texture index", "line normal index"},
+                                            {"point index", "point texture index", "point normal index"}};
+    const int e = element[0] == 'f' ? 0 : element[0] == 'l' ? 1 : 2;
+    return names[e][which];
+  }
+
+  [[noreturn]] void bad_corner(const char* p, const char* te, const char* element) const {
+    fail(std::string("bad ") + element + " vertex " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+  }
+
+  void face(const char* p, const char* e, std::size_t record) {
+    std::size_t n = 0;
+    bool relative = false;
+    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      const char* te = token_end(p, e);
+      if (n == kMaxFaceCorners) fail("face has more than " + std::to_string(kMaxFaceCorners) + " vertices");
+      std::uint32_t v, vt, vn;
+      bool rel = false;
+      corner(p, te, "face", true, v, vt, vn, rel);
+      relative |= rel;
+      mesh_.corner_positions.push_back(v);
+      mesh_.corner_uvs.push_back(vt);
+      mesh_.corner_normals.push_back(vn);
+      ++n;
+      p = te;
+    }
+    if (n < 3) {
+      mesh_.corner_positions.resize(mesh_.corner_positions.size() - n);
+      fail("face needs at least 3 vertices, got " + std::to_string(n));
+    }
+    if (mesh_.corner_positions.size() >= kNoIndex) fail("more than 4294967294 face corners");
+    if (relative) source_.relative_normal_faces.push_back(static_cast<std::uint32_t>(mesh_.face_count()));
+    mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
+    source_.face_record.push_back(record);
+  }
+
+  void polyline(const char* p, const char* e) {
+    std::size_t n = 0;
+    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      const char* te = token_end(p, e);
+      std::uint32_t v, vt, vn;
+      bool rel = false;
+      corner(p, te, "line", false, v, vt, vn, rel);
+      ++n;
+      p = te;
+    }
+    if (n < 2) fail("line needs at least 2 vertices, got " + std::to_string(n));
+    ++mesh_.lines;
+  }
+
+  void point(const char* p, const char* e) {
+    std::size_t n = 0;
+    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+      const char* te = token_end(p, e);
+      long long index = 0;
+      const char* q = parse_index(p, te, index);
+      if (!q || q != te) bad_corner(p, te, "point");
+      resolve(index, mesh_.vertex_count(), {"point index", "vertices"}, forward_v_);
+      ++n;
+      p = te;
+    }
+    if (n < 1) fail("point needs at least 1 vertex, got 0");
+    ++mesh_.points;
+  }
+
+  void finish() {
+    if (mesh_.face_offsets.size() == 1) mesh_.face_offsets.clear();
+    const auto has_any = [](const std::vector<std::uint32_t>& c) {
+      return std::any_of(c.begin(), c.end(), [](std::uint32_t i) { return i != kNoIndex; });
+    };
+    mesh_.normal_binding = mesh_.normals.empty() ? Binding::none : Binding::per_corner;
+    if (mesh_.normal_binding == Binding::none && !has_any(mesh_.corner_normals)) mesh_.corner_normals.clear();
+    mesh_.uv_binding = mesh_.uvs.empty() ? Binding::none : Binding::per_corner;
+    if (mesh_.uv_binding == Binding::none && !has_any(mesh_.corner_uvs)) mesh_.corner_uvs.clear();
+  }
+
+  Mesh& mesh_;
+  MeshSource& source_;
+  const std::string& file_;
+  std::size_t line_ = 0;
+  ForwardReference forward_v_, forward_vt_, forward_vn_;
+  std::unordered_set<std::string> objects_, groups_, materials_, extra_;
+};
+
+/// A place in the file where the writer changes something, in file order.
+struct Edit {
+  enum Kind : std::uint8_t { insert_normals, vertex, normal, face };
+  std::size_t offset;
+  Kind kind;
+  std::uint32_t index;
+  bool operator<(const Edit& o) const { return offset != o.offset ? offset < o.offset : kind < o.kind; }
+};
+
+}  // namespace
+
+void parse_obj(Mesh& mesh, MeshSource& source) { ObjParser(mesh, source).run(); }
+
+std::string write_obj_lossless(const Mesh& mesh) {
+  const MeshSource& s = *mesh.source;
+  const std::string& bytes = s.bytes;
+  const std::size_t original_normals = s.normals.size() / 3;
+  const std::size_t added = mesh.normal_count() - original_normals;
+
+  std::vector<Edit> vertex_edits, normal_edits, face_edits;
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
+    if (!same_point(&mesh.positions[3 * i], &s.positions[3 * i]))
+      vertex_edits.push_back({s.vertex_record[i], Edit::vertex, static_cast<std::uint32_t>(i)});
+  for (std::size_t i = 0; i < original_normals; ++i)
+    if (!same_point(&mesh.normals[3 * i], &s.normals[3 * i]))
+      normal_edits.push_back({s.normal_record[i], Edit::normal, static_cast<std::uint32_t>(i)});
+  if (vertex_edits.empty() && normal_edits.empty() && added == 0) return bytes;
+
+  // Corners re-pointed to appended normals, and faces after the insertion point that name
+  // normals relatively (-1 would now mean an inserted one): their normal indices are rewritten.
+  std::vector<std::uint8_t> rewrite;
+  if (added > 0) {
+    rewrite.assign(mesh.face_count(), 0);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+        if (mesh.corner_normals[c] != kNoIndex && mesh.corner_normals[c] >= original_normals) rewrite[f] = 1;
+    for (std::uint32_t f : s.relative_normal_faces)
+      if (s.face_record[f] >= s.normal_insert_at) rewrite[f] = 1;
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      if (rewrite[f]) face_edits.push_back({s.face_record[f], Edit::face, static_cast<std::uint32_t>(f)});
+  }
+  std::vector<Edit> edits(vertex_edits.size() + normal_edits.size());
+  std::merge(vertex_edits.begin(), vertex_edits.end(), normal_edits.begin(), normal_edits.end(), edits.begin());
+  if (added > 0) {
+    face_edits.insert(face_edits.begin(), Edit{s.normal_insert_at, Edit::insert_normals, 0});
+    std::inplace_merge(face_edits.begin(), face_edits.begin() + 1, face_edits.end());
+    std::vector<Edit> all(edits.size() + face_edits.size());
+    std::merge(edits.begin(), edits.end(), face_edits.begin(), face_edits.end(), all.begin());
+    edits.swap(all);
+  }
+
+  std::string out;
+  out.reserve(bytes.size() + edits.size() * 16 + added * 64);
+  std::size_t cursor = 0;
+  static const int kXyz[3] = {1, 2, 3};
+  std::string numbers[3];
+  std::vector<int> token_indices;
+  std::vector<std::string> token_text;
+  for (const Edit& edit : edits) {
+    switch (edit.kind) {
+      case Edit::vertex:
+      case Edit::normal: {
+        const double* v = edit.kind == Edit::vertex ? &mesh.positions[3 * edit.index] : &mesh.normals[3 * edit.index];
+        const double* old = edit.kind == Edit::vertex ? &s.positions[3 * edit.index] : &s.normals[3 * edit.index];
+        int idx[3], n = 0;
+        for (int a = 0; a < 3; ++a) {
+          if (same_bits(v[a], old[a])) continue;  // unchanged numbers keep their text
+          numbers[n].clear();
+          append_number(numbers[n], v[a]);
+          idx[n] = kXyz[a];
+          ++n;
+        }
+        cursor = replace_tokens(bytes, cursor, edit.offset, idx, numbers, n, out);
+        break;
+      }
+      case Edit::insert_normals: {
+        out.append(bytes, cursor, edit.offset - cursor);
+        cursor = edit.offset;
+        if (edit.offset == bytes.size() && !bytes.empty() && bytes.back() != '\n') out += s.eol;
+        for (std::size_t i = original_normals; i < mesh.normal_count(); ++i) {
+          out += "vn ";
+          append_number(out, mesh.normals[3 * i]);
+          out += ' ';
+          append_number(out, mesh.normals[3 * i + 1]);
+          out += ' ';
+          append_number(out, mesh.normals[3 * i + 2]);
+          out += s.eol;
+        }
+        break;
+      }
+      case Edit::face: {
+        // Token k (1-based after "f") is corner face_offsets[f] + k − 1: keep its v/vt text and
+        // write the normal index absolutely.
+        token_indices.clear();
+        token_text.clear();
+        const char* b = bytes.data();
+        const char* e = b + bytes.size();
+        const char* p = token_end(skip_space(b + edit.offset, e), e);  // past "f"
+        const std::uint32_t first = mesh.face_offsets[edit.index];
+        const std::uint32_t corners = mesh.face_offsets[edit.index + 1] - first;
+        for (std::uint32_t k = 0; k < corners; ++k) {
+          p = skip_space(p, e);
+          const char* te = token_end(p, e);
+          const std::uint32_t vn = mesh.corner_normals[first + k];
+          if (vn != kNoIndex) {
+            const char* slash = te;
+            while (slash > p && slash[-1] != '/') --slash;
+            std::string text(p, slash);
+            text += std::to_string(static_cast<unsigned long long>(vn) + 1);
+            token_indices.push_back(static_cast<int>(k + 1));
+            token_text.push_back(std::move(text));
+          }
+          p = te;
+        }
+        cursor = replace_tokens(bytes, cursor, edit.offset, token_indices.data(), token_text.data(),
+                                static_cast<int>(token_indices.size()), out);
+        break;
+      }
+    }
+  }
+  out.append(bytes, cursor, std::string::npos);
+  return out;
+}
+
+}  // namespace warpkit::mesh_io_detail

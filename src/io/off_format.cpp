@@ -1,0 +1,202 @@
+// OFF (Object File Format, with the C/N/ST variants) reading and lossless writing.
+#include <cmath>
+
+#include "io/mesh_source.h"
+#include "warpkit/io/mesh_io.h"
+
+namespace warpkit::mesh_io_detail {
+namespace {
+
+class OffParser {
+ public:
+  OffParser(Mesh& mesh, MeshSource& source)
+      : mesh_(mesh), source_(source), file_(mesh.source_name), reader_(source.bytes) {}
+
+  void run() {
+    if (source_.bytes.empty()) throw InputError::in_file(file_, "empty file");
+    // Header keyword: [ST][C][N]OFF, optionally followed by the counts on the same line.
+    const char* p = nullptr;
+    const char* e = nullptr;
+    if (!content_line(p, e)) fail_at_end("file has no \"OFF\" header");
+    const char* te = token_end(p, e);
+    std::string_view key(p, static_cast<std::size_t>(te - p));
+    std::string_view prefix = key;
+    if (prefix.size() < 3 || prefix.substr(prefix.size() - 3) != "OFF") fail("expected \"OFF\", got " + quoted(key));
+    prefix.remove_suffix(3);
+    if (prefix.substr(0, 2) == "ST") uvs_ = true, prefix.remove_prefix(2);
+    if (!prefix.empty() && prefix[0] == 'C') colours_ = true, prefix.remove_prefix(1);
+    if (!prefix.empty() && prefix[0] == 'N') normals_ = true, prefix.remove_prefix(1);
+    if (!prefix.empty()) fail("unsupported OFF variant " + quoted(key) + " (supported: [ST][C][N]OFF, 3D)");
+    p = skip_space(te, e);
+    if (p < e && std::string_view(p, static_cast<std::size_t>(token_end(p, e) - p)) == "BINARY")
+      fail("binary OFF is not supported");
+    if (p == e && !content_line(p, e)) fail_at_end("file ends before the vertex and face counts");
+    long long counts[3] = {0, 0, 0};
+    int n = 0;
+    for (; p < e; p = skip_space(p, e)) {
+      te = token_end(p, e);
+      if (n == 3 || !parse_int(p, te, counts[n]) || counts[n] < 0)
+        fail("expected vertex, face and edge counts, got " + quoted(std::string_view(p, static_cast<std::size_t>(e - p))));
+      ++n;
+      p = te;
+    }
+    if (n < 2) fail("expected vertex, face and edge counts");
+    const auto vertices = static_cast<unsigned long long>(counts[0]);
+    const auto faces = static_cast<unsigned long long>(counts[1]);
+    // Reject lying counts before allocating: a vertex line takes at least 6 bytes ("0 0 0\n"),
+    // a face line at least 8 ("3 0 1 2\n"); the last line may lack its '\n'.
+    const std::size_t left = source_.bytes.size() - reader_.offset(reader_.position());
+    if (vertices > left || faces > left || vertices * 6 + faces * 8 > left + 1)
+      fail("header declares " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+           " faces, more than the " + std::to_string(left) + " bytes that follow can hold");
+    if (vertices >= kNoIndex) fail("more than 4294967294 vertices");
+    mesh_.positions.reserve(3 * vertices);
+    source_.vertex_record.reserve(vertices);
+    if (normals_) mesh_.normals.reserve(3 * vertices);
+    for (std::size_t i = 0; i < vertices; ++i) {
+      if (!content_line(p, e))
+        fail_at_end("file ends after " + std::to_string(i) + " of " + std::to_string(vertices) + " vertices");
+      vertex(p, e);
+    }
+    mesh_.face_offsets.reserve(faces + 1);
+    mesh_.face_offsets.push_back(0);
+    for (std::size_t f = 0; f < faces; ++f) {
+      if (!content_line(p, e)) fail_at_end("file ends after " + std::to_string(f) + " of " + std::to_string(faces) + " faces");
+      face(p, e);
+    }
+    if (mesh_.face_offsets.size() == 1) mesh_.face_offsets.clear();
+    if (normals_) mesh_.normal_binding = Binding::per_vertex;
+    if (uvs_) mesh_.uv_binding = Binding::per_vertex;
+    // Whatever follows the faces stays in the file as read.
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
+  [[noreturn]] void fail_at_end(const std::string& message) const {
+    throw InputError::at_line(file_, reader_.line_number(), message);
+  }
+
+  /// The next line with content, without its `#` comment; records its start.
+  bool content_line(const char*& p, const char*& e) {
+    Line line;
+    while (reader_.next(line)) {
+      const char* hash = static_cast<const char*>(std::memchr(line.begin, '#', static_cast<std::size_t>(line.end - line.begin)));
+      if (hash) mesh_.comments.emplace_back(skip_space(hash + 1, line.end), line.end);
+      e = hash ? hash : line.end;
+      while (e > line.begin && is_space(e[-1])) --e;
+      p = skip_space(line.begin, e);
+      if (p == e) continue;
+      line_ = line.number;
+      record_ = reader_.offset(line.begin);
+      return true;
+    }
+    return false;
+  }
+
+  int numbers(const char* p, const char* e, double* out, int max, const char* what) {
+    int n = 0;
+    for (p = skip_space(p, e); p < e; p = skip_space(p, e)) {
+      const char* te = token_end(p, e);
+      const std::string_view token(p, static_cast<std::size_t>(te - p));
+      double v;
+      if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(token));
+      if (!std::isfinite(v)) fail(std::string(what) + " is not finite: " + quoted(token));
+      if (n == max) fail(std::string("too many numbers for a ") + what + " (at most " + std::to_string(max) + ")");
+      out[n++] = v;
+      p = te;
+    }
+    return n;
+  }
+
+  void vertex(const char* p, const char* e) {
+    double v[16];
+    const int n = numbers(p, e, v, 16, "vertex");
+    const int needed = 3 + (normals_ ? 3 : 0) + (uvs_ ? 2 : 0) + (colours_ ? 3 : 0);
+    if (n < needed)
+      fail("vertex needs " + std::to_string(needed) + " numbers" + (needed > 3 ? " for this OFF variant" : "") +
+           ", got " + std::to_string(n));
+    mesh_.positions.insert(mesh_.positions.end(), v, v + 3);
+    if (normals_) mesh_.normals.insert(mesh_.normals.end(), v + 3, v + 6);
+    if (uvs_) mesh_.uvs.insert(mesh_.uvs.end(), v + n - 2, v + n);
+    // A colour after x y z [normal] (COFF, or extra numbers in a plain OFF).
+    if (colours_ || n - needed >= 3) ++mesh_.colored_vertices;
+    source_.vertex_record.push_back(record_);
+  }
+
+  void face(const char* p, const char* e) {
+    const char* te = token_end(p, e);
+    long long n = 0;
+    if (!parse_int(p, te, n)) fail("expected a face vertex count, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+    if (n < 3) fail("face needs at least 3 vertices, got " + std::to_string(n));
+    if (static_cast<unsigned long long>(n) > kMaxFaceCorners)
+      fail("face has " + std::to_string(n) + " vertices (at most " + std::to_string(kMaxFaceCorners) + ")");
+    const std::size_t vertices = mesh_.vertex_count();
+    long long k = 0;
+    for (p = skip_space(te, e); k < n; p = skip_space(p, e), ++k) {
+      if (p == e) {
+        mesh_.corner_positions.resize(mesh_.corner_positions.size() - static_cast<std::size_t>(k));
+        fail("face declares " + std::to_string(n) + " vertices but lists " + std::to_string(k));
+      }
+      te = token_end(p, e);
+      long long index = 0;
+      if (!parse_int(p, te, index)) fail("expected a vertex index, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+      if (index < 0 || static_cast<unsigned long long>(index) >= vertices)
+        fail("face index " + std::to_string(index) + " out of range (" + std::to_string(vertices) + " vertices)");
+      mesh_.corner_positions.push_back(static_cast<std::uint32_t>(index));
+      p = te;
+    }
+    if (p < e) {
+      double colour[4];
+      numbers(p, e, colour, 4, "face colour");
+      ++mesh_.colored_faces;
+    }
+    if (mesh_.corner_positions.size() >= kNoIndex) fail("more than 4294967294 face corners");
+    mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
+  }
+
+  Mesh& mesh_;
+  MeshSource& source_;
+  const std::string& file_;
+  LineReader reader_;
+  std::size_t line_ = 0;
+  std::size_t record_ = 0;
+  bool uvs_ = false, colours_ = false, normals_ = false;
+};
+
+}  // namespace
+
+void parse_off(Mesh& mesh, MeshSource& source) { OffParser(mesh, source).run(); }
+
+std::string write_off_lossless(const Mesh& mesh) {
+  const MeshSource& s = *mesh.source;
+  const bool normals = mesh.normal_binding == Binding::per_vertex;
+  std::string out;
+  std::size_t cursor = 0;
+  int idx[6];
+  std::string text[6];
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+    int n = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (same_bits(mesh.positions[3 * i + a], s.positions[3 * i + a])) continue;
+      text[n].clear();
+      append_number(text[n], mesh.positions[3 * i + a]);
+      idx[n++] = a;
+    }
+    if (normals) {
+      for (int a = 0; a < 3; ++a) {
+        if (same_bits(mesh.normals[3 * i + a], s.normals[3 * i + a])) continue;
+        text[n].clear();
+        append_number(text[n], mesh.normals[3 * i + a]);
+        idx[n++] = 3 + a;
+      }
+    }
+    if (n == 0) continue;
+    if (out.empty()) out.reserve(s.bytes.size() + 16 * mesh.vertex_count());
+    cursor = replace_tokens(s.bytes, cursor, s.vertex_record[i], idx, text, n, out);
+  }
+  if (cursor == 0) return s.bytes;
+  out.append(s.bytes, cursor, std::string::npos);
+  return out;
+}
+
+}  // namespace warpkit::mesh_io_detail
