@@ -3,6 +3,7 @@
 #include "warpkit/io/mesh_io.h"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cctype>
 #include <cmath>
 

@@ -494,6 +494,8 @@ class PlyParser {
             }
             double v;
             if (!parse_double(b, e, v)) fail("expected a number, got " + quoted(std::string_view(b, static_cast<std::size_t>(e - b))));
+            // A float property holds a float, whatever digits the text has (as in binary files).
+            if (type == PlyType::float32 && std::isfinite(v)) v = static_cast<float>(v);
             return v;
           };
           if (!prop.is_list) {

@@ -1,6 +1,7 @@
 #include "warpkit/mesh/mesh.h"
 
 #include <charconv>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
