@@ -93,7 +93,8 @@ class OffParser {
     return false;
   }
 
-  int numbers(const char* p, const char* e, double* out, int max, const char* what) {
+  /// Reads the numbers of a line: `what` names one for messages, `line_kind` the line.
+  int numbers(const char* p, const char* e, double* out, int max, const char* what, const char* line_kind) {
     int n = 0;
     for (p = skip_space(p, e); p < e; p = skip_space(p, e)) {
       const char* te = token_end(p, e);
@@ -101,7 +102,7 @@ class OffParser {
       double v;
       if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(token));
       if (!std::isfinite(v)) fail(std::string(what) + " is not finite: " + quoted(token));
-      if (n == max) fail(std::string("too many numbers for a ") + what + " (at most " + std::to_string(max) + ")");
+      if (n == max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
       out[n++] = v;
       p = te;
     }
@@ -110,7 +111,7 @@ class OffParser {
 
   void vertex(const char* p, const char* e) {
     double v[16];
-    const int n = numbers(p, e, v, 16, "vertex");
+    const int n = numbers(p, e, v, 16, "vertex coordinate", "vertex");
     const int needed = 3 + (normals_ ? 3 : 0) + (uvs_ ? 2 : 0) + (colours_ ? 3 : 0);
     if (n < needed)
       fail("vertex needs " + std::to_string(needed) + " numbers" + (needed > 3 ? " for this OFF variant" : "") +
@@ -147,7 +148,7 @@ class OffParser {
     }
     if (p < e) {
       double colour[4];
-      numbers(p, e, colour, 4, "face colour");
+      numbers(p, e, colour, 4, "face colour", "face");
       ++mesh_.colored_faces;
     }
     if (mesh_.corner_positions.size() >= kNoIndex) fail("more than 4294967294 face corners");

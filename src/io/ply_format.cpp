@@ -247,7 +247,6 @@ class PlyParser {
         vertex_found = true;
         source_.vertex_element = k;
         vertex_count_ = el.count;
-        if (el.count >= kNoIndex) fail_line(el.line, "more than 4294967294 vertices");
         for (std::size_t i = 0; i < el.properties.size(); ++i) {
           const std::string& name = el.properties[i].name;
           static const char* const kSlotNames[kSlotCount][3] = {
@@ -322,6 +321,7 @@ class PlyParser {
   }
 
   void begin_vertices(const PlyElement& el) {
+    if (el.count >= kNoIndex) fail_line(el.line, "more than 4294967294 vertices");
     mesh_.positions.resize(3 * el.count);
     if (source_.slot_property[kNx] >= 0) mesh_.normals.resize(3 * el.count);
     if (source_.slot_property[kU] >= 0) mesh_.uvs.resize(2 * el.count);
@@ -458,6 +458,7 @@ class PlyParser {
       ++p_;
     }
     if (p_ == end) return false;
+    token_line_ = line_;
     b = p_;
     while (p_ < end && !is_blank(*p_)) ++p_;
     e = p_;
@@ -483,7 +484,7 @@ class PlyParser {
           const char *b, *e;
           const auto token = [&]() {
             if (!next_token(b, e))
-              fail("file ends inside element " + el.name + " record " + std::to_string(i) + " (of " + std::to_string(el.count) + ")");
+              fail_line(token_line_, "file ends inside element " + el.name + " record " + std::to_string(i) + " (of " + std::to_string(el.count) + ")");
           };
           const auto number = [&](PlyType type) {
             token();
@@ -538,7 +539,8 @@ class PlyParser {
   int face_list_ = -1;
   bool vertex_colours_ = false, face_colours_ = false;
   const char* p_ = nullptr;
-  std::size_t line_ = 0;
+  std::size_t line_ = 0;        ///< ascii: line of the read position
+  std::size_t token_line_ = 0;  ///< ascii: line of the last token read
 };
 
 /// Byte offsets (binary) or token indices (ascii) of the slots of a variable-size vertex record.
