@@ -5,6 +5,8 @@
 //   CLI11 usage errors                                  -> usage message, exit 2
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace warpkit::cli {
 
@@ -15,6 +17,9 @@ struct GlobalOptions {
 
 void add_deform_command(CLI::App& app, const GlobalOptions& global);
 void add_info_command(CLI::App& app, const GlobalOptions& global);
+
+/// \throw InputError if `output` names the same file as one of `inputs` (also via links).
+void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs);
 
 /// Prints a warning line on stderr unless --quiet.
 void warn(const GlobalOptions& global, const std::string& message);

@@ -15,10 +15,11 @@ int main(int argc, char** argv) {
   CLI::App app{"warpkit: space warps (Barr, Wires, point and surface warps) for polygon meshes, "
                "parametric and implicit surfaces"};
   app.set_version_flag("--version", std::string("warpkit ") + WARPKIT_VERSION);
-  app.require_subcommand(0, 1);
+  app.require_subcommand(1);
   GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress indicator or warnings on stderr");
-  // Subcommands are registered here as they land (commands.h).
+  add_deform_command(app, global);
+  add_info_command(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,66 @@
+// `warpkit deform RIG IN OUT`: read the rig and the object, check the warp's domain on the
+// object, deform, write OUT atomically (io/atomic_file.h) - nothing is written on any error.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "warpkit/core/errors.h"
+#include "warpkit/io/mesh_io.h"
+#include "warpkit/io/rig.h"
+#include "warpkit/mesh/mesh.h"
+
+namespace warpkit::cli {
+
+namespace {
+
+struct DeformArgs {
+  std::string rig, input, output;
+};
+
+/// Errors for points where a stage is undefined, warnings where it folds.
+void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
+                      const GlobalOptions& global) {
+  const ConstPointsView points = points_view(mesh.positions.data(), mesh.vertex_count());
+  for (const StageReport& s : rig.check_domain_stages(points)) {
+    const std::string where = "deformers[" + std::to_string(s.stage) + "]";
+    if (s.report.invalid)
+      throw InputError::at_path(rig_path, where,
+                                s.report.what + " at " + std::to_string(s.report.invalid) + " of " +
+                                    std::to_string(mesh.vertex_count()) + " vertices of " +
+                                    mesh.source_name + " (first: vertex " +
+                                    std::to_string(s.report.first + 1) + ")");
+    if (s.report.folded)
+      warn(global, rig_path + ": " + where + ": " + s.report.what + " at " +
+                       std::to_string(s.report.folded) + " vertices (first: vertex " +
+                       std::to_string(s.report.first + 1) + ")");
+  }
+}
+
+}  // namespace
+
+void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const std::string& in : inputs) {
+    if (std::filesystem::equivalent(output, in, ec))
+      throw InputError::in_file(output, "is also an input (" + in +
+                                            "); warpkit never overwrites its inputs, write to another file");
+  }
+}
+
+void add_deform_command(CLI::App& app, const GlobalOptions& global) {
+  auto args = std::make_shared<DeformArgs>();
+  CLI::App* cmd = app.add_subcommand("deform", "Deform a mesh file by a rig; formats by extension");
+  cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
+  cmd->add_option("IN", args->input, "Input mesh: .obj .ply .stl .off")->required();
+  cmd->add_option("OUT", args->output, "Output mesh: .obj .ply .stl .off")->required();
+  cmd->callback([args, &global]() {
+    refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
+    const Rig rig = read_rig(args->rig);
+    Mesh mesh = read_mesh(args->input);
+    check_rig_domain(rig, mesh, args->rig, global);
+    deform_mesh(mesh, rig);
+    write_mesh(mesh, args->output);
+  });
+}
+
+}  // namespace warpkit::cli
