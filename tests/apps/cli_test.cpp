@@ -72,8 +72,9 @@ TEST(CliDeformTest, twist_moves_vertices_and_keeps_everything_else) {
     return pos;
   }();
   ASSERT_EQ(std::sscanf(out.c_str() + seventh, "v %lf %lf %lf", &x, &y, &z), 3);
-  EXPECT_EQ(x, std::cos(0.5) - std::sin(0.5));
-  EXPECT_EQ(y, std::sin(0.5) + std::cos(0.5));
+  constexpr double kUlps = 4e-16;  // the library's (cos θ − 1) form may round differently by an ulp
+  EXPECT_NEAR(x, std::cos(0.5) - std::sin(0.5), kUlps);
+  EXPECT_NEAR(y, std::sin(0.5) + std::cos(0.5), kUlps);
   EXPECT_EQ(z, 1.0);
 }
 
