@@ -1,0 +1,182 @@
+#pragma once
+/// \file bernstein.h (internal)
+/// Bernstein-polynomial tools of the closest-point searches: binomial tables, de Casteljau
+/// evaluation, and the root isolation of Schneider's nearest-point method
+/// \cite schneider1990nearest generalised to any degree and to rational spans.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "warpkit/curves/bspline.h"
+
+namespace warpkit::bernstein {
+
+/// Degree of the critical-point polynomial: 2p − 1 (polynomial), 3p − 1 (rational).
+constexpr int max_degree = 3 * max_spline_degree;
+
+/// Binomial coefficients C(n, k), n ≤ max_degree.
+struct Binomials {
+  double c[max_degree + 1][max_degree + 1];
+  Binomials() {
+    for (int n = 0; n <= max_degree; ++n) {
+      c[n][0] = 1;
+      for (int k = 1; k <= max_degree; ++k) c[n][k] = k > n ? 0.0 : c[n][k - 1] * (n - k + 1) / k;
+    }
+  }
+};
+inline const Binomials& binomials() {
+  static const Binomials table;
+  return table;
+}
+
+/// Point of a Bézier span at local t (homogeneous de Casteljau).
+inline Vec3 span_point(const BezierSpan& span, double t) {
+  const int p = span.degree;
+  double w[max_spline_degree + 1][4];
+  for (int i = 0; i <= p; ++i)
+    for (int e = 0; e < 4; ++e) w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
+  const double s = 1 - t;
+  for (int r = 1; r <= p; ++r)
+    for (int i = 0; i <= p - r; ++i)
+      for (int e = 0; e < 4; ++e) w[i][e] = s * w[i][e] + t * w[i + 1][e];
+  return Vec3(w[0][0], w[0][1], w[0][2]) / w[0][3];
+}
+
+/// Value and derivative of the degree-d Bernstein polynomial c at s ∈ [0, 1].
+inline double evaluate(const double* c, int d, double s, double& derivative) {
+  double w[max_degree + 1];
+  std::copy(c, c + d + 1, w);
+  const double r = 1 - s;
+  for (int level = 1; level < d; ++level)
+    for (int i = 0; i <= d - level; ++i) w[i] = r * w[i] + s * w[i + 1];
+  if (d == 0) {
+    derivative = 0;
+    return w[0];
+  }
+  derivative = d * (w[1] - w[0]);
+  return r * w[0] + s * w[1];
+}
+
+/// Splits c (degree d, on [0, 1]) at ½ into left and right halves (de Casteljau).
+inline void split(const double* c, int d, double* left, double* right) {
+  double w[max_degree + 1];
+  std::copy(c, c + d + 1, w);
+  for (int level = 0; level <= d; ++level) {
+    left[level] = w[0];
+    right[d - level] = w[d - level];
+    for (int i = 0; i < d - level; ++i) w[i] = 0.5 * (w[i] + w[i + 1]);
+  }
+}
+
+/// The single root in (0, 1) of c, given c(0) < 0 < c(1) and one sign change: Newton steps
+/// kept inside a shrinking bracket, bisection where Newton leaves it.
+inline double refine_root(const double* c, int d) {
+  double lo = 0, hi = 1;
+  double s = c[0] / (c[0] - c[d]);  // regula falsi start, inside (0, 1)
+  for (int it = 0; it < 100; ++it) {
+    double df = 0;
+    const double f = evaluate(c, d, s, df);
+    if (f == 0) return s;
+    if (f < 0) lo = s;
+    else hi = s;
+    double next = 0.5 * (lo + hi);
+    if (df != 0) {
+      const double newton = s - f / df;
+      if (newton > lo && newton < hi) next = newton;
+    }
+    if (hi - lo <= 1e-16 || next == s) return next;
+    s = next;
+  }
+  return s;
+}
+
+/// Calls minimum(s) for every local minimum of the squared distance, i.e. every root where
+/// the critical-point polynomial c (degree d) changes sign from − to +, with s mapped from
+/// the sub-interval [a, b] of [0, 1]. Depth-limited: an interval too small to split is
+/// reported by its midpoint (the caller compares distances, so an extra candidate is harmless).
+template <class F>
+void isolate(const double* c, int d, double a, double b, int depth, F& minimum) {
+  int changes = 0, last = 0;
+  for (int k = 0; k <= d; ++k) {
+    const int sign = (c[k] > 0) - (c[k] < 0);
+    if (sign == 0) continue;
+    if (last != 0 && sign != last) ++changes;
+    last = sign;
+  }
+  if (c[0] == 0) minimum(a);
+  if (c[d] == 0) minimum(b);
+  if (changes == 0) return;
+  if (changes == 1 && c[0] != 0 && c[d] != 0) {
+    // Descartes' rule for the Bernstein basis: one sign change, exactly one simple root.
+    if (c[0] < 0) minimum(a + (b - a) * refine_root(c, d));
+    return;
+  }
+  if (depth >= 60 || b - a <= 1e-15) {
+    minimum(0.5 * (a + b));
+    return;
+  }
+  double left[max_degree + 1], right[max_degree + 1];
+  split(c, d, left, right);
+  const double m = 0.5 * (a + b);
+  isolate(left, d, a, m, depth + 1, minimum);
+  isolate(right, d, m, b, depth + 1, minimum);
+}
+
+/// Builds the Bernstein coefficients of the critical-point polynomial of a span for the query
+/// point P (its sign is the sign of d/dt |C(t) − P|²) and returns its degree.
+///  polynomial (equal weights): g = Q·Q', Q = C − P, degree 2p − 1;
+///  rational: g = Q·(Q'w − Qw'), Q = w·(C − P) (homogeneous), degree 3p − 1, since
+///  d/dt |Q/w|² = 2 Q·(Q'w − Qw')/w³ and w > 0.
+inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g) {
+  const int p = span.degree;
+  const Binomials& B = binomials();
+  double q[max_spline_degree + 1][3], w[max_spline_degree + 1];
+  bool rational = false;
+  for (int i = 0; i <= p; ++i) {
+    w[i] = span.control[static_cast<std::size_t>(i)][3];
+    for (int e = 0; e < 3; ++e) q[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)] - w[i] * P[e];
+    rational = rational || w[i] != w[0];
+  }
+  double dq[max_spline_degree][3];
+  for (int j = 0; j < p; ++j)
+    for (int e = 0; e < 3; ++e) dq[j][e] = q[j + 1][e] - q[j][e];
+  if (!rational) {
+    const int d = 2 * p - 1;
+    for (int k = 0; k <= d; ++k) g[k] = 0;
+    for (int i = 0; i <= p; ++i)
+      for (int j = 0; j < p; ++j)
+        g[i + j] += B.c[p][i] * B.c[p - 1][j] * (q[i][0] * dq[j][0] + q[i][1] * dq[j][1] + q[i][2] * dq[j][2]);
+    for (int k = 0; k <= d; ++k) g[k] /= B.c[d][k];
+    return d;
+  }
+  // E = Q'w − Qw' (degree 2p − 1 representation; the derivative factor p dropped).
+  const int de = 2 * p - 1;
+  double E[2 * max_spline_degree][3] = {};
+  for (int i = 0; i < p; ++i) {
+    const double dw = w[i + 1] - w[i];
+    for (int j = 0; j <= p; ++j) {
+      const double f = B.c[p - 1][i] * B.c[p][j];
+      for (int e = 0; e < 3; ++e) E[i + j][e] += f * (dq[i][e] * w[j] - dw * q[j][e]);
+    }
+  }
+  for (int k = 0; k <= de; ++k)
+    for (int e = 0; e < 3; ++e) E[k][e] /= B.c[de][k];
+  const int d = p + de;
+  for (int k = 0; k <= d; ++k) g[k] = 0;
+  for (int i = 0; i <= p; ++i)
+    for (int j = 0; j <= de; ++j)
+      g[i + j] += B.c[p][i] * B.c[de][j] * (q[i][0] * E[j][0] + q[i][1] * E[j][1] + q[i][2] * E[j][2]);
+  for (int k = 0; k <= d; ++k) g[k] /= B.c[d][k];
+  return d;
+}
+
+/// Calls minimum(t) for each interior local minimum t ∈ (0, 1) of |C(t) − P|² on the span.
+template <class F>
+void critical_point_minima(const BezierSpan& span, const Vec3& P, F& minimum) {
+  double g[max_degree + 1];
+  const int d = critical_polynomial(span, P, g);
+  isolate(g, d, 0.0, 1.0, 0, minimum);
+}
+
+}  // namespace warpkit::bernstein

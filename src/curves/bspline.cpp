@@ -1,0 +1,234 @@
+#include "warpkit/curves/bspline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "warpkit/core/errors.h"
+
+namespace warpkit {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& message) { throw InputError::at_path("<curve>", "", message); }
+
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+using H = Eigen::Vector4d;
+
+H homogeneous(const BSpline& s, std::size_t i) {
+  const double w = s.weight(i);
+  return H(w * s.points[i].x(), w * s.points[i].y(), w * s.points[i].z(), w);
+}
+
+double binomial(int n, int k) {
+  double r = 1;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
+}  // namespace
+
+void validate(const BSpline& s) {
+  if (s.degree < 1 || s.degree > max_spline_degree)
+    fail("degree must be between 1 and " + std::to_string(max_spline_degree) + ", got " +
+         std::to_string(s.degree));
+  const std::size_t p = static_cast<std::size_t>(s.degree);
+  const std::size_t n = s.points.size();
+  if (n < p + 1)
+    fail("a degree-" + std::to_string(p) + " curve needs at least " + std::to_string(p + 1) +
+         " points, got " + std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i)
+    if (!s.points[i].allFinite()) fail("points[" + std::to_string(i) + "] is not finite");
+  if (s.knots.size() != n + p + 1)
+    fail("knots: expected " + std::to_string(n + p + 1) + " values (points + degree + 1), got " +
+         std::to_string(s.knots.size()));
+  for (std::size_t i = 0; i < s.knots.size(); ++i) {
+    if (!std::isfinite(s.knots[i])) fail("knots[" + std::to_string(i) + "] is not finite");
+    if (i > 0 && s.knots[i] < s.knots[i - 1])
+      fail("knots[" + std::to_string(i) + "]: knots must be non-decreasing, got " +
+           number_text(s.knots[i]) + " after " + number_text(s.knots[i - 1]));
+  }
+  if (!(s.knots[p] < s.knots[n]))
+    fail("knots: empty domain, knots[" + std::to_string(p) + "] = knots[" + std::to_string(n) + "] = " +
+         number_text(s.knots[p]));
+  // Inside the domain a knot of multiplicity > p disconnects the curve.
+  for (std::size_t i = 0; i < s.knots.size();) {
+    std::size_t j = i;
+    while (j < s.knots.size() && s.knots[j] == s.knots[i]) ++j;
+    if (s.knots[i] > s.knots[p] && s.knots[i] < s.knots[n] && j - i > p)
+      fail("knots[" + std::to_string(i) + "]: interior knot " + number_text(s.knots[i]) + " repeated " +
+           std::to_string(j - i) + " times, at most degree (" + std::to_string(p) + ") allowed");
+    i = j;
+  }
+  if (!s.weights.empty()) {
+    if (s.weights.size() != n)
+      fail("weights: expected " + std::to_string(n) + " values (one per point), got " +
+           std::to_string(s.weights.size()));
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(s.weights[i] > 0) || !std::isfinite(s.weights[i]))
+        fail("weights[" + std::to_string(i) + "]: must be finite and > 0, got " + number_text(s.weights[i]));
+  }
+}
+
+std::vector<double> clamped_uniform_knots(std::size_t point_count, int degree) {
+  const std::size_t p = static_cast<std::size_t>(degree);
+  const std::size_t spans = point_count - p;
+  std::vector<double> knots(point_count + p + 1, 0.0);
+  for (std::size_t i = 0; i < knots.size(); ++i) {
+    if (i <= p) knots[i] = 0.0;
+    else if (i >= point_count) knots[i] = 1.0;
+    else knots[i] = static_cast<double>(i - p) / static_cast<double>(spans);
+  }
+  return knots;
+}
+
+std::size_t find_knot_span(const BSpline& s, double u) {
+  const std::size_t p = static_cast<std::size_t>(s.degree);
+  const std::size_t n = s.points.size();
+  u = std::clamp(u, s.domain_begin(), s.domain_end());
+  if (u >= s.knots[n]) {
+    std::size_t k = n - 1;
+    while (k > p && !(s.knots[k] < s.knots[k + 1])) --k;
+    return k;
+  }
+  // Largest k in [p, n−1] with knots[k] ≤ u.
+  auto it = std::upper_bound(s.knots.begin() + static_cast<long>(p), s.knots.begin() + static_cast<long>(n), u);
+  return static_cast<std::size_t>(it - s.knots.begin()) - 1;
+}
+
+Vec3 de_boor(const BSpline& s, double u) {
+  const int p = s.degree;
+  u = std::clamp(u, s.domain_begin(), s.domain_end());
+  const std::size_t k = find_knot_span(s, u);
+  std::vector<H> d(static_cast<std::size_t>(p) + 1);
+  for (int j = 0; j <= p; ++j) d[static_cast<std::size_t>(j)] = homogeneous(s, k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j));
+  for (int r = 1; r <= p; ++r) {
+    for (int j = p; j >= r; --j) {
+      const std::size_t i = k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j);
+      const double a = (u - s.knots[i]) / (s.knots[i + static_cast<std::size_t>(p - r) + 1] - s.knots[i]);
+      d[static_cast<std::size_t>(j)] = (1 - a) * d[static_cast<std::size_t>(j - 1)] + a * d[static_cast<std::size_t>(j)];
+    }
+  }
+  const H& h = d[static_cast<std::size_t>(p)];
+  return h.head<3>() / h[3];
+}
+
+BSpline insert_knot(const BSpline& s, double u, int times) {
+  BSpline out = s;
+  for (int t = 0; t < times; ++t) {
+    const BSpline cur = out;
+    const std::size_t p = static_cast<std::size_t>(cur.degree);
+    const std::size_t n = cur.points.size();
+    std::size_t k = find_knot_span(cur, u);
+    // Insert after any existing copies of u (The NURBS Book A5.1 uses the span with knots[k] ≤ u).
+    std::vector<H> q(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) {
+      if (i + p <= k) q[i] = homogeneous(cur, i);
+      else if (i > k) q[i] = homogeneous(cur, i - 1);
+      else {
+        const double a = (u - cur.knots[i]) / (cur.knots[i + p] - cur.knots[i]);
+        q[i] = a * homogeneous(cur, i) + (1 - a) * homogeneous(cur, i - 1);
+      }
+    }
+    out.knots.insert(out.knots.begin() + static_cast<long>(k) + 1, u);
+    out.points.resize(n + 1);
+    if (cur.rational()) out.weights.resize(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) {
+      out.points[i] = q[i].head<3>() / q[i][3];
+      if (cur.rational()) out.weights[i] = q[i][3];
+    }
+  }
+  return out;
+}
+
+std::vector<BezierSpan> bezier_spans(const BSpline& s) {
+  const int p = s.degree;
+  const std::size_t n = s.points.size();
+  std::vector<BezierSpan> spans;
+  std::vector<H> d(static_cast<std::size_t>(p) + 1);
+  std::vector<double> args(static_cast<std::size_t>(p) + 1);
+  for (std::size_t k = static_cast<std::size_t>(p); k < n; ++k) {
+    const double a = s.knots[k], b = s.knots[k + 1];
+    if (!(a < b)) continue;
+    BezierSpan span;
+    span.begin = a;
+    span.end = b;
+    span.degree = p;
+    for (int c = 0; c <= p; ++c) {
+      // Blossom f(a^(p−c), b^c) by de Boor's recursion with argument args[r] at level r.
+      for (int r = 1; r <= p; ++r) args[static_cast<std::size_t>(r)] = r <= p - c ? a : b;
+      for (int j = 0; j <= p; ++j) d[static_cast<std::size_t>(j)] = homogeneous(s, k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j));
+      for (int r = 1; r <= p; ++r) {
+        const double x = args[static_cast<std::size_t>(r)];
+        for (int j = p; j >= r; --j) {
+          const std::size_t i = k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j);
+          const double al = (x - s.knots[i]) / (s.knots[i + static_cast<std::size_t>(p - r) + 1] - s.knots[i]);
+          d[static_cast<std::size_t>(j)] = (1 - al) * d[static_cast<std::size_t>(j - 1)] + al * d[static_cast<std::size_t>(j)];
+        }
+      }
+      for (int e = 0; e < 4; ++e) span.control[static_cast<std::size_t>(c)][static_cast<std::size_t>(e)] = d[static_cast<std::size_t>(p)][e];
+    }
+    spans.push_back(span);
+  }
+  return spans;
+}
+
+void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) {
+  const int p = span.degree;
+  const double h = span.end - span.begin;
+  // Homogeneous derivatives A^(k), w^(k) in local t: forward differences then de Casteljau.
+  std::array<H, max_spline_degree + 1> a{};
+  std::array<H, max_spline_degree + 1> work{};
+  for (int k = 0; k <= order; ++k) {
+    if (k > p) {
+      a[static_cast<std::size_t>(k)] = H::Zero();
+      continue;
+    }
+    for (int i = 0; i <= p; ++i)
+      work[static_cast<std::size_t>(i)] = H(span.control[static_cast<std::size_t>(i)][0], span.control[static_cast<std::size_t>(i)][1],
+                                            span.control[static_cast<std::size_t>(i)][2], span.control[static_cast<std::size_t>(i)][3]);
+    for (int r = 0; r < k; ++r)
+      for (int i = 0; i < p - r; ++i) work[static_cast<std::size_t>(i)] = work[static_cast<std::size_t>(i + 1)] - work[static_cast<std::size_t>(i)];
+    const int m = p - k;
+    for (int r = 1; r <= m; ++r)
+      for (int i = 0; i <= m - r; ++i)
+        work[static_cast<std::size_t>(i)] = (1 - t) * work[static_cast<std::size_t>(i)] + t * work[static_cast<std::size_t>(i + 1)];
+    double factor = 1;
+    for (int i = 0; i < k; ++i) factor *= static_cast<double>(p - i) / h;
+    a[static_cast<std::size_t>(k)] = factor * work[0];
+  }
+  // Quotient rule (The NURBS Book eq. 4.8): C^(k) = (A^(k) − Σ_{i=1..k} C(k,i) w^(i) C^(k−i)) / w.
+  const double w = a[0][3];
+  for (int k = 0; k <= order; ++k) {
+    Vec3 v = a[static_cast<std::size_t>(k)].head<3>();
+    for (int i = 1; i <= k; ++i) v -= binomial(k, i) * a[static_cast<std::size_t>(i)][3] * out[k - i];
+    out[k] = v / w;
+  }
+}
+
+void bezier_point_derivative(const BezierSpan& span, double t, Vec3& point, Vec3& derivative) {
+  const int p = span.degree;
+  double w[max_spline_degree + 1][4];
+  for (int i = 0; i <= p; ++i)
+    for (int e = 0; e < 4; ++e) w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
+  const double s = 1 - t;
+  for (int r = 1; r < p; ++r)
+    for (int i = 0; i <= p - r; ++i)
+      for (int e = 0; e < 4; ++e) w[i][e] = s * w[i][e] + t * w[i + 1][e];
+  // Last level: A = s·w0 + t·w1, A' = p·(w1 − w0) (local t).
+  double A[4], dA[4];
+  for (int e = 0; e < 4; ++e) {
+    A[e] = s * w[0][e] + t * w[1][e];
+    dA[e] = p * (w[1][e] - w[0][e]);
+  }
+  const double inv_h = 1.0 / (span.end - span.begin);
+  point = Vec3(A[0], A[1], A[2]) / A[3];
+  derivative = (Vec3(dA[0], dA[1], dA[2]) - dA[3] * point) / A[3] * inv_h;
+}
+
+}  // namespace warpkit

@@ -1,0 +1,151 @@
+#include "warpkit/curves/closest_point.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace warpkit {
+namespace {
+
+// The tree must find the global minimum: never farther than brute force (beyond rounding),
+// and brute force with 400 samples per span plus a Newton polish finds the same minimum.
+constexpr double kDistanceTol = 1e-10;
+
+struct Brute {
+  double distance = INFINITY, parameter = 0;
+};
+
+// Dense sampling of every span, then Newton on (C − P)·C' = 0 from the best sample.
+Brute brute_force(const Curve& c, const Vec3& p) {
+  Brute best;
+  const int samples = 400;
+  for (const BezierSpan& s : c.spans()) {
+    for (int i = 0; i <= samples; ++i) {
+      double t = static_cast<double>(i) / samples;
+      for (int it = 0; it < 20 && i > 0 && i < samples; ++it) {
+        Vec3 d[3];
+        bezier_derivatives(s, t, 2, d);
+        const double f = (d[0] - p).dot(d[1]);
+        const double df = d[1].squaredNorm() + (d[0] - p).dot(d[2]);
+        const double h = s.end - s.begin;
+        if (!(df > 0)) break;
+        const double next = std::clamp(t - f / df / h, 0.0, 1.0);
+        if (std::abs(next - t) < 1e-16) break;
+        t = next;
+      }
+      Vec3 d[1];
+      bezier_derivatives(s, t, 0, d);
+      const double dist = (d[0] - p).norm();
+      if (dist < best.distance) best = {dist, s.begin + t * (s.end - s.begin)};
+      if (i > 0 && i < samples) {  // keep the polish local: restart from the raw sample next time
+      }
+    }
+  }
+  return best;
+}
+
+void expect_matches_brute_force(const Curve& c, int queries, unsigned seed, const char* name) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> coord(-2, 2);
+  const CurveTree tree(c);
+  for (int q = 0; q < queries; ++q) {
+    const Vec3 p(coord(rng), coord(rng), coord(rng));
+    const Brute b = brute_force(c, p);
+    const std::optional<CurvePoint> r = tree.closest_point(p);
+    ASSERT_TRUE(r.has_value()) << name << " query " << q;
+    EXPECT_LE(r->distance, b.distance + kDistanceTol) << name << " query " << q;
+    EXPECT_NEAR(r->distance, b.distance, kDistanceTol) << name << " query " << q;
+    EXPECT_LT((c.point(r->parameter) - r->point).norm(), 1e-12) << name << " query " << q;
+    EXPECT_NEAR((r->point - p).norm(), r->distance, 1e-12) << name << " query " << q;
+  }
+}
+
+std::vector<Vec3> random_points(std::mt19937& rng, std::size_t n) {
+  std::uniform_real_distribution<double> coord(-1.5, 1.5);
+  std::vector<Vec3> pts;
+  for (std::size_t i = 0; i < n; ++i) pts.emplace_back(coord(rng), coord(rng), coord(rng));
+  return pts;
+}
+
+TEST(CurveClosestPointTest, polyline_matches_brute_force) {
+  std::mt19937 rng(1);
+  expect_matches_brute_force(Curve::polyline(random_points(rng, 12)), 200, 2, "polyline");
+  expect_matches_brute_force(Curve::polyline(random_points(rng, 7), true), 200, 3, "closed polyline");
+}
+
+TEST(CurveClosestPointTest, cubic_bspline_matches_brute_force) {
+  std::mt19937 rng(4);
+  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 20)), 200, 5, "cubic");
+  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 9), {}, {}, true), 100, 6, "closed cubic");
+}
+
+TEST(CurveClosestPointTest, rational_and_high_degree_match_brute_force) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> weight(0.2, 5);
+  std::vector<double> w;
+  for (int i = 0; i < 10; ++i) w.push_back(weight(rng));
+  expect_matches_brute_force(Curve::bspline(4, random_points(rng, 10), {}, w), 150, 9, "rational quartic");
+  expect_matches_brute_force(Curve::bezier(random_points(rng, 12)), 100, 10, "degree 11 bezier");
+  std::vector<double> w16;
+  for (int i = 0; i < 16; ++i) w16.push_back(weight(rng));
+  expect_matches_brute_force(Curve::bezier(random_points(rng, 16), w16), 60, 11, "rational degree 15 bezier");
+}
+
+TEST(CurveClosestPointTest, exact_circle_distance) {
+  // Quarter circles as rational quadratics, weights 1, √½, 1: distance = |‖p‖ − 1| in-plane.
+  const double s = std::sqrt(0.5);
+  const Curve c = Curve::bspline(2,
+                                 {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0)},
+                                 {0, 0, 0, 0.5, 0.5, 1, 1, 1}, {1, s, 1, s, 1});
+  const CurveTree tree(c);
+  for (int i = 0; i <= 20; ++i) {
+    const double a = M_PI * i / 20.0;
+    const Vec3 p(0.3 * std::cos(a), 0.3 * std::sin(a), 0);
+    const auto r = tree.closest_point(p);
+    ASSERT_TRUE(r);
+    EXPECT_NEAR(r->distance, 0.7, 1e-13) << "sample " << i;
+    EXPECT_NEAR(r->point.norm(), 1.0, 1e-13) << "sample " << i;
+  }
+}
+
+TEST(CurveClosestPointTest, ties_resolve_to_the_smallest_parameter) {
+  const Curve roof = Curve::polyline({Vec3(-2, 0, 0), Vec3(0, 1, 0), Vec3(2, 0, 0)});
+  const auto r = CurveTree(roof).closest_point(Vec3(0, -5, 0));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->parameter, 0.0);
+  // Centre of a closed circle: every point is a minimum; the smallest parameter is the start.
+  const double s = std::sqrt(0.5);
+  const Curve circle = Curve::bspline(
+      2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0), Vec3(0, -1, 0),
+          Vec3(1, -1, 0), Vec3(1, 0, 0)},
+      {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1}, {1, s, 1, s, 1, s, 1, s, 1});
+  const auto c = CurveTree(circle).closest_point(Vec3(0, 0, 0));
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->parameter, 0.0);
+}
+
+TEST(CurveClosestPointTest, far_points_are_pruned_by_max_distance) {
+  const Curve line = Curve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0)});
+  const CurveTree tree(line);
+  EXPECT_FALSE(tree.closest_point(Vec3(0.5, 2, 0), 1.0).has_value());
+  const auto r = tree.closest_point(Vec3(0.5, 0.5, 0), 1.0);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->parameter, 0.5, 1e-15);
+}
+
+TEST(CurveClosestPointTest, corner_reports_both_directions) {
+  const Curve c = Curve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)});
+  const auto r = CurveTree(c).closest_point(Vec3(2, -1, 0));
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->corner);
+  EXPECT_EQ(r->parameter, 1.0);
+  EXPECT_LT((r->incoming - Vec3(1, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((r->outgoing - Vec3(0, 1, 0)).norm(), 1e-15);
+  const auto inside = CurveTree(c).closest_point(Vec3(0.5, 0.2, 0));
+  ASSERT_TRUE(inside);
+  EXPECT_FALSE(inside->corner);
+}
+
+}  // namespace
+}  // namespace warpkit
