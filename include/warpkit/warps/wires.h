@@ -1,0 +1,89 @@
+#pragma once
+/// \file wires.h
+/// Wires (Singh & Fiume 1998): curves R drawn on a model, each with a deformed copy W; a point
+/// p near R follows W. With u* the parameter of the point of R closest to p (exact global
+/// minimum, curves/closest_point.h), R_p = R(u*), W_p = W(u*), t_R = R'(u*), t_W = W'(u*):
+///   F  = f(|p − R_p| / r)
+///   p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·[(1 + (s − 1)·F)·(p − R_p)]
+/// θ = atan2(|t̂_R × t̂_W|, t̂_R·t̂_W), â = unit(t_R × t_W); parallel: no rotation;
+/// anti-parallel: π about unit(t̂_R × e), e the axis of the smallest |t̂_R| component.
+/// At a corner of R (interior polyline vertex, C⁰ knot, seam of a closed polyline) hit by the
+/// closest point, t_R = unit((1 − t)·d₁ + t·d₂), t = (v·d₁)/(v·d₁ − v·d₂) (½ if the
+/// denominator is 0), v = p − R_p, and t_W likewise from W's directions d₁', d₂'.
+/// Several wires blend by Blend (binding.h). \cite singh1998wires
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "warpkit/core/falloff.h"
+#include "warpkit/curves/closest_point.h"
+#include "warpkit/warps/binding.h"
+
+namespace warpkit {
+
+/// The parameters of one wire.
+struct WireOptions {
+  double radius = 1.0;     ///< r > 0, radius of influence, model units (rig: required)
+  double scale = 1.0;      ///< s, scale of the offset p − R_p at F = 1 (finite)
+  double rotation = 1.0;   ///< ρ ∈ [0, 1]: 0 translates only, 1 turns t_R fully onto t_W
+  Falloff falloff = Falloff::smooth;
+  /// Optional holder curve H: with h = H(R_p) − R_p (H's point closest to R_p) and v = p − R_p,
+  /// x = max(|v| / r, v·h / h·h), so the influence reaches zero on the plane through H(R_p)
+  /// normal to h, on the holder's side only (v·h ≤ 0 leaves x = |v| / r); where R touches H
+  /// (h = 0) points do not move.
+  std::optional<Curve> holder;
+};
+
+/// One wire: reference R (fixed at bind time), deformed W (same structure), options.
+struct Wire {
+  Curve reference;
+  Curve deformed;
+  WireOptions options;
+};
+
+/// Options shared by all wires of a deformer.
+struct WiresOptions {
+  Blend blend = Blend::biased;
+  double localization = 1.0;  ///< m > 0 of the biased blend
+};
+
+/// A bound binding of points to wires (binding.h).
+using WiresBinding = Binding;
+
+class WireDeformer final : public BoundDeformer {
+ public:
+  /// \throw InputError (file "<wires>", path `wires[i].field`) on an empty wire list,
+  /// radius ≤ 0, rotation outside [0, 1], non-finite scale, localization ≤ 0, a deformed curve
+  /// whose structure differs from its reference (check_same_structure), or a reference
+  /// polyline with a zero-length segment.
+  explicit WireDeformer(std::vector<Wire> wires, WiresOptions options = {});
+
+  std::size_t wire_count() const { return wires_.size(); }
+  const Wire& wire(std::size_t i) const { return wires_[i].wire; }
+  const WiresOptions& options() const { return options_; }
+
+  /// Replaces wire i's deformed curve; existing bindings stay valid (R does not move).
+  /// \throw InputError as check_same_structure; std::out_of_range for a bad index.
+  void set_deformed(std::size_t wire, Curve deformed);
+
+  /// Closest points of every point on every wire's reference within its radius.
+  WiresBinding bind(ConstPointsView points) const override;
+  /// Evaluates W at the bound parameters and blends. \throw Error on a foreign binding.
+  void deform(const WiresBinding& binding, PointsView out) const override;
+
+  std::string type() const override { return "wires"; }
+
+ private:
+  struct WireData {
+    Wire wire;
+    std::shared_ptr<const CurveTree> tree;    ///< over wire.reference
+    std::shared_ptr<const CurveTree> holder;  ///< over the holder, if any
+  };
+  std::vector<WireData> wires_;
+  WiresOptions options_;
+  double skip_ = 0;  ///< 1e-12 × scale of all reference control points
+};
+
+}  // namespace warpkit

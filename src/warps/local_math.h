@@ -1,0 +1,130 @@
+#pragma once
+/// \file local_math.h (internal)
+/// The formulas shared by the local deformers (issue 3): the one-reference-set displacement
+/// with its rotation rule, the blend of several displacements, and the parallel bind loop.
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "warpkit/core/errors.h"
+#include "warpkit/warps/binding.h"
+
+namespace warpkit::local {
+
+/// Tangents (or normals) closer to parallel than this (|t̂_R × t̂_W|) count as parallel.
+constexpr double parallel_tolerance = 1e-12;
+
+/// Rodrigues: v rotated about the unit axis a by angle phi.
+inline Vec3 rotate(const Vec3& a, double phi, const Vec3& v) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  return c * v + s * a.cross(v) + (1 - c) * a.dot(v) * a;
+}
+
+/// The rotation turning unit r into unit w: axis unit(r × w), angle atan2(|r × w|, r·w).
+/// Parallel: none (false). Anti-parallel: angle π about unit(r × e), e the coordinate axis of
+/// the smallest |r| component (x before y before z on ties). r or w zero: none.
+inline bool turn(const Vec3& r, const Vec3& w, Vec3& axis, double& angle) {
+  if (r.squaredNorm() == 0 || w.squaredNorm() == 0) return false;
+  const Vec3 c = r.cross(w);
+  const double sine = c.norm(), cosine = r.dot(w);
+  if (sine > parallel_tolerance) {
+    axis = c / sine;
+    angle = std::atan2(sine, cosine);
+    return true;
+  }
+  if (cosine > 0) return false;
+  int e = 0;
+  const Vec3 m = r.cwiseAbs();
+  if (m[1] < m[e]) e = 1;
+  if (m[2] < m[e]) e = 2;
+  axis = r.cross(Vec3::Unit(e)).normalized();
+  angle = M_PI;
+  return true;
+}
+
+/// Δp of one reference set (issue 3):
+/// p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·[(1 + (s − 1)·F)·(p − R_p)], Δp = p' − p.
+inline Vec3 displacement(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr, const Vec3& tw, double f,
+                         double scale, double rotation) {
+  Vec3 arm = (1 + (scale - 1) * f) * (p - rp);
+  Vec3 axis;
+  double angle = 0;
+  if (rotation > 0 && turn(tr, tw, axis, angle)) arm = rotate(axis, rotation * angle * f, arm);
+  return rp + f * (wp - rp) + arm - p;
+}
+
+/// Blends d[0..n): biased p' = p + Σ Δ_i |Δ_i|^m / Σ |Δ_i|^m skipping |Δ_i| < skip (all
+/// skipped: 0); sum Σ Δ_i; max Σ Δ_i shortened to max_i |Δ_i|. Weights are taken relative to
+/// the largest |Δ_i| so |Δ|^m neither overflows nor underflows.
+inline Vec3 blend(const Vec3* d, std::size_t n, Blend mode, double m, double skip) {
+  if (n == 1 && mode != Blend::biased) return d[0];
+  Vec3 sum = Vec3::Zero();
+  double largest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += d[i];
+    largest = std::max(largest, d[i].norm());
+  }
+  switch (mode) {
+    case Blend::sum: return sum;
+    case Blend::max: {
+      const double length = sum.norm();
+      return length > largest ? Vec3(sum * (largest / length)) : sum;
+    }
+    case Blend::biased: break;
+  }
+  if (!(largest >= skip) || largest == 0) return Vec3::Zero();
+  Vec3 num = Vec3::Zero();
+  double den = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double length = d[i].norm();
+    if (length < skip) continue;
+    const double w = std::pow(length / largest, m);
+    num += w * d[i];
+    den += w;
+  }
+  return num / den;
+}
+
+/// Runs influences_of(i, p, out) for every point (appending its influences to out) in
+/// parallel chunks and assembles the binding, influences sorted by point.
+template <class F>
+Binding bind_points(ConstPointsView points, F influences_of) {
+  Binding b;
+  b.rest = points;
+  const std::size_t n = static_cast<std::size_t>(points.rows());
+  if (n > 0xffffffffu) throw Error("cannot bind more than 2^32 − 1 points");
+  const std::size_t chunk = 1024;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  std::vector<std::vector<Influence>> parts(chunks);
+  std::vector<std::size_t> counts(n, 0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t end = std::min(n, (c + 1) * chunk);
+    for (std::size_t i = c * chunk; i < end; ++i) {
+      const std::size_t before = parts[c].size();
+      influences_of(static_cast<std::uint32_t>(i), Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), parts[c]);
+      counts[i] = parts[c].size() - before;
+    }
+  }
+  b.offsets.resize(n + 1);
+  b.offsets[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) b.offsets[i + 1] = b.offsets[i] + counts[i];
+  b.influences.reserve(b.offsets[n]);
+  for (auto& part : parts) b.influences.insert(b.influences.end(), part.begin(), part.end());
+  return b;
+}
+
+/// Checks that a binding can be deformed into out by a deformer with `sources` reference sets.
+inline void check_binding(const Binding& b, const PointsView& out, std::size_t sources) {
+  if (static_cast<std::size_t>(out.rows()) != b.point_count())
+    throw Error("deform: output has " + std::to_string(out.rows()) + " points but the binding has " +
+                std::to_string(b.point_count()));
+  if (b.offsets.size() != b.point_count() + 1) throw Error("deform: malformed binding (offsets)");
+  for (const Influence& inf : b.influences)
+    if (inf.source >= sources) throw Error("deform: the binding was made by another deformer");
+}
+
+}  // namespace warpkit::local

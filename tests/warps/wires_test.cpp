@@ -1,0 +1,294 @@
+#include "warpkit/warps/wires.h"
+#include "warpkit/core/errors.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+namespace warpkit {
+namespace {
+
+// Closed forms evaluated the same way up to rounding on unit-size data.
+constexpr double kTol = 1e-12;
+
+Vec3 apply1(const Warp& w, const Vec3& p) { return w.apply_point(p); }
+
+Wire straight_wire(const Vec3& a, const Vec3& b, const Vec3& wa, const Vec3& wb, double radius) {
+  Wire w{Curve::polyline({a, b}), Curve::polyline({wa, wb}), {}};
+  w.options.radius = radius;
+  return w;
+}
+
+TEST(WiresTest, far_points_do_not_move_bit_for_bit) {
+  const WireDeformer d({straight_wire(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), 0.5)});
+  const Vec3 p(0.5, 0.5 + 1e-9, 0.1);  // just beyond r (distance > 0.5)
+  const Vec3 far(10, -3, 2);
+  EXPECT_EQ(apply1(d, far), far);
+  EXPECT_EQ(apply1(d, Vec3(0.5, 0.0, 0.6)), Vec3(0.5, 0.0, 0.6));
+  const WiresBinding b = d.bind(ConstPointsView(far.data(), 1, 3));
+  EXPECT_TRUE(b.influences.empty());
+  (void)p;
+}
+
+TEST(WiresTest, points_on_the_reference_map_to_the_deformed_curve) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> c(-1, 1), w(0.5, 2);
+  std::vector<Vec3> r, wd;
+  std::vector<double> weights;
+  for (int i = 0; i < 9; ++i) {
+    r.emplace_back(i * 0.5, c(rng) * 0.3, c(rng) * 0.3);
+    wd.push_back(r.back() + Vec3(c(rng), c(rng), c(rng)) * 0.2);
+    weights.push_back(w(rng));
+  }
+  for (bool rational : {false, true}) {
+    const Curve R = Curve::bspline(3, r, {}, rational ? weights : std::vector<double>{});
+    const Curve W = R.with_points(wd);
+    Wire wire{R, W, {}};
+    wire.options.radius = 0.3;
+    wire.options.scale = 1.7;
+    const WireDeformer d({wire});
+    for (int i = 0; i <= 40; ++i) {
+      const double u = i / 40.0;
+      const Vec3 out = apply1(d, R.point(u));
+      EXPECT_LT((out - W.point(u)).norm(), 1e-9) << "rational " << rational << " sample " << i;
+    }
+  }
+}
+
+TEST(WiresTest, translating_the_wire_translates_the_region_by_F_t) {
+  const Vec3 t(0.1, -0.2, 0.05);
+  const double r = 0.8;
+  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0) + t, Vec3(1, 0, 0) + t, r)});
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> c(-0.9, 0.9);
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 p(c(rng), c(rng), c(rng));
+    const double dist = std::hypot(p.y(), p.z());
+    const double x = dist / r, f = x < 1 ? (1 - x * x) * (1 - x * x) : 0.0;
+    EXPECT_LT((apply1(d, p) - (p + f * t)).norm(), kTol) << "point " << i;
+  }
+}
+
+TEST(WiresTest, scale_acts_about_the_closest_point) {
+  Wire w = straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(1, 0, 0), 1.0);
+  w.options.scale = 2.0;
+  w.options.falloff = Falloff::smoothstep;
+  const WireDeformer d({w});
+  const Vec3 p(0.25, 0.3, -0.1);
+  const Vec3 rp(0.25, 0, 0);
+  const double x = (p - rp).norm(), f = 1 - 3 * x * x + 2 * x * x * x;
+  EXPECT_LT((apply1(d, p) - (rp + (1 + f) * (p - rp))).norm(), kTol);
+}
+
+TEST(WiresTest, reference_tangent_is_rotated_onto_the_deformed_tangent) {
+  // R along x, W along y (R turned 90° about z): offsets turn by F·90° about z.
+  const double r = 1.0;
+  for (double rho : {1.0, 0.5, 0.0}) {
+    Wire w = straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0, 1, 0), r);
+    w.options.rotation = rho;
+    const WireDeformer d({w});
+    const Vec3 p(0.3, 0.1, 0.2), rp(0.3, 0, 0), wp(0, 0.3, 0);
+    const double x = (p - rp).norm(), f = (1 - x * x) * (1 - x * x);
+    const double phi = rho * f * M_PI / 2;
+    const Vec3 v = p - rp;
+    const Vec3 turned(v.x() * std::cos(phi) - v.y() * std::sin(phi), v.x() * std::sin(phi) + v.y() * std::cos(phi), v.z());
+    EXPECT_LT((apply1(d, p) - (rp + f * (wp - rp) + turned)).norm(), kTol) << "rho " << rho;
+  }
+}
+
+TEST(WiresTest, anti_parallel_tangents_turn_by_pi_about_the_documented_axis) {
+  // t̂_R = x: smallest |component| is y (tie with z, y first), axis = unit(x × y) = z.
+  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0), 1.0)});
+  const Vec3 p(0.2, 0.3, 0.1), rp(0.2, 0, 0), wp(-0.2, 0, 0);
+  const double x = (p - rp).norm(), f = (1 - x * x) * (1 - x * x);
+  const double phi = M_PI * f;
+  const Vec3 v = p - rp;
+  const Vec3 turned(v.x() * std::cos(phi) - v.y() * std::sin(phi), v.x() * std::sin(phi) + v.y() * std::cos(phi), v.z());
+  EXPECT_LT((apply1(d, p) - (rp + f * (wp - rp) + turned)).norm(), kTol);
+}
+
+// Max jump between neighbours along a path, relative to the step: bounded for a continuous map.
+double max_jump_ratio(const Warp& w, const std::function<Vec3(double)>& path, int samples) {
+  PointMatrix pts(samples + 1, 3);
+  for (int i = 0; i <= samples; ++i) pts.row(i) = path(static_cast<double>(i) / samples).transpose();
+  PointMatrix out(samples + 1, 3);
+  w.apply(ConstPointsView(pts.data(), pts.rows(), 3), PointsView(out.data(), out.rows(), 3));
+  double worst = 0;
+  for (int i = 0; i < samples; ++i) {
+    const double step = (pts.row(i + 1) - pts.row(i)).norm();
+    worst = std::max(worst, (out.row(i + 1) - out.row(i)).norm() / step);
+  }
+  return worst;
+}
+
+TEST(WiresTest, rotation_is_continuous_across_a_corner_wedge) {
+  // L-shaped R; W bends the corner further. A circle around the corner crosses both wedge edges.
+  Wire w{Curve::polyline({Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(0, 1, 0)}),
+         Curve::polyline({Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(-0.5, 0.8, 0.3)}), {}};
+  w.options.radius = 1.0;
+  const WireDeformer d({w});
+  const double ratio = max_jump_ratio(d, [](double s) {
+    // From the first leg's side (angle −π/2 − 0.5) through the wedge x ≥ 0 ≥ y to the second
+    // leg's side (angle 0.5); the inner quadrant holds the medial axis, where Wires jumps.
+    const double a = -M_PI / 2 - 0.5 + (M_PI / 2 + 1.0) * s;
+    return Vec3(0.4 * std::cos(a), 0.4 * std::sin(a), 0.1);
+  }, 4000);
+  // A C⁰ map with derivatives of order 1 on this unit-size rig: jumps stay a few steps long.
+  EXPECT_LT(ratio, 10.0);
+  // Inside the wedge the offset direction is interpolated: at the bisector t = ½.
+  const WiresBinding b = d.bind(ConstPointsView(Vec3(0.3, -0.3, 0).data(), 1, 3));
+  ASSERT_EQ(b.influences.size(), 1u);
+  EXPECT_NEAR(b.influences[0].corner, 0.5, kTol);
+}
+
+TEST(WiresTest, biased_blend_small_m_averages_and_large_m_picks_the_largest) {
+  // Two parallel wires; a point between them feels both, translated by different amounts.
+  auto make = [](double m) {
+    WiresOptions o;
+    o.localization = m;
+    return WireDeformer({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0.1, 0), Vec3(1, 0.1, 0), 1.0),
+                         straight_wire(Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(-1, 0.5, 0.3), Vec3(1, 0.5, 0.3), 1.0)},
+                        o);
+  };
+  const Vec3 p(0, 0.2, 0);
+  const double f1 = std::pow(1 - 0.04, 2), f2 = std::pow(1 - 0.09, 2);
+  const Vec3 d1(0, 0.1 * f1, 0), d2(0, 0, 0.3 * f2);
+  EXPECT_LT((apply1(make(1e-6), p) - (p + 0.5 * (d1 + d2))).norm(), 1e-6);
+  EXPECT_LT((apply1(make(200), p) - (p + d2)).norm(), 1e-6);
+  const double w1 = d1.norm(), w2 = d2.norm();
+  EXPECT_LT((apply1(make(1), p) - (p + (w1 * d1 + w2 * d2) / (w1 + w2))).norm(), kTol);
+}
+
+TEST(WiresTest, unmoved_wire_does_not_dilute_a_moved_one) {
+  const Wire moved = straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 1.0);
+  const Wire still = straight_wire(Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), 1.0);
+  const Vec3 p(0.1, 0.2, 0.05);
+  EXPECT_LT((apply1(WireDeformer({moved, still}), p) - apply1(WireDeformer({moved}), p)).norm(), kTol);
+}
+
+TEST(WiresTest, sum_and_max_blends) {
+  WiresOptions sum, max;
+  sum.blend = Blend::sum;
+  max.blend = Blend::max;
+  const std::vector<Wire> wires = {
+      straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 1.0),
+      straight_wire(Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), Vec3(-1, 0.4, 0.1), Vec3(1, 0.4, 0.1), 1.0)};
+  const Vec3 p(0, 0.2, 0);
+  const double f = std::pow(1 - 0.04, 2);
+  EXPECT_LT((apply1(WireDeformer(wires, sum), p) - (p + Vec3(0, 0, 0.3 * f))).norm(), kTol);
+  EXPECT_LT((apply1(WireDeformer(wires, max), p) - (p + Vec3(0, 0, 0.2 * f))).norm(), kTol);
+}
+
+TEST(WiresTest, blend_is_continuous_across_influence_boundaries) {
+  WiresOptions o;
+  o.localization = 3;
+  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 0.6),
+                        straight_wire(Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(-1, 0.7, 0), Vec3(1, 0.7, 0), 0.4)},
+                       o);
+  // A path along y crossing both wires' influence boundaries (y = −0.6, 0.1, 0.6, 0.9).
+  const double ratio = max_jump_ratio(d, [](double s) { return Vec3(0.2, -0.8 + 1.9 * s, 0.05); }, 4000);
+  EXPECT_LT(ratio, 10.0);
+}
+
+TEST(WiresTest, holder_stops_the_influence_on_its_side_only) {
+  Wire w = straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.3), Vec3(1, 0, 0.3), 2.0);
+  w.options.holder = Curve::polyline({Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0)});
+  const WireDeformer d({w});
+  EXPECT_EQ(apply1(d, Vec3(0, 0.5, 0)), Vec3(0, 0.5, 0));    // on the holder
+  EXPECT_EQ(apply1(d, Vec3(0, 0.7, 0.1)), Vec3(0, 0.7, 0.1));  // beyond it
+  // Half way to the holder: x = 0.25/0.5 = ½ instead of 0.25/2.
+  const double f = std::pow(1 - 0.25, 2);
+  EXPECT_LT((apply1(d, Vec3(0, 0.25, 0)) - Vec3(0, 0.25, 0.3 * f)).norm(), kTol);
+  // The other side only sees the radius.
+  const double g = std::pow(1 - 0.125 * 0.125, 2);
+  EXPECT_LT((apply1(d, Vec3(0, -0.25, 0)) - Vec3(0, -0.25, 0.3 * g)).norm(), kTol);
+}
+
+TEST(WiresTest, bind_once_deform_many_matches_a_fresh_deformer) {
+  std::vector<Vec3> r;
+  for (int i = 0; i < 6; ++i) r.emplace_back(i * 0.4, std::sin(i * 0.7) * 0.2, 0);
+  const Curve R = Curve::bspline(3, r);
+  std::vector<Vec3> w1 = r, w2 = r;
+  for (auto& q : w1) q += Vec3(0, 0.1, 0.05);
+  for (std::size_t i = 0; i < w2.size(); ++i) w2[i] += Vec3(0.05 * i, 0, -0.1);
+  Wire wire{R, R.with_points(w1), {}};
+  wire.options.radius = 0.5;
+  WireDeformer d({wire});
+  PointMatrix pts(200, 3);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> c(-0.3, 2.3);
+  for (int i = 0; i < 200; ++i) pts.row(i) = Vec3(c(rng), c(rng) * 0.2, c(rng) * 0.2).transpose();
+  const ConstPointsView view(pts.data(), pts.rows(), 3);
+  const WiresBinding b = d.bind(view);
+  d.set_deformed(0, R.with_points(w2));
+  PointMatrix out(200, 3), fresh(200, 3);
+  d.deform(b, PointsView(out.data(), 200, 3));
+  Wire wire2 = wire;
+  wire2.deformed = R.with_points(w2);
+  WireDeformer(std::vector<Wire>{wire2}).apply(view, PointsView(fresh.data(), 200, 3));
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(out.row(i), fresh.row(i)) << "point " << i;
+  EXPECT_THROW(d.set_deformed(0, Curve::bspline(3, {r[0], r[1], r[2], r[3]})), InputError);
+  PointMatrix wrong(3, 3);
+  EXPECT_THROW(d.deform(b, PointsView(wrong.data(), 3, 3)), Error);
+}
+
+TEST(WiresTest, jacobian_is_identity_far_away_and_matches_differences_nearby) {
+  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0.1, 0.2), 0.5)});
+  EXPECT_TRUE(d.jacobian_point(Vec3(5, 5, 5)).isIdentity(1e-9));  // central-difference rounding ~1e-16·|p|/h
+  const Vec3 p(0.1, 0.2, 0.1);
+  const Mat3 j = d.jacobian_point(p);
+  const double h = 1e-4;
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 e = Vec3::Unit(a) * h;
+    const Vec3 col = (apply1(d, p + e) - apply1(d, p - e)) / (2 * h);
+    EXPECT_LT((j.col(a) - col).norm(), 1e-6) << "column " << a;
+  }
+  EXPECT_GT(j.determinant(), 0);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(WiresTest, invalid_options_give_clear_errors) {
+  const Wire ok = straight_wire(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), 1.0);
+  EXPECT_EQ(error_of([] { WireDeformer({}); }), "<wires>: wires: a wires deformer needs at least one wire");
+  Wire bad = ok;
+  bad.options.radius = -1;
+  EXPECT_EQ(error_of([&] { WireDeformer({ok, bad}); }), "<wires>: wires[1].radius: must be > 0, got -1");
+  bad = ok;
+  bad.options.rotation = 1.5;
+  EXPECT_EQ(error_of([&] { WireDeformer({bad}); }), "<wires>: wires[0].rotation: must be in [0, 1], got 1.5");
+  bad = ok;
+  bad.deformed = Curve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)});
+  EXPECT_EQ(error_of([&] { WireDeformer({bad}); }),
+            "<wires>: wires[0].deformed: deformed has 3 points but reference has 2");
+  bad = ok;
+  bad.reference = Curve::polyline({Vec3(0, 0, 0), Vec3(0, 0, 0)});
+  EXPECT_EQ(error_of([&] { WireDeformer({bad}); }),
+            "<wires>: wires[0].reference: points[1] repeats points[0]: a zero-length segment has no direction");
+  WiresOptions o;
+  o.localization = 0;
+  EXPECT_EQ(error_of([&] { WireDeformer({ok}, o); }), "<wires>: localization: must be > 0, got 0");
+}
+
+TEST(WiresTest, collapsed_deformed_wire_gives_no_rotation_and_no_nan) {
+  // W collapsed to a point: t_W vanishes everywhere, documented as no rotation.
+  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1), 1.0)});
+  const Vec3 q = apply1(d, Vec3(0.5, 0.2, 0));
+  EXPECT_TRUE(q.allFinite());
+  const double f = std::pow(1 - 0.04, 2);
+  EXPECT_LT((q - (Vec3(0.5, 0, 0) + f * (Vec3(0, 0, 1) - Vec3(0.5, 0, 0)) + Vec3(0, 0.2, 0))).norm(), kTol);
+}
+
+}  // namespace
+}  // namespace warpkit
