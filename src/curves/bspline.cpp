@@ -11,6 +11,10 @@ namespace warpkit {
 namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw InputError::at_path("<curve>", "", message); }
+/// An error about one field of the curve: `<curve>: knots[3]: message`.
+[[noreturn]] void fail_at(const std::string& field, const std::string& message) {
+  throw InputError::at_path("<curve>", field, message);
+}
 
 std::string number_text(double v) {
   char buffer[32];
@@ -45,33 +49,33 @@ void validate(const BSpline& s) {
   for (std::size_t i = 0; i < n; ++i)
     if (!s.points[i].allFinite()) fail("points[" + std::to_string(i) + "] is not finite");
   if (s.knots.size() != n + p + 1)
-    fail("knots: expected " + std::to_string(n + p + 1) + " values (points + degree + 1), got " +
+    fail_at("knots", "expected " + std::to_string(n + p + 1) + " values (points + degree + 1), got " +
          std::to_string(s.knots.size()));
   for (std::size_t i = 0; i < s.knots.size(); ++i) {
     if (!std::isfinite(s.knots[i])) fail("knots[" + std::to_string(i) + "] is not finite");
     if (i > 0 && s.knots[i] < s.knots[i - 1])
-      fail("knots[" + std::to_string(i) + "]: knots must be non-decreasing, got " +
+      fail_at("knots[" + std::to_string(i) + "]", "must be non-decreasing, got " +
            number_text(s.knots[i]) + " after " + number_text(s.knots[i - 1]));
   }
   if (!(s.knots[p] < s.knots[n]))
-    fail("knots: empty domain, knots[" + std::to_string(p) + "] = knots[" + std::to_string(n) + "] = " +
+    fail_at("knots", "empty domain, knots[" + std::to_string(p) + "] = knots[" + std::to_string(n) + "] = " +
          number_text(s.knots[p]));
   // Inside the domain a knot of multiplicity > p disconnects the curve.
   for (std::size_t i = 0; i < s.knots.size();) {
     std::size_t j = i;
     while (j < s.knots.size() && s.knots[j] == s.knots[i]) ++j;
     if (s.knots[i] > s.knots[p] && s.knots[i] < s.knots[n] && j - i > p)
-      fail("knots[" + std::to_string(i) + "]: interior knot " + number_text(s.knots[i]) + " repeated " +
+      fail_at("knots[" + std::to_string(i) + "]", "interior knot " + number_text(s.knots[i]) + " repeated " +
            std::to_string(j - i) + " times, at most degree (" + std::to_string(p) + ") allowed");
     i = j;
   }
   if (!s.weights.empty()) {
     if (s.weights.size() != n)
-      fail("weights: expected " + std::to_string(n) + " values (one per point), got " +
+      fail_at("weights", "expected " + std::to_string(n) + " values (one per point), got " +
            std::to_string(s.weights.size()));
     for (std::size_t i = 0; i < n; ++i)
       if (!(s.weights[i] > 0) || !std::isfinite(s.weights[i]))
-        fail("weights[" + std::to_string(i) + "]: must be finite and > 0, got " + number_text(s.weights[i]));
+        fail_at("weights[" + std::to_string(i) + "]", "must be finite and > 0, got " + number_text(s.weights[i]));
   }
 }
 

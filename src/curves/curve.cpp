@@ -11,6 +11,10 @@ namespace warpkit {
 namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw InputError::at_path("<curve>", "", message); }
+/// An error about one field of the curve: `<curve>: knots[3]: message`.
+[[noreturn]] void fail_at(const std::string& field, const std::string& message) {
+  throw InputError::at_path("<curve>", field, message);
+}
 
 std::string number_text(double v) {
   char buffer[32];
@@ -57,7 +61,7 @@ Curve Curve::bezier(std::vector<Vec3> points, std::vector<double> weights) {
 
 Curve Curve::bspline(int degree, std::vector<Vec3> points, std::vector<double> knots,
                      std::vector<double> weights, bool closed) {
-  if (closed && !knots.empty()) fail("knots cannot be given for a closed curve (uniform periodic knots are used)");
+  if (closed && !knots.empty()) fail_at("knots", "cannot be given for a closed curve (uniform periodic knots are used)");
   if (closed && points.size() < 3)
     fail("a closed curve needs at least 3 points, got " + std::to_string(points.size()));
   Curve c;
@@ -79,7 +83,7 @@ void Curve::build() {
   for (std::size_t i = 0; i < n; ++i)
     if (!points_[i].allFinite()) fail("points[" + std::to_string(i) + "] is not finite");
   if (!given_weights_.empty() && given_weights_.size() != n)
-    fail("weights: expected " + std::to_string(n) + " values (one per point), got " +
+    fail_at("weights", "expected " + std::to_string(n) + " values (one per point), got " +
          std::to_string(given_weights_.size()));
   spline_.points = points_;
   spline_.weights = given_weights_;

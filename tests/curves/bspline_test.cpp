@@ -142,44 +142,44 @@ std::string error_of(const std::function<void()>& f) {
   try {
     f();
   } catch (const InputError& e) {
-    return e.message();
+    return e.what();
   }
   return "no error";
 }
 
 TEST(BSplineTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> four = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0), Vec3(3, 0, 0)};
-  EXPECT_EQ(error_of([&] { Curve::bspline(16, four); }), "degree must be between 1 and 15, got 16");
-  EXPECT_EQ(error_of([&] { Curve::bspline(0, four); }), "degree must be between 1 and 15, got 0");
-  EXPECT_EQ(error_of([&] { Curve::bspline(4, four); }), "a degree-4 curve needs at least 5 points, got 4");
+  EXPECT_EQ(error_of([&] { Curve::bspline(16, four); }), "<curve>: degree must be between 1 and 15, got 16");
+  EXPECT_EQ(error_of([&] { Curve::bspline(0, four); }), "<curve>: degree must be between 1 and 15, got 0");
+  EXPECT_EQ(error_of([&] { Curve::bspline(4, four); }), "<curve>: a degree-4 curve needs at least 5 points, got 4");
   EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 1}); }),
-            "knots: expected 8 values (points + degree + 1), got 7");
+            "<curve>: knots: expected 8 values (points + degree + 1), got 7");
   EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 0.5, 1}); }),
-            "knots[6]: knots must be non-decreasing, got 0.5 after 1");
+            "<curve>: knots[6]: must be non-decreasing, got 0.5 after 1");
   EXPECT_EQ(error_of([&] { Curve::bspline(1, four, {0, 0, 0.5, 0.5, 1, 1}); }),
-            "knots[2]: interior knot 0.5 repeated 2 times, at most degree (1) allowed");
+            "<curve>: knots[2]: interior knot 0.5 repeated 2 times, at most degree (1) allowed");
   EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 1, 1, 1, 1, 1}); }),
-            "knots: empty domain, knots[3] = knots[4] = 1");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {}, {1, 1, 1}); }), "weights: expected 4 values (one per point), got 3");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {}, {1, 0, 1, 1}); }), "weights[1]: must be finite and > 0, got 0");
-  EXPECT_EQ(error_of([&] { Curve::polyline({Vec3(0, 0, 0)}); }), "a polyline needs at least 2 points, got 1");
+            "<curve>: knots: empty domain, knots[3] = knots[4] = 1");
+  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {}, {1, 1, 1}); }), "<curve>: weights: expected 4 values (one per point), got 3");
+  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {}, {1, 0, 1, 1}); }), "<curve>: weights[1]: must be finite and > 0, got 0");
+  EXPECT_EQ(error_of([&] { Curve::polyline({Vec3(0, 0, 0)}); }), "<curve>: a polyline needs at least 2 points, got 1");
   EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 1, 1}, {}, true); }),
-            "knots cannot be given for a closed curve (uniform periodic knots are used)");
+            "<curve>: knots: cannot be given for a closed curve (uniform periodic knots are used)");
   EXPECT_EQ(error_of([&] { Curve::bezier(std::vector<Vec3>(17, Vec3::Zero())); }),
-            "a bezier curve needs 2 to 16 points (degree 1 to 15), got 17");
+            "<curve>: a bezier curve needs 2 to 16 points (degree 1 to 15), got 17");
 }
 
 TEST(BSplineTest, structure_mismatch_names_what_differs) {
   const std::vector<Vec3> four = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0), Vec3(3, 0, 0)};
   const Curve r = Curve::bspline(3, four);
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::polyline(four)); }), "deformed is a polyline but reference is a bspline");
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(2, four)); }), "deformed has degree 2 but reference has degree 3");
+  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::polyline(four)); }), "<curve>: deformed is a polyline but reference is a bspline");
+  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(2, four)); }), "<curve>: deformed has degree 2 but reference has degree 3");
   EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(2, {four[0], four[1], four[2]})); }),
-            "deformed has 3 points but reference has 4");
+            "<curve>: deformed has 3 points but reference has 4");
   EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(3, four, {0, 0, 0, 0, 2, 2, 2, 2})); }),
-            "deformed knots differ from reference knots at knots[4]: 2 vs 1");
+            "<curve>: deformed knots differ from reference knots at knots[4]: 2 vs 1");
   EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(3, four, {}, {1, 2, 1, 1})); }),
-            "deformed has weights but reference has none");
+            "<curve>: deformed has weights but reference has none");
   EXPECT_EQ(error_of([&] { check_same_structure(r, r.with_points(four)); }), "no error");
 }
 
