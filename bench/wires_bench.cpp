@@ -1,0 +1,192 @@
+// Wires bind/deform on a million-vertex sphere with 8 cubic wires of 64 spans each (radius
+// covering about a third of the vertices), beside the brute-force baseline: the closest point
+// by 64 samples per span and a Newton polish, for every point and wire, no pruning.
+//   ./build/bench/warpkit_wires_bench                   run (medians of 5)
+//   ./build/bench/warpkit_wires_bench --write=DIR       also write DIR/sphere_1m.obj, DIR/wires_1m.json
+// See docs/performance.md.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "warpkit/warps/wires.h"
+
+using namespace warpkit;
+
+namespace {
+
+constexpr int kRings = 1000, kSegments = 1000;  // 1e6 vertices
+constexpr int kWires = 8, kSpans = 64;
+constexpr double kRadius = 0.13;
+
+Vec3 on_sphere(double latitude, double longitude) {
+  return Vec3(std::cos(latitude) * std::cos(longitude), std::cos(latitude) * std::sin(longitude), std::sin(latitude));
+}
+
+struct Scene {
+  PointMatrix sphere;
+  std::vector<Wire> wires;
+};
+
+Scene make_scene() {
+  Scene s;
+  s.sphere.resize(kRings * kSegments, 3);
+  for (int i = 0; i < kRings; ++i)
+    for (int j = 0; j < kSegments; ++j)
+      s.sphere.row(i * kSegments + j) =
+          on_sphere(M_PI * ((i + 0.5) / kRings - 0.5), 2 * M_PI * j / kSegments).transpose();
+  // Meridian arcs from latitude −60° to 60°, wobbling in longitude; the deformed copy bulges out.
+  const int n = kSpans + 3;
+  for (int k = 0; k < kWires; ++k) {
+    std::vector<Vec3> r, w;
+    for (int m = 0; m < n; ++m) {
+      const double s01 = static_cast<double>(m) / (n - 1);
+      const double lat = M_PI / 3 * (2 * s01 - 1);
+      const double lon = 2 * M_PI * k / kWires + 0.1 * std::sin(3 * lat);
+      r.push_back(on_sphere(lat, lon));
+      w.push_back((1 + 0.15 * std::sin(M_PI * s01)) * on_sphere(lat, lon + 0.05 * std::sin(2 * M_PI * s01)));
+    }
+    const Curve reference = Curve::bspline(3, r);
+    Wire wire{reference, reference.with_points(w), {}};
+    wire.options.radius = kRadius;
+    s.wires.push_back(std::move(wire));
+  }
+  return s;
+}
+
+const Scene& scene() {
+  static const Scene s = make_scene();
+  return s;
+}
+
+ConstPointsView sphere_view() { return ConstPointsView(scene().sphere.data(), scene().sphere.rows(), 3); }
+
+void BM_WiresBind(benchmark::State& state) {
+  const WireDeformer d(scene().wires);
+  std::size_t bound = 0;
+  for (auto _ : state) {
+    const WiresBinding b = d.bind(sphere_view());
+    bound = 0;
+    for (std::size_t i = 0; i < b.point_count(); ++i) bound += b.offsets[i + 1] > b.offsets[i];
+    benchmark::DoNotOptimize(b.influences.data());
+  }
+  state.counters["influenced_fraction"] = static_cast<double>(bound) / static_cast<double>(sphere_view().rows());
+}
+
+void BM_WiresDeform(benchmark::State& state) {
+  const WireDeformer d(scene().wires);
+  const WiresBinding b = d.bind(sphere_view());
+  PointMatrix out(sphere_view().rows(), 3);
+  for (auto _ : state) {
+    d.deform(b, PointsView(out.data(), out.rows(), 3));
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
+// Baseline: closest parameter by dense sampling (64 samples per span) + 8 Newton steps.
+void BM_BruteForceClosestPoints(benchmark::State& state) {
+  const int samples = 64;
+  struct Sampled {
+    std::vector<Vec3> points;
+    std::vector<double> parameters;
+  };
+  std::vector<Sampled> sampled(kWires);
+  for (int k = 0; k < kWires; ++k) {
+    const Curve& c = scene().wires[static_cast<std::size_t>(k)].reference;
+    for (std::size_t s = 0; s < c.spans().size(); ++s)
+      for (int i = 0; i < samples; ++i) {
+        const BezierSpan& span = c.spans()[s];
+        const double u = span.begin + (span.end - span.begin) * i / samples;
+        sampled[static_cast<std::size_t>(k)].points.push_back(c.point(u));
+        sampled[static_cast<std::size_t>(k)].parameters.push_back(u);
+      }
+  }
+  const ConstPointsView pts = sphere_view();
+  std::size_t bound = 0;
+  for (auto _ : state) {
+    bound = 0;
+#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : bound)
+    for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+      const Vec3 p = pts.row(i).transpose();
+      bool any = false;
+      for (int k = 0; k < kWires; ++k) {
+        const Sampled& sm = sampled[static_cast<std::size_t>(k)];
+        std::size_t best = 0;
+        double best_d2 = INFINITY;
+        for (std::size_t s = 0; s < sm.points.size(); ++s) {
+          const double d2 = (sm.points[s] - p).squaredNorm();
+          if (d2 < best_d2) {
+            best_d2 = d2;
+            best = s;
+          }
+        }
+        const Curve& c = scene().wires[static_cast<std::size_t>(k)].reference;
+        double u = sm.parameters[best];
+        for (int it = 0; it < 8; ++it) {
+          Vec3 d[3];
+          c.derivatives(u, 2, d);
+          const double f = (d[0] - p).dot(d[1]), df = d[1].squaredNorm() + (d[0] - p).dot(d[2]);
+          if (!(df > 0)) break;
+          u = std::clamp(u - f / df, c.begin(), c.end());
+        }
+        any = any || (c.point(u) - p).norm() < kRadius;
+      }
+      bound += any;
+    }
+    benchmark::DoNotOptimize(bound);
+  }
+  state.counters["influenced_fraction"] = static_cast<double>(bound) / static_cast<double>(pts.rows());
+}
+
+void write_files(const std::string& dir) {
+  const Scene& s = scene();
+  std::ofstream obj(dir + "/sphere_1m.obj");
+  obj.precision(17);
+  obj << "# warpkit wires benchmark: " << kRings << " x " << kSegments << " latitude-longitude sphere\n";
+  for (Eigen::Index i = 0; i < s.sphere.rows(); ++i)
+    obj << "v " << s.sphere(i, 0) << ' ' << s.sphere(i, 1) << ' ' << s.sphere(i, 2) << '\n';
+  for (int i = 0; i + 1 < kRings; ++i)
+    for (int j = 0; j < kSegments; ++j) {
+      const int a = i * kSegments + j + 1, b = i * kSegments + (j + 1) % kSegments + 1;
+      obj << "f " << a << ' ' << b << ' ' << b + kSegments << ' ' << a + kSegments << '\n';
+    }
+  std::ofstream rig(dir + "/wires_1m.json");
+  rig.precision(17);
+  auto curve = [&rig](const Curve& c) {
+    rig << "{\"type\": \"bspline\", \"degree\": 3, \"points\": [";
+    for (std::size_t i = 0; i < c.points().size(); ++i)
+      rig << (i ? ", " : "") << '[' << c.points()[i].x() << ", " << c.points()[i].y() << ", " << c.points()[i].z() << ']';
+    rig << "]}";
+  };
+  rig << "{\"deformers\": [{\"type\": \"wires\", \"wires\": [\n";
+  for (std::size_t k = 0; k < s.wires.size(); ++k) {
+    rig << "  {\"radius\": " << kRadius << ", \"reference\": ";
+    curve(s.wires[k].reference);
+    rig << ",\n   \"deformed\": ";
+    curve(s.wires[k].deformed);
+    rig << '}' << (k + 1 < s.wires.size() ? "," : "") << '\n';
+  }
+  rig << "]}]}\n";
+}
+
+}  // namespace
+
+BENCHMARK(BM_WiresBind)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_WiresDeform)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_BruteForceClosestPoints)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], "--write=", 8) == 0) {
+      write_files(argv[i] + 8);
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      --i;
+    }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
