@@ -1,9 +1,11 @@
 // Rig parsing of the local deformers: "wires", "points", "surface" (docs/rig-format.md).
+#include <array>
 #include <cmath>
 #include <string>
 
 #include "io/rig_parsers.h"
 #include "warpkit/warps/points.h"
+#include "warpkit/warps/surface.h"
 #include "warpkit/warps/wires.h"
 
 namespace warpkit::rig_detail {
@@ -159,11 +161,78 @@ std::shared_ptr<const Warp> parse_points(json::Object& deformer) {
   }
 }
 
+/// SURFACE = {"type": "bspline_surface"|"bezier_surface", "size": [nu, nv], "degree": [pu, pv],
+/// "points": [...], "knots_u", "knots_v", "weights"}.
+Surface parse_surface(const json::Value& value) {
+  json::Object o = value.object();
+  const json::Value type_value = o["type"];
+  const std::string type = type_value.string();
+  if (type != "bspline_surface" && type != "bezier_surface")
+    type_value.fail("unknown surface type \"" + type + "\" (expected bspline_surface or bezier_surface)");
+  auto pair = [](const json::Value& v, long long lo, long long hi) {
+    const std::vector<json::Value> items = v.array();
+    if (items.size() != 2) v.expected("[u, v] (two whole numbers)");
+    std::array<long long, 2> r{};
+    for (std::size_t i = 0; i < 2; ++i) {
+      r[i] = items[i].integer();
+      if (r[i] < lo || r[i] > hi)
+        items[i].fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(r[i]));
+    }
+    return r;
+  };
+  const std::array<long long, 2> size = pair(o["size"], 1, 1000000);
+  std::vector<Vec3> points = o["points"].points();
+  std::vector<double> weights;
+  if (const std::optional<json::Value> w = o.get("weights")) weights = w->numbers();
+  try {
+    if (type == "bezier_surface") {
+      o.finish();
+      return Surface::bezier(static_cast<std::size_t>(size[0]), static_cast<std::size_t>(size[1]), std::move(points),
+                             std::move(weights));
+    }
+    std::array<long long, 2> degree = {3, 3};
+    if (const std::optional<json::Value> d = o.get("degree")) degree = pair(*d, 1, max_spline_degree);
+    std::vector<double> knots_u, knots_v;
+    if (const std::optional<json::Value> k = o.get("knots_u")) knots_u = k->numbers();
+    if (const std::optional<json::Value> k = o.get("knots_v")) knots_v = k->numbers();
+    o.finish();
+    return Surface::bspline(static_cast<int>(degree[0]), static_cast<int>(degree[1]), static_cast<std::size_t>(size[0]),
+                            static_cast<std::size_t>(size[1]), std::move(points), std::move(knots_u), std::move(knots_v),
+                            std::move(weights));
+  } catch (const InputError& e) {
+    if (e.file() != "<surface>") throw;
+    rethrow_at(e, value.file(), value.path());
+  }
+}
+
+std::shared_ptr<const Warp> parse_surface_warp(json::Object& deformer) {
+  Surface reference = parse_surface(deformer["reference"]);
+  const json::Value deformed_value = deformer["deformed"];
+  Surface deformed = parse_surface(deformed_value);
+  try {
+    check_same_structure(reference, deformed);
+  } catch (const InputError& e) {
+    rethrow_at(e, deformed_value.file(), deformed_value.path());
+  }
+  SurfaceOptions o;
+  o.radius = deformer["radius"].positive_number();
+  o.scale = deformer.number("scale", 1.0);
+  o.rotation = parse_rotation(deformer);
+  o.falloff = parse_falloff(deformer);
+  deformer.finish();
+  try {
+    return std::make_shared<const SurfaceDeformer>(std::move(reference), std::move(deformed), o);
+  } catch (const InputError& e) {
+    rethrow_at(e, deformer.file(), deformer.path());
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<const Warp> parse_local_warp(json::Object& deformer, const std::string& type) {
   if (type == "wires") return parse_wires(deformer);
   if (type == "points") return parse_points(deformer);
+  if (type == "surface") return parse_surface_warp(deformer);
   return nullptr;
 }
 

@@ -5,6 +5,7 @@
 #include "io/rig_parsers.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/warps/points.h"
+#include "warpkit/warps/surface.h"
 #include "warpkit/warps/wires.h"
 
 namespace warpkit {
@@ -77,6 +78,47 @@ TEST(RigLocalTest, parses_points) {
   EXPECT_EQ(d.options().mode, PointsMode::blend);
   EXPECT_EQ(d.options().radius.size(), 2u);
   EXPECT_EQ(d.options().falloff, Falloff::smoothstep);
+}
+
+const std::string kSquare = R"({"type": "bspline_surface", "size": [2, 2], "degree": [1, 1],
+    "points": [[-1,-1,0],[-1,1,0],[1,-1,0],[1,1,0]]})";
+const std::string kSquareUp = R"({"type": "bspline_surface", "size": [2, 2], "degree": [1, 1],
+    "points": [[-1,-1,1],[-1,1,1],[1,-1,1],[1,1,1]]})";
+
+TEST(RigLocalTest, parses_surface) {
+  const auto w = parse(R"({"type": "surface", "reference": )" + kSquare + R"(, "deformed": )" + kSquareUp +
+                       R"(, "radius": 0.4, "scale": 1, "rotation": 1.0, "falloff": "smooth"})");
+  const auto& d = dynamic_cast<const SurfaceDeformer&>(*w);
+  EXPECT_EQ(d.options().radius, 0.4);
+  EXPECT_LT((w->apply_point(Vec3(0.2, 0.1, 0)) - Vec3(0.2, 0.1, 1)).norm(), 1e-12);
+  const auto b = parse(R"({"type": "surface", "radius": 1,
+      "reference": {"type": "bezier_surface", "size": [2, 3], "points": [[0,0,0],[0,1,0],[0,2,0],[1,0,0],[1,1,1],[1,2,0]], "weights": [1,1,1,1,2,1]},
+      "deformed": {"type": "bezier_surface", "size": [2, 3], "points": [[0,0,0],[0,1,0],[0,2,0],[1,0,0],[1,1,2],[1,2,0]], "weights": [1,1,1,1,2,1]}})");
+  EXPECT_EQ(dynamic_cast<const SurfaceDeformer&>(*b).reference().degree_v(), 2);
+}
+
+TEST(RigLocalTest, surface_error_catalogue) {
+  auto surface = [](const std::string& ref, const std::string& def, const std::string& extra) {
+    return R"({"type": "surface", "reference": )" + ref + R"(, "deformed": )" + def + ", " + extra + "}";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {surface(kSquare, kSquareUp, R"("radius": 0)"), "rig.json: deformers[0].radius: must be > 0, got 0"},
+      {surface(kSquare, kSquareUp, R"("radius": 1, "rotation": 2)"), "rig.json: deformers[0].rotation: must be in [0, 1], got 2"},
+      {surface(kSquare, R"({"type": "bspline_surface", "size": [2, 2], "degree": [1, 1], "points": [[0,0,0],[0,1,0],[1,0,0]]})", R"("radius": 1)"),
+       "rig.json: deformers[0].deformed.points: expected 4 points (size 2 x 2), got 3"},
+      {surface(kSquare, R"({"type": "bezier_surface", "size": [2, 2], "points": [[0,0,0],[0,1,0],[1,0,0],[1,1,0]]})", R"("radius": 1)"),
+       "rig.json: deformers[0].deformed: deformed is a bezier_surface but reference is a bspline_surface"},
+      {surface(R"({"type": "nurbs", "size": [2, 2], "points": []})", kSquare, R"("radius": 1)"),
+       "rig.json: deformers[0].reference.type: unknown surface type \"nurbs\" (expected bspline_surface or bezier_surface)"},
+      {surface(R"({"type": "bspline_surface", "size": [2], "points": []})", kSquare, R"("radius": 1)"),
+       "rig.json: deformers[0].reference.size: expected [u, v] (two whole numbers), got an array"},
+      {surface(R"({"type": "bspline_surface", "size": [2, 2], "degree": [1, 16], "points": []})", kSquare, R"("radius": 1)"),
+       "rig.json: deformers[0].reference.degree[1]: must be between 1 and 15, got 16"},
+      {surface(R"({"type": "bspline_surface", "size": [2, 2], "degree": [1, 1], "knots_u": [0, 1, 0, 1], "points": [[-1,-1,0],[-1,1,0],[1,-1,0],[1,1,0]]})", kSquare, R"("radius": 1)"),
+       "rig.json: deformers[0].reference.knots_u[2]: must be non-decreasing, got 0 after 1"},
+      {surface(kSquare, kSquareUp, R"("radius": 1, "holder": 1)"), "rig.json: deformers[0].holder: unknown field"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(error_of(cases[i].first), cases[i].second) << "case " << i;
 }
 
 TEST(RigLocalTest, other_types_are_not_local) { EXPECT_EQ(parse(R"({"type": "twist"})"), nullptr); }
