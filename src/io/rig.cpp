@@ -16,7 +16,10 @@ Rig rig_from_json(const nlohmann::json& root, const std::string& file) {
     const json::Value type_value = deformer["type"];
     const std::string type = type_value.string();
     std::shared_ptr<const Warp> warp = rig_detail::parse_global_warp(deformer, type);
-    if (!warp) type_value.fail("unknown deformer type \"" + type + "\" (expected twist, taper, bend or shear)");
+    if (!warp) warp = rig_detail::parse_local_warp(deformer, type);
+    if (!warp)
+      type_value.fail("unknown deformer type \"" + type +
+                      "\" (expected twist, taper, bend, shear, wires, points or surface)");
     rig.push_back(std::move(warp));
   }
   top.finish();
