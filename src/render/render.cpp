@@ -13,6 +13,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <locale>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -487,6 +489,7 @@ class ScreenGeometry {
     const Vec3 to_eye = camera_.projection == Projection::perspective ? Vec3((camera_.eye - p).normalized())
                                                                       : Vec3(-camera_.forward());
     const Vec3 q = project(camera_, p + bias_ * to_eye);
+    if (std::isnan(q.x())) return q;  // behind the eye
     return Vec3(q.x(), camera_.height - q.y(), ndc_depth(camera_, q.z()));
   }
 
@@ -496,6 +499,7 @@ class ScreenGeometry {
   }
 
   void disc(const Vec3& w, double radius) {
+    if (!finite(w)) return;  // behind the eye of a caller's camera
     const int sides = std::clamp(static_cast<int>(std::ceil(2.0 * radius)), 12, 64);
     for (int k = 0; k < sides; ++k) {
       const double a0 = 2.0 * kPi * k / sides, a1 = 2.0 * kPi * (k + 1) / sides;
@@ -506,6 +510,7 @@ class ScreenGeometry {
   }
 
   void segment(const Vec3& w0, const Vec3& w1, double half_width) {
+    if (!finite(w0) || !finite(w1)) return;
     const double dx = w1.x() - w0.x(), dy = w1.y() - w0.y();
     const double length = std::hypot(dx, dy);
     if (!(length > 0.0)) return;  // end-on: the discs at the ends cover it
@@ -704,7 +709,42 @@ Vec3 project(const Camera& c, const Vec3& point) {
   return Vec3(0.5 * (nx + 1.0) * c.width, 0.5 * (1.0 - ny) * c.height, depth);
 }
 
+void parse_view(const std::string& text, RenderOptions& options) {
+  if (text == "iso") options.view = View::iso;
+  else if (text == "front") options.view = View::front;
+  else if (text == "side") options.view = View::side;
+  else if (text == "top") options.view = View::top;
+  else {
+    std::istringstream in(text);
+    in.imbue(std::locale::classic());
+    double azimuth = 0.0, elevation = 0.0;
+    char comma = 0;
+    if (!(in >> azimuth >> comma >> elevation) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(azimuth) ||
+        !std::isfinite(elevation))
+      throw std::invalid_argument("view \"" + text + "\": expected iso, front, side, top or AZIMUTH,ELEVATION in degrees");
+    options.view = View::orbit;
+    options.azimuth = azimuth;
+    options.elevation = elevation;
+  }
+}
+
+void parse_size(const std::string& text, RenderOptions& options) {
+  std::istringstream in(text);
+  long width = 0, height = 0;
+  char times = 0;
+  if (!(in >> width >> times >> height) || (times != 'x' && times != 'X') || !(in >> std::ws).eof() || width < 1 ||
+      height < 1 || width > kMaxSide || height > kMaxSide || text.find_first_of("+-") != std::string::npos)
+    throw std::invalid_argument("size \"" + text + "\": expected WIDTHxHEIGHT in pixels, each 1..16384");
+  options.width = static_cast<int>(width);
+  options.height = static_cast<int>(height);
+}
+
 Camera fit_camera(const Scene& scene, const RenderOptions& options) { return fit({&scene}, options); }
+
+void check_renderer() {
+  FloatingPointHold hold;
+  const Context context(1, 1);
+}
 
 Image render(const Scene& scene, const RenderOptions& options) { return render(scene, fit_camera(scene, options), options); }
 

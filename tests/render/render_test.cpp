@@ -281,6 +281,8 @@ TEST(RenderTest, crease_angle_shades_a_box_face_flat) {
   EXPECT_GT(smooth, 5) << "the averaged edge normals should shade the face's border cells";
 }
 
+TEST(RenderTest, renderer_is_available_here) { EXPECT_NO_THROW(check_renderer()); }
+
 TEST(RenderTest, floating_point_traps_survive_rendering) {
 #if defined(__GLIBC__) && !defined(WARPKIT_NO_FP_TRAPS)
   const int before = fegetexcept();
@@ -309,6 +311,33 @@ TEST(RenderTest, docs_example_writes_a_png) {
   EXPECT_EQ(image.width, 800);
   EXPECT_EQ(image.height, 600);
   std::remove(path.c_str());
+}
+
+TEST(RenderTest, view_and_size_texts_parse) {
+  RenderOptions options;
+  parse_view("top", options);
+  EXPECT_EQ(options.view, View::top);
+  parse_view("30,-15.5", options);
+  EXPECT_EQ(options.view, View::orbit);
+  EXPECT_EQ(options.azimuth, 30.0);
+  EXPECT_EQ(options.elevation, -15.5);
+  parse_size("1024x768", options);
+  EXPECT_EQ(options.width, 1024);
+  EXPECT_EQ(options.height, 768);
+  for (const char* bad : {"", "isometric", "30", "30;4", "30,4,5", "a,b", "30,nan"})
+    EXPECT_THROW(parse_view(bad, options), std::invalid_argument) << bad;
+  for (const char* bad : {"", "800", "800x", "0x10", "10x-5", "800x600x2", "20000x10", "8.5x6"})
+    EXPECT_THROW(parse_size(bad, options), std::invalid_argument) << bad;
+  EXPECT_EQ(options.width, 1024) << "a failed parse leaves the options as they were";
+}
+
+TEST(RenderTest, points_behind_a_given_camera_are_left_out) {
+  Scene scene = sphere_scene();
+  const RenderOptions options = small();
+  const Camera camera = fit_camera(scene, options);
+  scene.polylines.push_back(deformed_curve(PointMatrix(camera.eye.transpose() - 5.0 * camera.forward().transpose())));
+  Scene bare = sphere_scene();
+  EXPECT_EQ(render(scene, camera, options).rgba, render(bare, camera, options).rgba);
 }
 
 TEST(RenderTest, bad_scenes_and_options_are_rejected) {

@@ -5,6 +5,8 @@
 /// camera is fitted to everything drawn; antialiasing is supersampling with a box filter; the
 /// same scene and options give the same pixels. See docs/rendering.md.
 
+#include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "warpkit/core/types.h"
@@ -107,6 +109,15 @@ struct RenderOptions {
   int supersampling = 3;  ///< samples per pixel along each axis, in [1, 4]: 1 = no antialiasing
 };
 
+/// Sets options.view, and for "AZ,EL" also azimuth and elevation (degrees, View::orbit), from
+/// the text of the CLI's --view: "iso", "front", "side", "top" or two numbers such as "30,-15".
+/// \throw std::invalid_argument naming the accepted forms.
+void parse_view(const std::string& text, RenderOptions& options);
+
+/// Sets options.width and options.height from the text of the CLI's --size, "WxH" such as
+/// "1024x768". \throw std::invalid_argument unless both are integers in [1, 16384].
+void parse_size(const std::string& text, RenderOptions& options);
+
 /// A fitted camera: a pinhole (or orthographic) camera with square pixels.
 struct Camera {
   Vec3 eye = Vec3::Zero();
@@ -115,7 +126,8 @@ struct Camera {
   Vec3 up = Vec3::UnitY();         ///< unit image y axis (pointing up), orthogonal to right
   Projection projection = Projection::perspective;
   double field_of_view = 30.0;     ///< vertical, degrees (perspective)
-  double half_height = 1.0;        ///< half the visible height, model units (orthographic)
+  double half_height = 1.0;        ///< half the visible height at the target, model units (orthographic;
+                                   ///< for perspective fits distance·tan(fov/2), informative only)
   double near = 0.1, far = 10.0;   ///< clip distances along the view direction, model units
   int width = 1, height = 1;       ///< pixels
 
@@ -135,6 +147,10 @@ Vec3 project(const Camera& camera, const Vec3& point);
 /// the options are out of range.
 Camera fit_camera(const Scene& scene, const RenderOptions& options);
 
+/// Makes and drops a tiny OSMesa context, so a command can fail early, before long work whose
+/// result it would render. \throw warpkit::Error naming OSMesa when no context can be made.
+void check_renderer();
+
 /// Renders `scene` with the camera fit_camera gives. Returns options.width × options.height RGBA
 /// pixels (alpha 255 unless transparent_background). Deterministic: the same scene and options
 /// give the same bytes, whatever LP_NUM_THREADS says.
@@ -143,7 +159,8 @@ Camera fit_camera(const Scene& scene, const RenderOptions& options);
 /// \throw warpkit::Error when no OSMesa context can be made.
 Image render(const Scene& scene, const RenderOptions& options);
 
-/// Renders `scene` with a given camera (its width and height are replaced by the options').
+/// Renders `scene` with a given camera (its width and height are replaced by the options'); an
+/// empty scene gives the background. Overlay points behind the eye are left out.
 Image render(const Scene& scene, const Camera& camera, const RenderOptions& options);
 
 /// The two scenes side by side in one (2·width) × height image, `left` (undeformed) on the left,
