@@ -11,6 +11,10 @@
 
 #include "warpkit/mesh/primitives.h"
 
+// Mesa's OSMesa keeps a small framebuffer record per context in a list it never frees (and a few
+// bytes more): not ours to fix. LeakSanitizer (the asan preset) reads suppressions from here.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+
 namespace warpkit::render {
 namespace {
 
