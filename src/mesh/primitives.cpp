@@ -38,9 +38,12 @@ std::uint32_t index(std::size_t i) { return static_cast<std::uint32_t>(i); }
 }  // namespace
 
 TriangleMesh uv_sphere(const SphereOptions& options) {
-  require(positive(options.radius), "uv_sphere", "radius must be positive, got " + std::to_string(options.radius));
-  require(options.rings >= 2, "uv_sphere", "rings must be at least 2, got " + std::to_string(options.rings));
-  require(options.segments >= 3, "uv_sphere", "segments must be at least 3, got " + std::to_string(options.segments));
+  require(positive(options.radius), "uv_sphere",
+          "radius must be positive, got " + std::to_string(options.radius));
+  require(options.rings >= 2, "uv_sphere",
+          "rings must be at least 2, got " + std::to_string(options.rings));
+  require(options.segments >= 3, "uv_sphere",
+          "segments must be at least 3, got " + std::to_string(options.segments));
   const AxisFrame f = axis_frame(options.axis);
   const int rings = options.rings, segments = options.segments;
   const std::size_t count = 2 + static_cast<std::size_t>(rings - 1) * segments;
@@ -49,7 +52,8 @@ TriangleMesh uv_sphere(const SphereOptions& options) {
   mesh.normals.resize(static_cast<Eigen::Index>(count), 3);
   mesh.uvs.resize(static_cast<Eigen::Index>(count), 2);
 
-  // Vertex 0 is the north pole (+axis), then the parallels from north to south, then the south pole.
+  // Vertex 0 is the north pole (+axis), then the parallels from north to south, then the south
+  // pole.
   auto set = [&](std::size_t v, const Vec3& unit, double u, double w) {
     const auto row = static_cast<Eigen::Index>(v);
     mesh.normals.row(row) = unit.transpose();
@@ -62,18 +66,22 @@ TriangleMesh uv_sphere(const SphereOptions& options) {
     const double theta = kPi * i / rings;
     for (int j = 0; j < segments; ++j) {
       const double phi = 2.0 * kPi * j / segments;
-      const Vec3 unit = std::sin(theta) * (std::cos(phi) * f.e1 + std::sin(phi) * f.e2) + std::cos(theta) * f.e3;
-      set(1 + static_cast<std::size_t>(i - 1) * segments + j, unit, double(j) / segments, double(i) / rings);
+      const Vec3 unit =
+          std::sin(theta) * (std::cos(phi) * f.e1 + std::sin(phi) * f.e2) + std::cos(theta) * f.e3;
+      set(1 + static_cast<std::size_t>(i - 1) * segments + j, unit, double(j) / segments,
+          double(i) / rings);
     }
   }
   const std::size_t south = count - 1;
   set(south, -f.e3, 0.0, 1.0);
 
   auto ring_vertex = [&](int i, int j) {  // i in [1, rings − 1]
-    return index(1 + static_cast<std::size_t>(i - 1) * segments + static_cast<std::size_t>(j % segments));
+    return index(1 + static_cast<std::size_t>(i - 1) * segments +
+                 static_cast<std::size_t>(j % segments));
   };
   mesh.triangles.reserve(2 * static_cast<std::size_t>(rings - 1) * segments);
-  for (int j = 0; j < segments; ++j) mesh.triangles.push_back({0, ring_vertex(1, j), ring_vertex(1, j + 1)});
+  for (int j = 0; j < segments; ++j)
+    mesh.triangles.push_back({0, ring_vertex(1, j), ring_vertex(1, j + 1)});
   for (int i = 1; i + 1 < rings; ++i) {
     for (int j = 0; j < segments; ++j) {
       // a b on parallel i, c d on parallel i + 1 (further south); (a, c, d) and (a, d, b) are
@@ -85,15 +93,18 @@ TriangleMesh uv_sphere(const SphereOptions& options) {
     }
   }
   for (int j = 0; j < segments; ++j)
-    mesh.triangles.push_back({ring_vertex(rings - 1, j), index(south), ring_vertex(rings - 1, j + 1)});
+    mesh.triangles.push_back(
+        {ring_vertex(rings - 1, j), index(south), ring_vertex(rings - 1, j + 1)});
   return mesh;
 }
 
 TriangleMesh box_grid(const BoxGridOptions& options) {
   const int cells[3] = {options.cells_x, options.cells_y, options.cells_z};
   for (int k = 0; k < 3; ++k) {
-    require(positive(options.size[k]), "box_grid", "size must be positive, got " + std::to_string(options.size[k]));
-    require(cells[k] >= 1, "box_grid", "cell counts must be at least 1, got " + std::to_string(cells[k]));
+    require(positive(options.size[k]), "box_grid",
+            "size must be positive, got " + std::to_string(options.size[k]));
+    require(cells[k] >= 1, "box_grid",
+            "cell counts must be at least 1, got " + std::to_string(cells[k]));
   }
   // The surface vertices are the boundary nodes of the (cx+1)(cy+1)(cz+1) lattice; each gets its
   // id the first time a face uses it, so faces meeting at an edge share the edge's vertices.
@@ -127,7 +138,8 @@ TriangleMesh box_grid(const BoxGridOptions& options) {
             c[b] = j + dj;
             return vertex(c[0], c[1], c[2]);
           };
-          const std::uint32_t p00 = node(0, 0), p10 = node(1, 0), p11 = node(1, 1), p01 = node(0, 1);
+          const std::uint32_t p00 = node(0, 0), p10 = node(1, 0), p11 = node(1, 1),
+                              p01 = node(0, 1);
           mesh.triangles.push_back({p00, p10, p11});
           mesh.triangles.push_back({p00, p11, p01});
         }
@@ -142,11 +154,16 @@ TriangleMesh box_grid(const BoxGridOptions& options) {
 }
 
 TriangleMesh cylinder(const CylinderOptions& options) {
-  require(positive(options.radius), "cylinder", "radius must be positive, got " + std::to_string(options.radius));
-  require(positive(options.height), "cylinder", "height must be positive, got " + std::to_string(options.height));
-  require(options.segments >= 3, "cylinder", "segments must be at least 3, got " + std::to_string(options.segments));
-  require(options.stacks >= 1, "cylinder", "stacks must be at least 1, got " + std::to_string(options.stacks));
-  require(options.cap_rings >= 1, "cylinder", "cap_rings must be at least 1, got " + std::to_string(options.cap_rings));
+  require(positive(options.radius), "cylinder",
+          "radius must be positive, got " + std::to_string(options.radius));
+  require(positive(options.height), "cylinder",
+          "height must be positive, got " + std::to_string(options.height));
+  require(options.segments >= 3, "cylinder",
+          "segments must be at least 3, got " + std::to_string(options.segments));
+  require(options.stacks >= 1, "cylinder",
+          "stacks must be at least 1, got " + std::to_string(options.stacks));
+  require(options.cap_rings >= 1, "cylinder",
+          "cap_rings must be at least 1, got " + std::to_string(options.cap_rings));
   const AxisFrame f = axis_frame(options.axis);
   const int segments = options.segments, stacks = options.stacks, cap_rings = options.cap_rings;
 
@@ -158,7 +175,8 @@ TriangleMesh cylinder(const CylinderOptions& options) {
     for (int j = 0; j < segments; ++j) {
       const double phi = 2.0 * kPi * j / segments;
       const Vec3 radial = std::cos(phi) * f.e1 + std::sin(phi) * f.e2;
-      positions.push_back(options.center + (t - 0.5) * options.height * f.e3 + s * options.radius * radial);
+      positions.push_back(options.center + (t - 0.5) * options.height * f.e3 +
+                          s * options.radius * radial);
       uvs.emplace_back(double(j) / segments, t);
     }
     return first;
@@ -168,7 +186,9 @@ TriangleMesh cylinder(const CylinderOptions& options) {
     uvs.emplace_back(0.0, t);
     return positions.size() - 1;
   };
-  auto at = [&](std::size_t ring, int j) { return index(ring + static_cast<std::size_t>(j % segments)); };
+  auto at = [&](std::size_t ring, int j) {
+    return index(ring + static_cast<std::size_t>(j % segments));
+  };
 
   TriangleMesh mesh;
   // Side: rings from the bottom (t = 0) to the top (t = 1); with east × up outward, the quad
@@ -192,7 +212,8 @@ TriangleMesh cylinder(const CylinderOptions& options) {
     for (int m = cap_rings - 1; m >= 1; --m) {
       const std::size_t inner = add_ring(t, double(m) / cap_rings);
       for (int j = 0; j < segments; ++j) {
-        const std::uint32_t o0 = at(outer, j), o1 = at(outer, j + 1), i0 = at(inner, j), i1 = at(inner, j + 1);
+        const std::uint32_t o0 = at(outer, j), o1 = at(outer, j + 1), i0 = at(inner, j),
+                            i1 = at(inner, j + 1);
         if (top) {
           mesh.triangles.push_back({i0, o0, o1});
           mesh.triangles.push_back({i0, o1, i1});

@@ -3,9 +3,9 @@
 #include "warpkit/render/render.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 #include <fenv.h>
 
 #include <Eigen/Geometry>
@@ -27,27 +27,32 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180.0;
-constexpr int kMaxSide = 16384;            // OSMESA_MAX_WIDTH / HEIGHT of Mesa's llvmpipe
-constexpr double kMaxSamples = 40.0e6;     // supersampled pixels, bounds the buffers to ~320 MB
-constexpr double kOverlayDepthBias = 0.01; // overlays pulled towards the eye by this fraction of the view height
+constexpr int kMaxSide = 16384;         // OSMESA_MAX_WIDTH / HEIGHT of Mesa's llvmpipe
+constexpr double kMaxSamples = 40.0e6;  // supersampled pixels, bounds the buffers to ~320 MB
+constexpr double kOverlayDepthBias =
+    0.01;  // overlays pulled towards the eye by this fraction of the view height
 constexpr double kHiddenOverlayAlpha = 0.28;
 
 void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument("render: " + message);
 }
 
-bool finite(const Vec3& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
+bool finite(const Vec3& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+}
 
 void validate(const RenderOptions& o) {
   require(o.width >= 1 && o.width <= kMaxSide && o.height >= 1 && o.height <= kMaxSide,
-          "size must be within 1..16384 pixels, got " + std::to_string(o.width) + "x" + std::to_string(o.height));
+          "size must be within 1..16384 pixels, got " + std::to_string(o.width) + "x" +
+              std::to_string(o.height));
   require(o.supersampling >= 1 && o.supersampling <= 4,
           "supersampling must be within 1..4, got " + std::to_string(o.supersampling));
   require(std::isfinite(o.field_of_view) && o.field_of_view > 0.0 && o.field_of_view < 120.0,
           "field_of_view must be within (0, 120) degrees, got " + std::to_string(o.field_of_view));
   require(std::isfinite(o.margin) && o.margin >= 0.0 && o.margin <= 0.4,
           "margin must be within [0, 0.4], got " + std::to_string(o.margin));
-  require(std::isfinite(o.azimuth) && std::isfinite(o.elevation), "azimuth and elevation must be finite");
+  require(std::isfinite(o.azimuth) && std::isfinite(o.elevation),
+          "azimuth and elevation must be finite");
 }
 
 // ---------------------------------------------------------------- camera
@@ -67,19 +72,30 @@ struct Orientation {
 Orientation orientation(const RenderOptions& o) {
   double azimuth = 0.0, elevation = 0.0;  // degrees
   switch (o.view) {
-    case View::iso: azimuth = 45.0, elevation = std::atan(1.0 / std::sqrt(2.0)) / kDegree; break;
-    case View::front: break;
-    case View::side: azimuth = 90.0; break;
-    case View::top: elevation = 90.0; break;
-    case View::orbit: azimuth = o.azimuth, elevation = std::clamp(o.elevation, -90.0, 90.0); break;
+    case View::iso:
+      azimuth = 45.0, elevation = std::atan(1.0 / std::sqrt(2.0)) / kDegree;
+      break;
+    case View::front:
+      break;
+    case View::side:
+      azimuth = 90.0;
+      break;
+    case View::top:
+      elevation = 90.0;
+      break;
+    case View::orbit:
+      azimuth = o.azimuth, elevation = std::clamp(o.elevation, -90.0, 90.0);
+      break;
   }
   const auto [r, u, t] = model_frame(o.up);
   const double az = azimuth * kDegree, el = elevation * kDegree;
   Orientation result;
-  result.to_eye = (std::cos(el) * (std::sin(az) * r + std::cos(az) * t) + std::sin(el) * u).normalized();
+  result.to_eye =
+      (std::cos(el) * (std::sin(az) * r + std::cos(az) * t) + std::sin(el) * u).normalized();
   const Vec3 across = u.cross(result.to_eye);
   // Looking straight down or up the image right is the azimuth's tangent direction.
-  result.right = across.norm() > 1e-6 ? across.normalized() : Vec3(std::cos(az) * r - std::sin(az) * t);
+  result.right =
+      across.norm() > 1e-6 ? across.normalized() : Vec3(std::cos(az) * r - std::sin(az) * t);
   result.up = result.to_eye.cross(result.right).normalized();
   return result;
 }
@@ -111,7 +127,8 @@ Camera fit(const std::vector<const Scene*>& scenes, const RenderOptions& o) {
   validate(o);
   std::vector<FitPoint> points;
   for (const Scene* s : scenes) gather(*s, points);
-  require(!points.empty(), "the scene draws nothing (no mesh vertices, overlay points or influence regions)");
+  require(!points.empty(),
+          "the scene draws nothing (no mesh vertices, overlay points or influence regions)");
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const FitPoint& f : points) {
     lo = lo.cwiseMin(f.p - Vec3::Constant(f.radius));
@@ -130,9 +147,11 @@ Camera fit(const std::vector<const Scene*>& scenes, const RenderOptions& o) {
   double z_lo = x_lo, z_hi = -x_lo;
   for (const FitPoint& f : points) {
     const Vec3 q = f.p - centre;
-    x_lo = std::min(x_lo, q.dot(v.right) - f.radius), x_hi = std::max(x_hi, q.dot(v.right) + f.radius);
+    x_lo = std::min(x_lo, q.dot(v.right) - f.radius),
+    x_hi = std::max(x_hi, q.dot(v.right) + f.radius);
     y_lo = std::min(y_lo, q.dot(v.up) - f.radius), y_hi = std::max(y_hi, q.dot(v.up) + f.radius);
-    z_lo = std::min(z_lo, q.dot(v.to_eye) - f.radius), z_hi = std::max(z_hi, q.dot(v.to_eye) + f.radius);
+    z_lo = std::min(z_lo, q.dot(v.to_eye) - f.radius),
+    z_hi = std::max(z_hi, q.dot(v.to_eye) + f.radius);
   }
   const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
   const double aspect = double(o.width) / o.height;
@@ -153,7 +172,8 @@ Camera fit(const std::vector<const Scene*>& scenes, const RenderOptions& o) {
     const double tan_v = std::tan(0.5 * o.field_of_view * kDegree), tan_h = tan_v * aspect;
     for (const FitPoint& f : points) {
       const Vec3 q = f.p - centre;
-      const double x = std::abs(q.dot(v.right) - cx) + f.radius, y = std::abs(q.dot(v.up) - cy) + f.radius;
+      const double x = std::abs(q.dot(v.right) - cx) + f.radius,
+                   y = std::abs(q.dot(v.up) - cy) + f.radius;
       const double z = q.dot(v.to_eye) + f.radius;
       distance = std::max({distance, z + x / (tan_h * fill), z + y / (tan_v * fill)});
     }
@@ -175,8 +195,9 @@ double tan_half_fov(const Camera& c) { return std::tan(0.5 * c.field_of_view * k
 /// Normalised device depth in [−1, 1] of a point `depth` in front of the eye (glFrustum / glOrtho).
 double ndc_depth(const Camera& c, double depth) {
   const double n = c.near, f = c.far;
-  const double z = c.projection == Projection::perspective ? (f + n) / (f - n) - 2.0 * f * n / ((f - n) * depth)
-                                                           : (2.0 * depth - f - n) / (f - n);
+  const double z = c.projection == Projection::perspective
+                       ? (f + n) / (f - n) - 2.0 * f * n / ((f - n) * depth)
+                       : (2.0 * depth - f - n) / (f - n);
   return std::clamp(z, -1.0, 1.0);
 }
 
@@ -198,15 +219,24 @@ class FloatingPointHold {
 class Context {
  public:
   Context(int width, int height) : buffer_(static_cast<std::size_t>(4) * width * height) {
-    const int attributes[] = {OSMESA_FORMAT,  OSMESA_RGBA,          OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
-                              OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_STENCIL_BITS,
+                              8,
+                              OSMESA_PROFILE,
+                              OSMESA_COMPAT_PROFILE,
+                              0};
     context_ = OSMesaCreateContextAttribs(attributes, nullptr);
     if (!context_)
-      throw Error("render: OSMesa could not create an off-screen OpenGL context (Mesa llvmpipe, libosmesa6)");
+      throw Error(
+          "render: OSMesa could not create an off-screen OpenGL context (Mesa llvmpipe, "
+          "libosmesa6)");
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width, height)) {
       OSMesaDestroyContext(context_);
-      throw Error("render: OSMesa could not bind a " + std::to_string(width) + "x" + std::to_string(height) +
-                  " buffer");
+      throw Error("render: OSMesa could not bind a " + std::to_string(width) + "x" +
+                  std::to_string(height) + " buffer");
     }
   }
   ~Context() {
@@ -320,16 +350,16 @@ void check_indices(const TriangleMesh& mesh) {
   const std::size_t count = mesh.vertex_count();
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::uint32_t i : mesh.triangles[t])
-      require(i < count, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(i) + " of " +
-                             std::to_string(count));
+      require(i < count, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(i) +
+                             " of " + std::to_string(count));
 }
 
 /// Indexed arrays with the mesh's vertex normals (or angle-weighted ones when it has none).
 GlMesh gl_mesh(const TriangleMesh& mesh, const Vec3& origin) {
   const std::size_t count = mesh.vertex_count();
   require(mesh.normals.rows() == 0 || static_cast<std::size_t>(mesh.normals.rows()) == count,
-          "mesh normals must be V×3 or empty, got " + std::to_string(mesh.normals.rows()) + " rows for " +
-              std::to_string(count) + " vertices");
+          "mesh normals must be V×3 or empty, got " + std::to_string(mesh.normals.rows()) +
+              " rows for " + std::to_string(count) + " vertices");
   check_indices(mesh);
   const PointMatrix computed = mesh.normals.rows() == 0 ? vertex_normals(mesh) : PointMatrix();
   const PointMatrix& normals = mesh.normals.rows() == 0 ? computed : mesh.normals;
@@ -338,7 +368,8 @@ GlMesh gl_mesh(const TriangleMesh& mesh, const Vec3& origin) {
   g.normals.resize(3 * count);
   for (std::size_t v = 0; v < count; ++v) {
     for (int k = 0; k < 3; ++k) {
-      g.positions[3 * v + k] = static_cast<float>(mesh.positions(static_cast<Eigen::Index>(v), k) - origin[k]);
+      g.positions[3 * v + k] =
+          static_cast<float>(mesh.positions(static_cast<Eigen::Index>(v), k) - origin[k]);
       g.normals[3 * v + k] = static_cast<float>(normals(static_cast<Eigen::Index>(v), k));
     }
   }
@@ -358,7 +389,8 @@ GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crea
   std::vector<std::size_t> start(count + 1, 0);
   for (std::size_t t = 0; t < triangles; ++t) {
     const auto& tri = mesh.triangles[t];
-    const Vec3 x[3] = {mesh.positions.row(tri[0]).transpose(), mesh.positions.row(tri[1]).transpose(),
+    const Vec3 x[3] = {mesh.positions.row(tri[0]).transpose(),
+                       mesh.positions.row(tri[1]).transpose(),
                        mesh.positions.row(tri[2]).transpose()};
     const Vec3 cross = (x[1] - x[0]).cross(x[2] - x[0]);
     const double length = cross.norm();
@@ -407,7 +439,8 @@ void draw(const GlMesh& g) {
   glEnableClientState(GL_NORMAL_ARRAY);
   glVertexPointer(3, GL_FLOAT, 0, g.positions.data());
   glNormalPointer(GL_FLOAT, 0, g.normals.data());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indices.size()), GL_UNSIGNED_INT, g.indices.data());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indices.size()), GL_UNSIGNED_INT,
+                 g.indices.data());
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
 }
@@ -460,7 +493,9 @@ std::vector<TriangleMesh> influence_meshes(const InfluenceRegion& region) {
   }
   for (std::size_t i = 0; i + 1 < n; ++i) {
     for (int j = 0; j < kAround; ++j) {
-      auto at = [&](std::size_t ring, int k) { return static_cast<std::uint32_t>(ring * kAround + (k % kAround)); };
+      auto at = [&](std::size_t ring, int k) {
+        return static_cast<std::uint32_t>(ring * kAround + (k % kAround));
+      };
       const std::uint32_t a = at(i, j), b = at(i, j + 1), cc = at(i + 1, j), d = at(i + 1, j + 1);
       tube.triangles.push_back({a, b, d});
       tube.triangles.push_back({a, d, cc});
@@ -486,16 +521,17 @@ class ScreenGeometry {
 
   /// Window position (pixels, y up) and NDC depth of a model point, pulled towards the eye.
   Vec3 window(const Vec3& p) const {
-    const Vec3 to_eye = camera_.projection == Projection::perspective ? Vec3((camera_.eye - p).normalized())
-                                                                      : Vec3(-camera_.forward());
+    const Vec3 to_eye = camera_.projection == Projection::perspective
+                            ? Vec3((camera_.eye - p).normalized())
+                            : Vec3(-camera_.forward());
     const Vec3 q = project(camera_, p + bias_ * to_eye);
     if (std::isnan(q.x())) return q;  // behind the eye
     return Vec3(q.x(), camera_.height - q.y(), ndc_depth(camera_, q.z()));
   }
 
   void set_colour(const Colour& c, double alpha) {
-    colour_ = {static_cast<float>(c.r * alpha), static_cast<float>(c.g * alpha), static_cast<float>(c.b * alpha),
-               static_cast<float>(alpha)};
+    colour_ = {static_cast<float>(c.r * alpha), static_cast<float>(c.g * alpha),
+               static_cast<float>(c.b * alpha), static_cast<float>(alpha)};
   }
 
   void disc(const Vec3& w, double radius) {
@@ -563,13 +599,15 @@ void begin_single_layer() {
 void end_single_layer() { glDisable(GL_STENCIL_TEST); }
 
 /// The polylines and markers, scaled to the supersampled buffer; `alpha` < 1 for the hidden pass.
-void draw_overlays(const Scene& scene, ScreenGeometry& geometry, double scale, double alpha, bool single_layer) {
+void draw_overlays(const Scene& scene, ScreenGeometry& geometry, double scale, double alpha,
+                   bool single_layer) {
   for (const Polyline& line : scene.polylines) {
     require(std::isfinite(line.width) && line.width >= 0.0, "polyline width must be ≥ 0");
     const double half_width = 0.5 * line.width * scale;
     geometry.set_colour(line.colour, alpha);
     std::vector<Vec3> w;
-    for (Eigen::Index i = 0; i < line.points.rows(); ++i) w.push_back(geometry.window(line.points.row(i).transpose()));
+    for (Eigen::Index i = 0; i < line.points.rows(); ++i)
+      w.push_back(geometry.window(line.points.row(i).transpose()));
     for (std::size_t i = 0; i < w.size(); ++i) {
       geometry.disc(w[i], half_width);
       if (i + 1 < w.size()) geometry.segment(w[i], w[i + 1], half_width);
@@ -579,7 +617,8 @@ void draw_overlays(const Scene& scene, ScreenGeometry& geometry, double scale, d
     if (single_layer) end_single_layer();
   }
   for (const PointMarkers& markers : scene.points) {
-    require(std::isfinite(markers.diameter) && markers.diameter >= 0.0, "marker diameter must be ≥ 0");
+    require(std::isfinite(markers.diameter) && markers.diameter >= 0.0,
+            "marker diameter must be ≥ 0");
     const double radius = 0.5 * markers.diameter * scale;
     const Colour rim{0.55 * markers.colour.r, 0.55 * markers.colour.g, 0.55 * markers.colour.b};
     for (int layer = 0; layer < (single_layer ? 1 : 2); ++layer) {
@@ -598,9 +637,13 @@ void load_matrices(const Camera& c) {
   // Eye space: x = right, y = up, z = towards the viewer; model points relative to the target.
   const Vec3 back = -c.forward();
   const Vec3 eye = c.eye - c.target;
-  const double view[16] = {c.right.x(), c.up.x(), back.x(), 0.0, c.right.y(), c.up.y(), back.y(), 0.0,
-                           c.right.z(), c.up.z(), back.z(), 0.0, -c.right.dot(eye), -c.up.dot(eye), -back.dot(eye),
-                           1.0};
+  // clang-format off
+  const double view[16] = {  // column-major: the rows of the rotation are right, up, back
+      c.right.x(), c.up.x(), back.x(), 0.0,
+      c.right.y(), c.up.y(), back.y(), 0.0,
+      c.right.z(), c.up.z(), back.z(), 0.0,
+      -c.right.dot(eye), -c.up.dot(eye), -back.dot(eye), 1.0};
+  // clang-format on
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   const double aspect = double(c.width) / c.height;
@@ -608,7 +651,8 @@ void load_matrices(const Camera& c) {
     const double top = c.near * tan_half_fov(c);
     glFrustum(-top * aspect, top * aspect, -top, top, c.near, c.far);
   } else {
-    glOrtho(-c.half_height * aspect, c.half_height * aspect, -c.half_height, c.half_height, c.near, c.far);
+    glOrtho(-c.half_height * aspect, c.half_height * aspect, -c.half_height, c.half_height, c.near,
+            c.far);
   }
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view);
@@ -622,7 +666,8 @@ void load_identity() {
 }
 
 /// Box-filters the s×s samples of each pixel (premultiplied) and composites over the background.
-Image resolve(const std::vector<std::uint8_t>& samples, int width, int height, int s, const RenderOptions& o) {
+Image resolve(const std::vector<std::uint8_t>& samples, int width, int height, int s,
+              const RenderOptions& o) {
   Image image(width, height);
   const int sample_width = width * s, sample_height = height * s;
   const double count = double(s) * s;
@@ -635,7 +680,8 @@ Image resolve(const std::vector<std::uint8_t>& samples, int width, int height, i
       unsigned sum[4] = {0, 0, 0, 0};
       for (int j = 0; j < s; ++j) {
         const int row = sample_height - 1 - (y * s + j);  // GL rows run bottom to top
-        const std::uint8_t* p = &samples[4 * (static_cast<std::size_t>(row) * sample_width + x * s)];
+        const std::uint8_t* p =
+            &samples[4 * (static_cast<std::size_t>(row) * sample_width + x * s)];
         for (int i = 0; i < s; ++i)
           for (int k = 0; k < 4; ++k) sum[k] += p[4 * i + k];
       }
@@ -649,7 +695,8 @@ Image resolve(const std::vector<std::uint8_t>& samples, int width, int height, i
           value = sum[k] / count + 255.0 * background[k] * (1.0 - alpha);
         out[k] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
       }
-      out[3] = o.transparent_background ? static_cast<std::uint8_t>(std::lround(255.0 * alpha)) : 255;
+      out[3] =
+          o.transparent_background ? static_cast<std::uint8_t>(std::lround(255.0 * alpha)) : 255;
     }
   }
   return image;
@@ -710,18 +757,23 @@ Vec3 project(const Camera& c, const Vec3& point) {
 }
 
 void parse_view(const std::string& text, RenderOptions& options) {
-  if (text == "iso") options.view = View::iso;
-  else if (text == "front") options.view = View::front;
-  else if (text == "side") options.view = View::side;
-  else if (text == "top") options.view = View::top;
+  if (text == "iso")
+    options.view = View::iso;
+  else if (text == "front")
+    options.view = View::front;
+  else if (text == "side")
+    options.view = View::side;
+  else if (text == "top")
+    options.view = View::top;
   else {
     std::istringstream in(text);
     in.imbue(std::locale::classic());
     double azimuth = 0.0, elevation = 0.0;
     char comma = 0;
-    if (!(in >> azimuth >> comma >> elevation) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(azimuth) ||
-        !std::isfinite(elevation))
-      throw std::invalid_argument("view \"" + text + "\": expected iso, front, side, top or AZIMUTH,ELEVATION in degrees");
+    if (!(in >> azimuth >> comma >> elevation) || comma != ',' || !(in >> std::ws).eof() ||
+        !std::isfinite(azimuth) || !std::isfinite(elevation))
+      throw std::invalid_argument(
+          "view \"" + text + "\": expected iso, front, side, top or AZIMUTH,ELEVATION in degrees");
     options.view = View::orbit;
     options.azimuth = azimuth;
     options.elevation = elevation;
@@ -732,21 +784,27 @@ void parse_size(const std::string& text, RenderOptions& options) {
   std::istringstream in(text);
   long width = 0, height = 0;
   char times = 0;
-  if (!(in >> width >> times >> height) || (times != 'x' && times != 'X') || !(in >> std::ws).eof() || width < 1 ||
-      height < 1 || width > kMaxSide || height > kMaxSide || text.find_first_of("+-") != std::string::npos)
-    throw std::invalid_argument("size \"" + text + "\": expected WIDTHxHEIGHT in pixels, each 1..16384");
+  if (!(in >> width >> times >> height) || (times != 'x' && times != 'X') ||
+      !(in >> std::ws).eof() || width < 1 || height < 1 || width > kMaxSide || height > kMaxSide ||
+      text.find_first_of("+-") != std::string::npos)
+    throw std::invalid_argument("size \"" + text +
+                                "\": expected WIDTHxHEIGHT in pixels, each 1..16384");
   options.width = static_cast<int>(width);
   options.height = static_cast<int>(height);
 }
 
-Camera fit_camera(const Scene& scene, const RenderOptions& options) { return fit({&scene}, options); }
+Camera fit_camera(const Scene& scene, const RenderOptions& options) {
+  return fit({&scene}, options);
+}
 
 void check_renderer() {
   FloatingPointHold hold;
   const Context context(1, 1);
 }
 
-Image render(const Scene& scene, const RenderOptions& options) { return render(scene, fit_camera(scene, options), options); }
+Image render(const Scene& scene, const RenderOptions& options) {
+  return render(scene, fit_camera(scene, options), options);
+}
 
 Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& options) {
   validate(options);
@@ -771,9 +829,11 @@ Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& o
   }
   std::vector<std::vector<GlMesh>> influences;
   for (const InfluenceRegion& r : scene.influences) {
-    require(std::isfinite(r.opacity) && r.opacity >= 0.0 && r.opacity <= 1.0, "influence opacity must be in [0, 1]");
+    require(std::isfinite(r.opacity) && r.opacity >= 0.0 && r.opacity <= 1.0,
+            "influence opacity must be in [0, 1]");
     influences.emplace_back();
-    for (const TriangleMesh& m : influence_meshes(r)) influences.back().push_back(gl_mesh(m, camera.target));
+    for (const TriangleMesh& m : influence_meshes(r))
+      influences.back().push_back(gl_mesh(m, camera.target));
   }
 
   FloatingPointHold hold;

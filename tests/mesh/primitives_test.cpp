@@ -31,11 +31,14 @@ void expect_closed_oriented_sphere_topology(const TriangleMesh& mesh) {
     }
   }
   for (const auto& [edge, count] : directed) {
-    EXPECT_EQ(count, 1) << "directed edge " << edge.first << "->" << edge.second << " repeated (orientation flip)";
+    EXPECT_EQ(count, 1) << "directed edge " << edge.first << "->" << edge.second
+                        << " repeated (orientation flip)";
     const auto reverse = directed.find({edge.second, edge.first});
-    EXPECT_TRUE(reverse != directed.end()) << "edge " << edge.first << "-" << edge.second << " is a boundary edge";
+    EXPECT_TRUE(reverse != directed.end())
+        << "edge " << edge.first << "-" << edge.second << " is a boundary edge";
   }
-  for (std::size_t v = 0; v < used.size(); ++v) EXPECT_GT(used[v], 0) << "vertex " << v << " unused";
+  for (std::size_t v = 0; v < used.size(); ++v)
+    EXPECT_GT(used[v], 0) << "vertex " << v << " unused";
   const long long vertices = static_cast<long long>(mesh.vertex_count());
   const long long edges = static_cast<long long>(directed.size()) / 2;
   const long long faces = static_cast<long long>(mesh.triangles.size());
@@ -45,7 +48,8 @@ void expect_closed_oriented_sphere_topology(const TriangleMesh& mesh) {
 double signed_volume(const TriangleMesh& mesh) {
   double six_volume = 0.0;
   for (const auto& t : mesh.triangles) {
-    const Vec3 a = mesh.positions.row(t[0]), b = mesh.positions.row(t[1]), c = mesh.positions.row(t[2]);
+    const Vec3 a = mesh.positions.row(t[0]), b = mesh.positions.row(t[1]),
+               c = mesh.positions.row(t[2]);
     six_volume += a.dot(b.cross(c));
   }
   return six_volume / 6.0;
@@ -65,7 +69,8 @@ double uv_sphere_polyhedron_volume(double r, int rings, int n) {
   double volume = 0.0;
   for (int i = 0; i < rings; ++i) {
     const double t0 = kPi * i / rings, t1 = kPi * (i + 1) / rings;
-    const double rho0 = r * std::sin(t0), rho1 = r * std::sin(t1), h = r * (std::cos(t0) - std::cos(t1));
+    const double rho0 = r * std::sin(t0), rho1 = r * std::sin(t1),
+                 h = r * (std::cos(t0) - std::cos(t1));
     volume += h / 3.0 * k * (rho0 * rho0 + rho0 * rho1 + rho1 * rho1);
   }
   return volume;
@@ -88,7 +93,8 @@ TEST(PrimitivesTest, sphere_volume_matches_polyhedron_closed_form) {
   options.rings = 12;
   options.segments = 20;
   const TriangleMesh mesh = uv_sphere(options);
-  const double expected = uv_sphere_polyhedron_volume(options.radius, options.rings, options.segments);
+  const double expected =
+      uv_sphere_polyhedron_volume(options.radius, options.rings, options.segments);
   EXPECT_NEAR(signed_volume(mesh), expected, kExactTolerance * expected);
 }
 
@@ -113,11 +119,13 @@ TEST(PrimitivesTest, sphere_normals_are_exact_radial_units) {
   ASSERT_EQ(mesh.uvs.rows(), mesh.positions.rows());
   for (Eigen::Index v = 0; v < mesh.positions.rows(); ++v) {
     const Vec3 radial = (mesh.positions.row(v).transpose() - options.center) / options.radius;
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(mesh.normals(v, k), radial[k], kUnitTolerance) << "vertex " << v;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(mesh.normals(v, k), radial[k], kUnitTolerance) << "vertex " << v;
     EXPECT_GE(mesh.uvs(v, 0), 0.0) << "vertex " << v;
     EXPECT_LT(mesh.uvs(v, 0), 1.0) << "vertex " << v;
   }
-  EXPECT_NEAR(mesh.positions(0, 1), options.center.y() + options.radius, kUnitTolerance) << "north pole on +y";
+  EXPECT_NEAR(mesh.positions(0, 1), options.center.y() + options.radius, kUnitTolerance)
+      << "north pole on +y";
 }
 
 TEST(PrimitivesTest, box_is_closed_oriented_with_exact_volume) {
@@ -154,8 +162,8 @@ TEST(PrimitivesTest, cylinder_is_closed_oriented_with_prism_volume) {
     const TriangleMesh mesh = cylinder(options);
     expect_closed_oriented_sphere_topology(mesh);
     // The side vertices lie on the circle and the caps are planar: a regular n-gon prism.
-    const double expected = options.height * 0.5 * options.segments * options.radius * options.radius *
-                            std::sin(2.0 * kPi / options.segments);
+    const double expected = options.height * 0.5 * options.segments * options.radius *
+                            options.radius * std::sin(2.0 * kPi / options.segments);
     EXPECT_NEAR(signed_volume(mesh), expected, kExactTolerance * expected) << "axis " << int(axis);
     expect_unit_normals(mesh);
   }
@@ -169,7 +177,8 @@ TEST(PrimitivesTest, cylinder_side_normals_are_radial) {
   for (Eigen::Index v = options.segments; v < options.stacks * options.segments; ++v) {
     const Vec3 p = mesh.positions.row(v);
     const Vec3 radial = Vec3(p.x(), p.y(), 0.0) / options.radius;
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(mesh.normals(v, k), radial[k], kUnitTolerance) << "vertex " << v;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(mesh.normals(v, k), radial[k], kUnitTolerance) << "vertex " << v;
   }
 }
 
@@ -183,7 +192,8 @@ TEST(PrimitivesTest, vertex_normals_of_a_tetrahedron_point_outwards) {
   // By symmetry each vertex normal is the vertex direction.
   for (Eigen::Index v = 0; v < 4; ++v) {
     const Vec3 expected = mesh.positions.row(v).normalized();
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(normals(v, k), expected[k], kUnitTolerance) << "vertex " << v;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(normals(v, k), expected[k], kUnitTolerance) << "vertex " << v;
   }
 }
 

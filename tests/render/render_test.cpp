@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "warpkit/mesh/primitives.h"
 
@@ -56,11 +56,14 @@ double coverage(const Image& image, int x0, int x1) {
   return sum;
 }
 
-void expect_colour(const Image& image, int x, int y, double r, double g, double b, const std::string& what) {
+void expect_colour(const Image& image, int x, int y, double r, double g, double b,
+                   const std::string& what) {
   const std::uint8_t* p = image.pixel(x, y);
-  const int expected[3] = {int(std::lround(255 * r)), int(std::lround(255 * g)), int(std::lround(255 * b))};
+  const int expected[3] = {int(std::lround(255 * r)), int(std::lround(255 * g)),
+                           int(std::lround(255 * b))};
   for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(int(p[k]), expected[k], kColourTolerance) << what << " at (" << x << ", " << y << ") channel " << k;
+    EXPECT_NEAR(int(p[k]), expected[k], kColourTolerance)
+        << what << " at (" << x << ", " << y << ") channel " << k;
 }
 
 TEST(RenderTest, sphere_silhouette_matches_projected_disc_perspective) {
@@ -78,7 +81,8 @@ TEST(RenderTest, sphere_silhouette_matches_projected_disc_perspective) {
   const Image image = render(scene, options);
   ASSERT_EQ(image.width, options.width);
   ASSERT_EQ(image.height, options.height);
-  EXPECT_NEAR(coverage(image, 0, image.width), expected, kAreaTolerance * expected) << "disc radius " << rho << " px";
+  EXPECT_NEAR(coverage(image, 0, image.width), expected, kAreaTolerance * expected)
+      << "disc radius " << rho << " px";
   EXPECT_GT(rho, 0.35 * options.height) << "the fit should fill most of the height";
 }
 
@@ -91,7 +95,8 @@ TEST(RenderTest, sphere_silhouette_matches_projected_disc_orthographic) {
   const Camera camera = fit_camera(scene, options);
   const double rho = radius / camera.half_height * 0.5 * options.height;
   const double expected = kPi * rho * rho;
-  EXPECT_NEAR(coverage(render(scene, options), 0, options.width), expected, kAreaTolerance * expected);
+  EXPECT_NEAR(coverage(render(scene, options), 0, options.width), expected,
+              kAreaTolerance * expected);
 }
 
 TEST(RenderTest, background_gradient_at_the_corners) {
@@ -129,8 +134,8 @@ TEST(RenderTest, overlay_colour_where_the_polyline_projects) {
     for (double t : {0.0, 0.5}) {
       const Vec3 p = (1 - t) * arc.row(i).transpose() + t * arc.row(i + 1).transpose();
       const Vec3 q = project(camera, p);
-      expect_colour(image, int(q.x()), int(q.y()), 0.0, 0.8, 0.2, "polyline point " + std::to_string(i) + "+" +
-                                                                       std::to_string(t));
+      expect_colour(image, int(q.x()), int(q.y()), 0.0, 0.8, 0.2,
+                    "polyline point " + std::to_string(i) + "+" + std::to_string(t));
     }
   }
 }
@@ -153,7 +158,8 @@ TEST(RenderTest, hidden_overlay_is_faint_visible_overlay_is_full) {
   Scene bare = scene;
   bare.polylines.clear();
   const Image reference = render(bare, camera, options);
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(hidden.pixel(x, y)[k], reference.pixel(x, y)[k]) << "channel " << k;
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(hidden.pixel(x, y)[k], reference.pixel(x, y)[k]) << "channel " << k;
 
   options.show_hidden_overlays = true;
   const Image faint = render(scene, camera, options);
@@ -191,8 +197,10 @@ TEST(RenderTest, compare_doubles_the_width_with_one_camera) {
   ASSERT_EQ(image.width, 2 * options.width);
   ASSERT_EQ(image.height, options.height);
   const double half = options.width;
-  EXPECT_GT(coverage(image, 0, options.width), 0.05 * half * options.height) << "left half is empty";
-  EXPECT_GT(coverage(image, options.width, 2 * options.width), 0.05 * half * options.height) << "right half empty";
+  EXPECT_GT(coverage(image, 0, options.width), 0.05 * half * options.height)
+      << "left half is empty";
+  EXPECT_GT(coverage(image, options.width, 2 * options.width), 0.05 * half * options.height)
+      << "right half empty";
   // Same camera: the right sphere sits 2.5 units right of the left one, so its disc is centred
   // right of the left disc's centre (each measured in its own half).
   auto centroid_x = [&](int x0) {
@@ -210,7 +218,8 @@ TEST(RenderTest, compare_doubles_the_width_with_one_camera) {
   for (int y = 0; y < same.height; ++y)
     for (int x = 0; x < options.width; ++x)
       for (int k = 0; k < 4; ++k)
-        ASSERT_EQ(same.pixel(x, y)[k], same.pixel(x + options.width, y)[k]) << "pixel (" << x << ", " << y << ")";
+        ASSERT_EQ(same.pixel(x, y)[k], same.pixel(x + options.width, y)[k])
+            << "pixel (" << x << ", " << y << ")";
 }
 
 TEST(RenderTest, fitted_camera_frames_every_point_within_the_margins) {
@@ -231,16 +240,20 @@ TEST(RenderTest, fitted_camera_frames_every_point_within_the_margins) {
       const auto& p = scene.meshes[0].mesh.positions;
       for (Eigen::Index i = 0; i < p.rows(); ++i) {
         const Vec3 q = project(camera, p.row(i).transpose());
-        const double u = std::abs(q.x() - 0.5 * options.width) / (0.5 * options.width * (1 - 2 * options.margin));
-        const double v = std::abs(q.y() - 0.5 * options.height) / (0.5 * options.height * (1 - 2 * options.margin));
+        const double u = std::abs(q.x() - 0.5 * options.width) /
+                         (0.5 * options.width * (1 - 2 * options.margin));
+        const double v = std::abs(q.y() - 0.5 * options.height) /
+                         (0.5 * options.height * (1 - 2 * options.margin));
         EXPECT_LE(u, 1.0 + kFitTolerance) << "vertex " << i << " view " << int(view);
         EXPECT_LE(v, 1.0 + kFitTolerance) << "vertex " << i << " view " << int(view);
         EXPECT_GT(q.z(), camera.near) << "vertex " << i;
         EXPECT_LT(q.z(), camera.far) << "vertex " << i;
         widest = std::max({widest, u, v});
       }
-      if (projection == Projection::orthographic) EXPECT_NEAR(widest, 1.0, kFitTolerance) << "view " << int(view);
-      else EXPECT_GT(widest, 0.9) << "view " << int(view);  // recentring leaves a little slack
+      if (projection == Projection::orthographic)
+        EXPECT_NEAR(widest, 1.0, kFitTolerance) << "view " << int(view);
+      else
+        EXPECT_GT(widest, 0.9) << "view " << int(view);  // recentring leaves a little slack
     }
   }
 }
@@ -257,7 +270,7 @@ TEST(RenderTest, views_follow_the_documented_axes) {
   EXPECT_GT(offset(View::front, Axis::y, Vec3::UnitX()).x(), 10.0);   // +x right
   EXPECT_LT(offset(View::front, Axis::y, Vec3::UnitY()).y(), -10.0);  // +y up
   EXPECT_LT(offset(View::side, Axis::y, Vec3::UnitZ()).x(), -10.0);   // from +x: +z to the left
-  EXPECT_GT(offset(View::top, Axis::y, Vec3::UnitZ()).y(), 10.0);     // from +y: front at the bottom
+  EXPECT_GT(offset(View::top, Axis::y, Vec3::UnitZ()).y(), 10.0);  // from +y: front at the bottom
   EXPECT_LT(offset(View::front, Axis::z, Vec3::UnitZ()).y(), -10.0);  // z-up: +z up
   EXPECT_GT(offset(View::front, Axis::z, Vec3::UnitX()).x(), 10.0);   // z-up: +x right
 }
@@ -270,12 +283,14 @@ TEST(RenderTest, crease_angle_shades_a_box_face_flat) {
   scene.meshes.push_back({box_grid(box)});
   RenderOptions options = small();
   options.projection = Projection::orthographic;  // one view direction: a flat face has one colour
-  auto spread = [&](const Image& image) {       // channel range over the front face's inner pixels
+  auto spread = [&](const Image& image) {  // channel range over the front face's inner pixels
     int lo = 255, hi = 0;
     const Camera camera = fit_camera(scene, options);
-    const Vec3 a = project(camera, Vec3(-0.95, 0.95, 1.0)), b = project(camera, Vec3(0.95, -0.95, 1.0));
+    const Vec3 a = project(camera, Vec3(-0.95, 0.95, 1.0)),
+               b = project(camera, Vec3(0.95, -0.95, 1.0));
     for (int y = int(a.y()) + 1; y < int(b.y()); ++y)
-      for (int x = int(a.x()) + 1; x < int(b.x()); ++x) lo = std::min<int>(lo, image.pixel(x, y)[0]), hi = std::max<int>(hi, image.pixel(x, y)[0]);
+      for (int x = int(a.x()) + 1; x < int(b.x()); ++x)
+        lo = std::min<int>(lo, image.pixel(x, y)[0]), hi = std::max<int>(hi, image.pixel(x, y)[0]);
     return hi - lo;
   };
   const int smooth = spread(render(scene, options));
@@ -300,15 +315,15 @@ TEST(RenderTest, docs_example_writes_a_png) {
   {
     // docs/rendering.md, verbatim but for the file name.
     using namespace warpkit;
-    PointMatrix rest(3, 3);                              // a rig curve, N×3
+    PointMatrix rest(3, 3);  // a rig curve, N×3
     rest << -1.0, 0.0, 1.1, 0.0, 0.5, 1.1, 1.0, 0.0, 1.1;
     PointMatrix moved = rest;
     moved(1, 2) += 0.5;
     render::Scene scene;
-    scene.meshes.push_back({uv_sphere({})});             // colour palette::object
-    scene.polylines.push_back(render::reference_curve(rest));   // thin grey
-    scene.polylines.push_back(render::deformed_curve(moved));   // orange
-    render::RenderOptions options;                       // 800×600, iso, antialiased
+    scene.meshes.push_back({uv_sphere({})});                   // colour palette::object
+    scene.polylines.push_back(render::reference_curve(rest));  // thin grey
+    scene.polylines.push_back(render::deformed_curve(moved));  // orange
+    render::RenderOptions options;                             // 800×600, iso, antialiased
     render::write_png(render::render(scene, options), path);
   }
   const Image image = read_png(path);
@@ -339,7 +354,8 @@ TEST(RenderTest, points_behind_a_given_camera_are_left_out) {
   Scene scene = sphere_scene();
   const RenderOptions options = small();
   const Camera camera = fit_camera(scene, options);
-  scene.polylines.push_back(deformed_curve(PointMatrix(camera.eye.transpose() - 5.0 * camera.forward().transpose())));
+  scene.polylines.push_back(
+      deformed_curve(PointMatrix(camera.eye.transpose() - 5.0 * camera.forward().transpose())));
   Scene bare = sphere_scene();
   EXPECT_EQ(render(scene, camera, options).rgba, render(bare, camera, options).rgba);
 }

@@ -28,8 +28,9 @@ struct SphereOptions {
 TriangleMesh uv_sphere(const SphereOptions& options);
 
 struct BoxGridOptions {
-  Vec3 center = Vec3::Zero();          ///< model units
-  Vec3 size = Vec3(0.5, 0.5, 3.0);     ///< edge lengths along x, y, z, model units (default: a bar along z)
+  Vec3 center = Vec3::Zero();  ///< model units
+  Vec3 size =
+      Vec3(0.5, 0.5, 3.0);  ///< edge lengths along x, y, z, model units (default: a bar along z)
   int cells_x = 4, cells_y = 4, cells_z = 24;  ///< grid cells along each edge, ≥ 1
 };
 
@@ -45,9 +46,9 @@ struct CylinderOptions {
   double radius = 0.5;         ///< model units
   double height = 3.0;         ///< length along `axis`, model units
   Axis axis = Axis::z;
-  int segments = 48;           ///< vertices around, ≥ 3
-  int stacks = 24;             ///< bands along the axis, ≥ 1
-  int cap_rings = 4;           ///< concentric bands on each cap, ≥ 1
+  int segments = 48;  ///< vertices around, ≥ 3
+  int stacks = 24;    ///< bands along the axis, ≥ 1
+  int cap_rings = 4;  ///< concentric bands on each cap, ≥ 1
 };
 
 /// A capped cylinder: the side subdivided into `stacks` bands (so a bend or taper along the axis

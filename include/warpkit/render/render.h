@@ -22,11 +22,11 @@ struct Colour {
 
 /// The colours of warpkit's pictures.
 namespace palette {
-inline constexpr Colour object{0.60, 0.69, 0.80};             ///< default mesh colour: soft blue clay
-inline constexpr Colour reference{0.42, 0.43, 0.46};          ///< reference (bind-time) rig: grey
-inline constexpr Colour deformed{0.97, 0.48, 0.05};           ///< deformed rig: orange
-inline constexpr Colour influence{0.98, 0.60, 0.22};          ///< radius-of-influence tubes and spheres
-inline constexpr Colour wire_frame{0.16, 0.19, 0.24};         ///< mesh edges with RenderOptions::wire_frame
+inline constexpr Colour object{0.60, 0.69, 0.80};      ///< default mesh colour: soft blue clay
+inline constexpr Colour reference{0.42, 0.43, 0.46};   ///< reference (bind-time) rig: grey
+inline constexpr Colour deformed{0.97, 0.48, 0.05};    ///< deformed rig: orange
+inline constexpr Colour influence{0.98, 0.60, 0.22};   ///< radius-of-influence tubes and spheres
+inline constexpr Colour wire_frame{0.16, 0.19, 0.24};  ///< mesh edges (RenderOptions::wire_frame)
 inline constexpr Colour background_top{0.985, 0.987, 0.992};  ///< light background, top row
 inline constexpr Colour background_bottom{0.86, 0.88, 0.91};  ///< light background, bottom row
 }  // namespace palette
@@ -44,26 +44,26 @@ struct SceneMesh {
 
 /// A 3D polyline drawn over the meshes (a rig curve): round joins and ends, flat colour.
 struct Polyline {
-  PointMatrix points;                 ///< N×3 model coordinates, N ≥ 1 (one point draws a dot)
+  PointMatrix points;  ///< N×3 model coordinates, N ≥ 1 (one point draws a dot)
   Colour colour = palette::deformed;
-  double width = 3.0;                 ///< line width, pixels of the output image
+  double width = 3.0;  ///< line width, pixels of the output image
 };
 
 /// Dots drawn over the meshes (rig points), each a disc with a darker rim.
 struct PointMarkers {
-  PointMatrix points;                 ///< N×3 model coordinates
+  PointMatrix points;  ///< N×3 model coordinates
   Colour colour = palette::deformed;
-  double diameter = 10.0;             ///< pixels of the output image
+  double diameter = 10.0;  ///< pixels of the output image
 };
 
 /// A faint translucent region of influence: a tube of `radius` around a polyline (round ends),
 /// or a sphere when the centreline is one point. Brighter at its outline, so it reads as a halo
 /// around the curve or point; hidden where a mesh is in front of it.
 struct InfluenceRegion {
-  PointMatrix centerline;             ///< N×3 model coordinates, N ≥ 1
-  double radius = 1.0;                ///< model units, > 0
+  PointMatrix centerline;  ///< N×3 model coordinates, N ≥ 1
+  double radius = 1.0;     ///< model units, > 0
   Colour colour = palette::influence;
-  double opacity = 0.2;               ///< in [0, 1]: opacity where the surface is seen face-on
+  double opacity = 0.2;  ///< in [0, 1]: opacity where the surface is seen face-on
 };
 
 /// Everything one picture shows. Overlays are drawn in the order: influence regions, polylines,
@@ -99,11 +99,12 @@ struct RenderOptions {
   Axis up = Axis::y;       ///< model axis shown pointing up (z-up: front looks from −y)
   Projection projection = Projection::perspective;
   double field_of_view = 30.0;  ///< vertical, degrees, in (0, 120); perspective only
-  double margin = 0.06;         ///< fraction of the width/height left free on each side, in [0, 0.4]
-  bool wire_frame = false;      ///< draw the mesh edges over the shading
+  double margin = 0.06;     ///< fraction of the width/height left free on each side, in [0, 0.4]
+  bool wire_frame = false;  ///< draw the mesh edges over the shading
   Colour wire_frame_colour = palette::wire_frame;
-  Colour background_top = palette::background_top;        ///< vertical gradient, top row
-  Colour background_bottom = palette::background_bottom;  ///< bottom row (equal for a flat background)
+  Colour background_top = palette::background_top;  ///< vertical gradient, top row
+  /// Bottom row of the gradient (equal to background_top for a flat background).
+  Colour background_bottom = palette::background_bottom;
   bool transparent_background = false;  ///< alpha = coverage instead of the background colours
   bool show_hidden_overlays = true;     ///< draw overlay parts hidden behind meshes faintly
   int supersampling = 3;  ///< samples per pixel along each axis, in [1, 4]: 1 = no antialiasing
@@ -121,15 +122,15 @@ void parse_size(const std::string& text, RenderOptions& options);
 /// A fitted camera: a pinhole (or orthographic) camera with square pixels.
 struct Camera {
   Vec3 eye = Vec3::Zero();
-  Vec3 target = Vec3::Zero();      ///< looked-at point, at the image centre
-  Vec3 right = Vec3::UnitX();      ///< unit image x axis in model coordinates
-  Vec3 up = Vec3::UnitY();         ///< unit image y axis (pointing up), orthogonal to right
+  Vec3 target = Vec3::Zero();  ///< looked-at point, at the image centre
+  Vec3 right = Vec3::UnitX();  ///< unit image x axis in model coordinates
+  Vec3 up = Vec3::UnitY();     ///< unit image y axis (pointing up), orthogonal to right
   Projection projection = Projection::perspective;
-  double field_of_view = 30.0;     ///< vertical, degrees (perspective)
-  double half_height = 1.0;        ///< half the visible height at the target, model units (orthographic;
-                                   ///< for perspective fits distance·tan(fov/2), informative only)
-  double near = 0.1, far = 10.0;   ///< clip distances along the view direction, model units
-  int width = 1, height = 1;       ///< pixels
+  double field_of_view = 30.0;  ///< vertical, degrees (perspective)
+  double half_height = 1.0;  ///< half the visible height at the target, model units (orthographic;
+                             ///< for perspective fits distance·tan(fov/2), informative only)
+  double near = 0.1, far = 10.0;  ///< clip distances along the view direction, model units
+  int width = 1, height = 1;      ///< pixels
 
   /// Unit view direction, from the eye towards the target.
   Vec3 forward() const { return up.cross(right); }
