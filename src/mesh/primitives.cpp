@@ -27,23 +27,26 @@ AxisFrame axis_frame(Axis axis) {
   return f;
 }
 
-void require(bool condition, const char* function, const std::string& message) {
-  if (!condition) throw std::invalid_argument(std::string(function) + ": " + message);
+void require_positive(const char* function, const char* name, double value) {
+  if (!(std::isfinite(value) && value > 0.0))
+    throw std::invalid_argument(std::string(function) + ": " + name + " must be positive, got " +
+                                std::to_string(value));
 }
 
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+void require_at_least(const char* function, const char* name, int value, int least) {
+  if (value < least)
+    throw std::invalid_argument(std::string(function) + ": " + name + " must be at least " +
+                                std::to_string(least) + ", got " + std::to_string(value));
+}
 
 std::uint32_t index(std::size_t i) { return static_cast<std::uint32_t>(i); }
 
 }  // namespace
 
 TriangleMesh uv_sphere(const SphereOptions& options) {
-  require(positive(options.radius), "uv_sphere",
-          "radius must be positive, got " + std::to_string(options.radius));
-  require(options.rings >= 2, "uv_sphere",
-          "rings must be at least 2, got " + std::to_string(options.rings));
-  require(options.segments >= 3, "uv_sphere",
-          "segments must be at least 3, got " + std::to_string(options.segments));
+  require_positive("uv_sphere", "radius", options.radius);
+  require_at_least("uv_sphere", "rings", options.rings, 2);
+  require_at_least("uv_sphere", "segments", options.segments, 3);
   const AxisFrame f = axis_frame(options.axis);
   const int rings = options.rings, segments = options.segments;
   const std::size_t count = 2 + static_cast<std::size_t>(rings - 1) * segments;
@@ -100,11 +103,11 @@ TriangleMesh uv_sphere(const SphereOptions& options) {
 
 TriangleMesh box_grid(const BoxGridOptions& options) {
   const int cells[3] = {options.cells_x, options.cells_y, options.cells_z};
+  const char* size_names[3] = {"size.x", "size.y", "size.z"};
+  const char* cell_names[3] = {"cells_x", "cells_y", "cells_z"};
   for (int k = 0; k < 3; ++k) {
-    require(positive(options.size[k]), "box_grid",
-            "size must be positive, got " + std::to_string(options.size[k]));
-    require(cells[k] >= 1, "box_grid",
-            "cell counts must be at least 1, got " + std::to_string(cells[k]));
+    require_positive("box_grid", size_names[k], options.size[k]);
+    require_at_least("box_grid", cell_names[k], cells[k], 1);
   }
   // The surface vertices are the boundary nodes of the (cx+1)(cy+1)(cz+1) lattice; each gets its
   // id the first time a face uses it, so faces meeting at an edge share the edge's vertices.
@@ -154,16 +157,11 @@ TriangleMesh box_grid(const BoxGridOptions& options) {
 }
 
 TriangleMesh cylinder(const CylinderOptions& options) {
-  require(positive(options.radius), "cylinder",
-          "radius must be positive, got " + std::to_string(options.radius));
-  require(positive(options.height), "cylinder",
-          "height must be positive, got " + std::to_string(options.height));
-  require(options.segments >= 3, "cylinder",
-          "segments must be at least 3, got " + std::to_string(options.segments));
-  require(options.stacks >= 1, "cylinder",
-          "stacks must be at least 1, got " + std::to_string(options.stacks));
-  require(options.cap_rings >= 1, "cylinder",
-          "cap_rings must be at least 1, got " + std::to_string(options.cap_rings));
+  require_positive("cylinder", "radius", options.radius);
+  require_positive("cylinder", "height", options.height);
+  require_at_least("cylinder", "segments", options.segments, 3);
+  require_at_least("cylinder", "stacks", options.stacks, 1);
+  require_at_least("cylinder", "cap_rings", options.cap_rings, 1);
   const AxisFrame f = axis_frame(options.axis);
   const int segments = options.segments, stacks = options.stacks, cap_rings = options.cap_rings;
 

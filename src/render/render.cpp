@@ -705,35 +705,14 @@ Image resolve(const std::vector<std::uint8_t>& samples, int width, int height, i
 }  // namespace
 
 Polyline reference_curve(PointMatrix points) {
-  Polyline p;
-  p.points = std::move(points);
-  p.colour = palette::reference;
-  p.width = 1.75;
-  return p;
+  return {std::move(points), palette::reference, 1.75};
 }
-
-Polyline deformed_curve(PointMatrix points) {
-  Polyline p;
-  p.points = std::move(points);
-  p.colour = palette::deformed;
-  p.width = 3.0;
-  return p;
-}
-
+Polyline deformed_curve(PointMatrix points) { return {std::move(points), palette::deformed, 3.0}; }
 PointMarkers reference_points(PointMatrix points) {
-  PointMarkers m;
-  m.points = std::move(points);
-  m.colour = palette::reference;
-  m.diameter = 7.0;
-  return m;
+  return {std::move(points), palette::reference, 7.0};
 }
-
 PointMarkers deformed_points(PointMatrix points) {
-  PointMarkers m;
-  m.points = std::move(points);
-  m.colour = palette::deformed;
-  m.diameter = 10.0;
-  return m;
+  return {std::move(points), palette::deformed, 10.0};
 }
 
 Vec3 project(const Camera& c, const Vec3& point) {
