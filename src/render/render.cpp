@@ -33,6 +33,7 @@ constexpr double kOverlayDepthBias =
     0.01;  // overlays pulled towards the eye by this fraction of the view height
 constexpr double kHiddenOverlayAlpha = 0.28;
 
+/// Build messages only on failure in loops: `if (!ok) require(false, "..." + ...)`.
 void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument("render: " + message);
 }
@@ -106,12 +107,14 @@ struct FitPoint {
   double radius;
 };
 
-void gather(const Scene& scene, std::vector<FitPoint>& out) {
+/// Checks that every point of `scene` is finite and appends them to `out` unless it is null.
+void gather(const Scene& scene, std::vector<FitPoint>* out) {
   auto add_rows = [&](const PointMatrix& m, double radius, const char* what) {
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
       const Vec3 p = m.row(i).transpose();
-      require(finite(p), std::string(what) + " point " + std::to_string(i) + " is not finite");
-      out.push_back({p, radius});
+      if (!finite(p))
+        require(false, std::string(what) + " point " + std::to_string(i) + " is not finite");
+      if (out) out->push_back({p, radius});
     }
   };
   for (const SceneMesh& m : scene.meshes) add_rows(m.mesh.positions, 0.0, "mesh");
@@ -126,7 +129,7 @@ void gather(const Scene& scene, std::vector<FitPoint>& out) {
 Camera fit(const std::vector<const Scene*>& scenes, const RenderOptions& o) {
   validate(o);
   std::vector<FitPoint> points;
-  for (const Scene* s : scenes) gather(*s, points);
+  for (const Scene* s : scenes) gather(*s, &points);
   require(!points.empty(),
           "the scene draws nothing (no mesh vertices, overlay points or influence regions)");
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -350,8 +353,9 @@ void check_indices(const TriangleMesh& mesh) {
   const std::size_t count = mesh.vertex_count();
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::uint32_t i : mesh.triangles[t])
-      require(i < count, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(i) +
-                             " of " + std::to_string(count));
+      if (i >= count)
+        require(false, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(i) +
+                           " of " + std::to_string(count));
 }
 
 /// Indexed arrays with the mesh's vertex normals (or angle-weighted ones when it has none).
@@ -435,14 +439,27 @@ GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crea
 
 void draw(const GlMesh& g) {
   if (g.indices.empty()) return;
+  // Buffer objects: llvmpipe re-reads client-side arrays on every draw; one upload is faster.
+  GLuint buffers[3];
+  glGenBuffers(3, buffers);
+  glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(float) * g.positions.size(), g.positions.data(),
+               GL_STATIC_DRAW);
+  glVertexPointer(3, GL_FLOAT, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, buffers[1]);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(float) * g.normals.size(), g.normals.data(), GL_STATIC_DRAW);
+  glNormalPointer(GL_FLOAT, 0, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[2]);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(GLuint) * g.indices.size(), g.indices.data(),
+               GL_STATIC_DRAW);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, g.positions.data());
-  glNormalPointer(GL_FLOAT, 0, g.normals.data());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indices.size()), GL_UNSIGNED_INT,
-                 g.indices.data());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indices.size()), GL_UNSIGNED_INT, nullptr);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  glDeleteBuffers(3, buffers);
 }
 
 /// A tube of `radius` around a polyline, rings oriented by a parallel-transported frame, plus a
@@ -787,8 +804,7 @@ Image render(const Scene& scene, const RenderOptions& options) {
 
 Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& options) {
   validate(options);
-  std::vector<FitPoint> unused;
-  gather(scene, unused);  // validates coordinates
+  gather(scene, nullptr);  // validates the coordinates
   int s = options.supersampling;
   while (s > 1 && double(options.width) * s * options.height * s > kMaxSamples) --s;
   while (s > 1 && (options.width * s > kMaxSide || options.height * s > kMaxSide)) --s;
