@@ -437,7 +437,27 @@ GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crea
   return g;
 }
 
-void draw(const GlMesh& g) {
+/// Reports the share of the mesh triangles submitted, mapped to [begin, end] of the caller's
+/// progress: the mesh passes are nearly all of a big picture's time.
+class DrawProgress {
+ public:
+  DrawProgress(const Progress& progress, double begin, double end, std::size_t total)
+      : progress_(progress), begin_(begin), end_(end), total_(std::max<std::size_t>(total, 1)) {}
+  void advance(std::size_t triangles) {
+    done_ += triangles;
+    report(progress_, begin_ + (end_ - begin_) * std::min(1.0, double(done_) / total_),
+           "rendering");
+  }
+  double end() const { return end_; }
+
+ private:
+  const Progress& progress_;
+  double begin_, end_;
+  std::size_t total_, done_ = 0;
+};
+
+/// Draws `g` in chunks of triangles, reporting each to `progress` (if not null).
+void draw(const GlMesh& g, DrawProgress* progress = nullptr) {
   if (g.indices.empty()) return;
   // Buffer objects: llvmpipe re-reads client-side arrays on every draw; one upload is faster.
   GLuint buffers[3];
@@ -454,7 +474,15 @@ void draw(const GlMesh& g) {
                GL_STATIC_DRAW);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(g.indices.size()), GL_UNSIGNED_INT, nullptr);
+  // llvmpipe shades and bins the vertices of a draw call before returning, so chunks measure
+  // the work; the same triangles in the same order give the same pixels.
+  constexpr std::size_t kChunk = 3 * (std::size_t(1) << 18);
+  for (std::size_t first = 0; first < g.indices.size(); first += kChunk) {
+    const std::size_t count = std::min(kChunk, g.indices.size() - first);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(first * sizeof(GLuint)));
+    if (progress) progress->advance(count / 3);
+  }
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
@@ -798,11 +826,11 @@ void check_renderer() {
   const Context context(1, 1);
 }
 
-Image render(const Scene& scene, const RenderOptions& options) {
-  return render(scene, fit_camera(scene, options), options);
-}
+namespace {
 
-Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& options) {
+/// render() with its progress mapped to [begin, end] (render_compare draws two pictures).
+Image render_part(const Scene& scene, const Camera& camera_in, const RenderOptions& options,
+                  const Progress& progress, double begin, double end) {
   validate(options);
   gather(scene, nullptr);  // validates the coordinates
   int s = options.supersampling;
@@ -831,6 +859,13 @@ Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& o
       influences.back().push_back(gl_mesh(m, camera.target));
   }
 
+  std::size_t triangles = 0;
+  for (const GlMesh& g : meshes) triangles += g.indices.size() / 3;
+  // The last 5 % are the overlays and the resolve.
+  DrawProgress drawing(progress, begin, begin + 0.95 * (end - begin),
+                       options.wire_frame ? 2 * triangles : triangles);
+  report(progress, begin, "rendering");
+
   FloatingPointHold hold;
   Context context(camera.width, camera.height);
   const Program program;
@@ -857,7 +892,7 @@ Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& o
     const Colour& c = scene.meshes[i].colour;
     program.use(0, 1.0, orthographic);
     glColor4d(c.r, c.g, c.b, 1.0);
-    draw(meshes[i]);
+    draw(meshes[i], &drawing);
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   glEnable(GL_BLEND);
@@ -871,7 +906,7 @@ Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& o
     const Colour& w = options.wire_frame_colour;
     constexpr double kWireAlpha = 0.45;
     glColor4d(w.r * kWireAlpha, w.g * kWireAlpha, w.b * kWireAlpha, kWireAlpha);
-    for (const GlMesh& g : meshes) draw(g);
+    for (const GlMesh& g : meshes) draw(g, &drawing);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   }
 
@@ -900,12 +935,27 @@ Image render(const Scene& scene, const Camera& camera_in, const RenderOptions& o
   draw_overlays(scene, geometry, s, 1.0, false);
   glFinish();
   if (glGetError() != GL_NO_ERROR) throw Error("render: OpenGL reported an error");
-  return resolve(context.pixels(), options.width, options.height, s, options);
+  Image image = resolve(context.pixels(), options.width, options.height, s, options);
+  report(progress, end, "rendering");
+  return image;
 }
 
-Image render_compare(const Scene& left, const Scene& right, const RenderOptions& options) {
+}  // namespace
+
+Image render(const Scene& scene, const RenderOptions& options, const Progress& progress) {
+  return render_part(scene, fit_camera(scene, options), options, progress, 0.0, 1.0);
+}
+
+Image render(const Scene& scene, const Camera& camera, const RenderOptions& options,
+             const Progress& progress) {
+  return render_part(scene, camera, options, progress, 0.0, 1.0);
+}
+
+Image render_compare(const Scene& left, const Scene& right, const RenderOptions& options,
+                     const Progress& progress) {
   const Camera camera = fit({&left, &right}, options);
-  const Image a = render(left, camera, options), b = render(right, camera, options);
+  const Image a = render_part(left, camera, options, progress, 0.0, 0.5);
+  const Image b = render_part(right, camera, options, progress, 0.5, 1.0);
   Image out(2 * options.width, options.height);
   const std::size_t row = 4 * static_cast<std::size_t>(options.width);
   for (int y = 0; y < options.height; ++y) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "warpkit/mesh/primitives.h"
 
@@ -298,6 +299,26 @@ TEST(RenderTest, crease_angle_shades_a_box_face_flat) {
   const int creased = spread(render(scene, options));
   EXPECT_LE(creased, kColourTolerance);
   EXPECT_GT(smooth, 5) << "the averaged edge normals should shade the face's border cells";
+}
+
+TEST(RenderTest, progress_rises_to_one) {
+  std::vector<double> fractions;
+  const Progress progress = [&](double fraction, const char* stage) {
+    EXPECT_STREQ(stage, "rendering");
+    fractions.push_back(fraction);
+  };
+  RenderOptions options = small();
+  options.wire_frame = true;
+  (void)render_compare(sphere_scene(), sphere_scene(), options, progress);
+  ASSERT_GE(fractions.size(), 4u);
+  EXPECT_EQ(fractions.front(), 0.0);
+  EXPECT_EQ(fractions.back(), 1.0);
+  bool halfway = false;
+  for (std::size_t i = 0; i < fractions.size(); ++i) {
+    if (i > 0) EXPECT_GE(fractions[i], fractions[i - 1]) << "report " << i;
+    halfway = halfway || fractions[i] == 0.5;
+  }
+  EXPECT_TRUE(halfway) << "the left picture is the first half";
 }
 
 TEST(RenderTest, renderer_is_available_here) { EXPECT_NO_THROW(check_renderer()); }

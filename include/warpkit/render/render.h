@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "warpkit/core/progress.h"
 #include "warpkit/core/types.h"
 #include "warpkit/mesh/triangle_mesh.h"
 #include "warpkit/render/image.h"
@@ -158,15 +159,18 @@ void check_renderer();
 /// \throw std::invalid_argument for an empty scene, triangle indices out of range, normals that
 /// are neither V×3 nor empty, non-finite coordinates or options out of range.
 /// \throw warpkit::Error when no OSMesa context can be made.
-Image render(const Scene& scene, const RenderOptions& options);
+/// `progress` (stage "rendering") follows the mesh triangles drawn: a few million take seconds.
+Image render(const Scene& scene, const RenderOptions& options, const Progress& progress = {});
 
 /// Renders `scene` with a given camera (its width and height are replaced by the options'); an
 /// empty scene gives the background. Overlay points behind the eye are left out.
-Image render(const Scene& scene, const Camera& camera, const RenderOptions& options);
+Image render(const Scene& scene, const Camera& camera, const RenderOptions& options,
+             const Progress& progress = {});
 
 /// The two scenes side by side in one (2·width) × height image, `left` (undeformed) on the left,
 /// `right` (deformed) on the right, both seen by the one camera fitted to the two together, so
 /// positions and sizes compare directly. \throw as render().
-Image render_compare(const Scene& left, const Scene& right, const RenderOptions& options);
+Image render_compare(const Scene& left, const Scene& right, const RenderOptions& options,
+                     const Progress& progress = {});
 
 }  // namespace warpkit::render
