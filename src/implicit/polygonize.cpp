@@ -497,6 +497,7 @@ void finish_stats(PolygonizeResult& r, const Field& g, Clock::time_point start) 
   r.stats.seconds = seconds_since(start);
   const Clock::time_point d = Clock::now();
   r.stats.max_deviation = surface_deviation(g, r.mesh, &r.stats.deviation_skipped);
+  r.stats.max_centroid_deviation = centroid_deviation(g, r.mesh);
   r.stats.boundary_edges = boundary_edge_count(r.mesh);
   r.stats.deviation_seconds = seconds_since(d);
 }
@@ -570,15 +571,17 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
   return r;
 }
 
-double surface_deviation(const Field& g, const TriangleMesh& mesh, std::size_t* skipped) {
-  const Eigen::Index n = mesh.positions.rows();
+namespace {
+// max |g(p)|/|∇g(p)| over points; points with g = +∞ or ∇g = 0 are skipped and counted.
+double max_distance_estimate(const Field& g, ConstPointsView points, std::size_t* skipped) {
+  const Eigen::Index n = points.rows();
   std::vector<double> v(static_cast<std::size_t>(n));
   PointMatrix grad(n, 3);
   constexpr Eigen::Index chunk = 4096;
 #pragma omp parallel for schedule(dynamic)
   for (Eigen::Index begin = 0; begin < n; begin += chunk) {
     const Eigen::Index m = std::min(chunk, n - begin);
-    g.gradients(ConstPointsView(mesh.positions.data() + 3 * begin, m, 3), v.data() + begin,
+    g.gradients(ConstPointsView(points.data() + 3 * begin, m, 3), v.data() + begin,
                 PointsView(grad.data() + 3 * begin, m, 3));
   }
   double worst = 0;
@@ -594,6 +597,21 @@ double surface_deviation(const Field& g, const TriangleMesh& mesh, std::size_t* 
   }
   if (skipped) *skipped = skip;
   return worst;
+}
+}  // namespace
+
+double surface_deviation(const Field& g, const TriangleMesh& mesh, std::size_t* skipped) {
+  return max_distance_estimate(g, ConstPointsView(mesh.positions.data(), mesh.positions.rows(), 3), skipped);
+}
+
+double centroid_deviation(const Field& g, const TriangleMesh& mesh, std::size_t* skipped) {
+  PointMatrix centroids(static_cast<Eigen::Index>(mesh.triangles.size()), 3);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const auto& t = mesh.triangles[f];
+    centroids.row(static_cast<Eigen::Index>(f)) =
+        (mesh.positions.row(t[0]) + mesh.positions.row(t[1]) + mesh.positions.row(t[2])) / 3.0;
+  }
+  return max_distance_estimate(g, ConstPointsView(centroids.data(), centroids.rows(), 3), skipped);
 }
 
 std::size_t boundary_edge_count(const TriangleMesh& mesh) {

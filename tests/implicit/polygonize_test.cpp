@@ -265,3 +265,37 @@ TEST(PolygonizeTest, rejects_bad_options) {
 
 }  // namespace
 }  // namespace warpkit::implicit
+
+namespace warpkit::implicit {
+namespace {
+
+TEST(PolygonizeTest, results_scale_with_the_input) {
+  // The grid follows the bounds, so a sphere scaled by 1e±6 gives the same mesh scaled.
+  const PolygonizeResult unit = polygonize(Sphere(Vec3(0.3, 0, 0), 1.0), at_resolution(16));
+  for (double s : {1e-6, 1e6}) {
+    const PolygonizeResult r = polygonize(Sphere(Vec3(0.3 * s, 0, 0), s), at_resolution(16));
+    ASSERT_EQ(r.mesh.vertex_count(), unit.mesh.vertex_count()) << "scale " << s;
+    ASSERT_EQ(r.mesh.triangles, unit.mesh.triangles) << "scale " << s;
+    for (Eigen::Index i = 0; i < r.mesh.positions.rows(); ++i)
+      EXPECT_LE((r.mesh.positions.row(i) / s - unit.mesh.positions.row(i)).norm(), 1e-6 * unit.stats.cell)
+          << "scale " << s << " vertex " << i;
+    EXPECT_LE(r.stats.max_deviation, vertex_tolerance_cells * r.stats.cell) << "scale " << s;
+  }
+}
+
+TEST(PolygonizeTest, centroid_deviation_measures_the_flat_faces) {
+  auto sphere = std::make_shared<Sphere>(Vec3::Zero(), 1.0);
+  const PolygonizeResult r = polygonize(*sphere, at_resolution(16));
+  // Chords of a unit sphere over cells of h ≈ 0.14: sag ≈ h²/8 ≈ 2.5e-3, below one cell.
+  EXPECT_GT(r.stats.max_centroid_deviation, r.stats.max_deviation);
+  EXPECT_LT(r.stats.max_centroid_deviation, 0.1 * r.stats.cell);
+  double worst = 0;
+  for (const auto& t : r.mesh.triangles) {
+    const Vec3 c = (r.mesh.positions.row(t[0]) + r.mesh.positions.row(t[1]) + r.mesh.positions.row(t[2])) / 3.0;
+    worst = std::max(worst, std::abs(c.norm() - 1.0));
+  }
+  EXPECT_NEAR(r.stats.max_centroid_deviation, worst, 1e-12);
+}
+
+}  // namespace
+}  // namespace warpkit::implicit

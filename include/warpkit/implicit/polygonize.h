@@ -57,6 +57,9 @@ struct PolygonizeStats {
   /// counted in deviation_skipped).
   double max_deviation = 0.0;
   std::size_t deviation_skipped = 0;
+  /// The same measure at triangle centroids: how far the flat faces stray from the exactly
+  /// warped surface (chordal error; in mesh mode it grows where the warp stretches faces).
+  double max_centroid_deviation = 0.0;
 };
 
 struct PolygonizeResult {
@@ -88,6 +91,9 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
 /// +∞ (counted in `skipped`) or ∇g = 0 (counted too). For g a WarpedField this is the
 /// first-order distance of the vertices from the exactly warped surface.
 double surface_deviation(const Field& g, const TriangleMesh& mesh, std::size_t* skipped = nullptr);
+
+/// The same measure at the triangles' centroids (how far the flat faces are from the surface).
+double centroid_deviation(const Field& g, const TriangleMesh& mesh, std::size_t* skipped = nullptr);
 
 /// Number of mesh edges that belong to exactly one triangle (0 for a closed mesh).
 std::size_t boundary_edge_count(const TriangleMesh& mesh);
