@@ -15,6 +15,8 @@ struct GlobalOptions {
 
 void add_deform_command(CLI::App& app, const GlobalOptions& global);
 void add_info_command(CLI::App& app, const GlobalOptions& global);
+/// `warpkit polygonize RIG SCENE OUT` (cmd_polygonize.cpp): implicit surfaces, docs/implicit.md.
+void add_polygonize_command(CLI::App& app, const GlobalOptions& global);
 
 /// Prints a warning line on stderr unless --quiet.
 void warn(const GlobalOptions& global, const std::string& message);

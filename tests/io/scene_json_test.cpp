@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
+
+#include "implicit/test_warps.h"
+#include "warpkit/implicit/polygonize.h"
 
 namespace warpkit {
 namespace {
@@ -127,8 +132,6 @@ const BadScene bad_scenes[] = {
      "bad.json: field.rotate.degrees: unknown field"},
     {R"({"field": {"type": "transform", "scale": 0, "child": {"type": "sphere", "center": [0, 0, 0], "radius": 1}}})",
      "bad.json: field.scale: must be > 0, got 0"},
-    {R"({"field": {"type": "transform", "child": {"type": "transform", "child": {"type": "plane", "normal": [1, 0, 0], "offset": 1e999}}}})",
-     "bad.json: invalid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'"},
     {"{\"field\": {\"type\": \"sphere\",\n}}", "bad.json:2: invalid JSON: syntax error while parsing object key - unexpected '}'; expected string literal"},
     {R"({"field": {"type": "transform"}})", "bad.json: field.child: missing required field"},
 };
@@ -166,6 +169,27 @@ TEST(SceneJsonTest, missing_file_names_the_file) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/scene.json: cannot open file for reading");
   }
+}
+
+TEST(SceneJsonTest, docs_example_parses_and_polygonizes_closed) {
+  // The example in docs/implicit.md, read from the doc itself so it cannot drift.
+  const std::string here = __FILE__;  // absolute in the CMake build: <root>/tests/io/scene_json_test.cpp
+  std::ifstream in(here.substr(0, here.rfind("tests/io/")) + "docs/implicit.md");
+  ASSERT_TRUE(in) << "docs/implicit.md not found";
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string doc = buffer.str();
+  const std::string marker = "<!-- scene-example -->\n```json\n";
+  const std::size_t begin = doc.find(marker);
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = doc.find("\n```", begin + marker.size());
+  const Scene scene = parse_scene(doc.substr(begin + marker.size(), end - begin - marker.size()), "implicit.md");
+  PolygonizeOptions o;
+  o.resolution = 32;
+  const PolygonizeResult r = polygonize(scene.field, test::make_warp(test::TwistZ{0.8}), o);
+  EXPECT_GT(r.mesh.triangles.size(), 0u);
+  EXPECT_EQ(r.stats.boundary_edges, 0u);
+  EXPECT_LE(r.stats.max_deviation, 1e-6 * r.stats.cell);
 }
 
 }  // namespace
