@@ -56,6 +56,22 @@ Vec3 perpendicular(const Vec3& a) {
 
 double sign_of(double x) { return x < 0 ? -1.0 : 1.0; }
 
+// Cylindrical coordinates of d about the unit axis a: height h along a, distance rho from the
+// axis and the unit radial direction u (`perp` on the axis, where every direction is radial).
+struct Axial {
+  double h, rho;
+  Vec3 u;
+};
+Axial axial(const Vec3& d, const Vec3& a, const Vec3& perp) {
+  const double h = d.dot(a);
+  const Vec3 radial = d - h * a;
+  const double rho = radial.norm();
+  return {h, rho, rho > 0 ? Vec3(radial / rho) : perp};
+}
+
+// Half-extent along each world axis of a circle of radius 1 perpendicular to the unit axis a.
+Vec3 circle_extent(const Vec3& a) { return (Vec3::Ones() - a.cwiseProduct(a)).cwiseMax(0.0).cwiseSqrt(); }
+
 Bounds box_around(const Vec3& center, const Vec3& half) { return {center - half, center + half}; }
 
 // --- Eberly's closest point on an ellipse/ellipsoid, first octant, semi-axes sorted e0 ≥ e1 ≥ e2.
@@ -346,11 +362,7 @@ struct TorusEval {
   Vec3 c, a, perp;
   double major, minor;
   double operator()(const Vec3& p, Vec3* g) const {
-    const Vec3 d = p - c;
-    const double h = d.dot(a);
-    const Vec3 radial = d - h * a;
-    const double rho = radial.norm();
-    const Vec3 u = rho > 0 ? Vec3(radial / rho) : perp;  // on the axis every direction is radial
+    const auto [h, rho, u] = axial(p - c, a, perp);
     const double s = rho - major;
     const double len = std::hypot(s, h);
     if (g) *g = len > 0 ? Vec3((s * u + h * a) / len) : u;
@@ -366,9 +378,8 @@ void Torus::gradients(ConstPointsView points, double* values, PointsView gradien
   loop_gradients(points, values, gradients, TorusEval{center_, axis_, perpendicular(axis_), major_, minor_});
 }
 Bounds Torus::bounds() const {
-  // Extent of the tube's core circle along world axis i: major·sqrt(1 − aᵢ²).
-  const Vec3 circle = major_ * (Vec3::Ones() - axis_.cwiseProduct(axis_)).cwiseMax(0.0).cwiseSqrt();
-  return box_around(center_, circle.array() + minor_);
+  // The core circle spans major·sqrt(1 − aᵢ²) along world axis i; the tube adds minor.
+  return box_around(center_, (major_ * circle_extent(axis_)).array() + minor_);
 }
 
 // --- Cylinder ------------------------------------------------------------------------------
@@ -384,11 +395,7 @@ struct CylinderEval {
   Vec3 c, a, perp;
   double radius, half_height;
   double operator()(const Vec3& p, Vec3* g) const {
-    const Vec3 d = p - c;
-    const double h = d.dot(a);
-    const Vec3 radial = d - h * a;
-    const double rho = radial.norm();
-    const Vec3 u = rho > 0 ? Vec3(radial / rho) : perp;
+    const auto [h, rho, u] = axial(p - c, a, perp);
     const double dr = rho - radius, dh = std::abs(h) - half_height;
     const double wr = std::max(dr, 0.0), wh = std::max(dh, 0.0);
     const double out_len = std::hypot(wr, wh);
@@ -410,8 +417,7 @@ void Cylinder::gradients(ConstPointsView points, double* values, PointsView grad
 }
 Bounds Cylinder::bounds() const {
   // Disk of radius r perpendicular to a spans r·sqrt(1 − aᵢ²); the caps add h/2·|aᵢ|.
-  const Vec3 disk = radius_ * (Vec3::Ones() - axis_.cwiseProduct(axis_)).cwiseMax(0.0).cwiseSqrt();
-  return box_around(center_, disk + half_height_ * axis_.cwiseAbs());
+  return box_around(center_, radius_ * circle_extent(axis_) + half_height_ * axis_.cwiseAbs());
 }
 
 // --- Capsule -------------------------------------------------------------------------------

@@ -439,7 +439,7 @@ Bounds padded_field_bounds(const Field& field, const PolygonizeOptions& o) {
   const Bounds b = field.bounds();
   if (b.empty()) return b;
   if (!b.finite())
-    throw Error("polygonize: the field is unbounded (it contains a plane); give bounds");
+    throw Error("polygonize: the field is unbounded (a plane, or a warped field); give bounds");
   return b.padded(o.padding * std::max(longest_side(b), 0.0));
 }
 
