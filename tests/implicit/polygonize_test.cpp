@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "implicit/test_warps.h"
+#include "warpkit/core/rig.h"
 
 namespace warpkit::implicit {
 namespace {
@@ -184,6 +185,22 @@ TEST(PolygonizeTest, translated_torus_in_field_mode) {
   // The automatic bounds follow the warp: the torus' box moved by the offset, padded.
   EXPECT_GT(r.stats.bounds.min.x(), 3 - 1.3 - 0.5);
   EXPECT_LT(r.stats.bounds.min.x(), 3 - 1.3);
+}
+
+TEST(PolygonizeTest, rig_of_warps_is_inverted_stage_by_stage) {
+  // D = translation ∘ twist: D⁻¹ = twist⁻¹ ∘ translation⁻¹ (Rig::inverse in reverse order).
+  const test::TwistZ twist{0.9};
+  const test::Translation shift{Vec3(0.5, 0, -0.25)};
+  auto rig = std::make_shared<Rig>(std::vector<std::shared_ptr<const Warp>>{test::make_warp(twist), test::make_warp(shift)});
+  auto capsule = std::make_shared<Capsule>(Vec3(-0.6, 0, -0.8), Vec3(0.6, 0.2, 0.8), 0.3);
+  const PolygonizeResult r = polygonize(capsule, rig, at_resolution(24));
+  expect_closed_manifold(r.mesh, 2);
+  struct Composite {
+    test::TwistZ twist;
+    test::Translation shift;
+    std::optional<Vec3> inverse(const Vec3& p) const { return twist.inverse(*shift.inverse(p)); }
+  };
+  expect_vertices_on_warped_surface(*capsule, Composite{twist, shift}, r.mesh, r.stats.cell);
 }
 
 TEST(PolygonizeTest, mesh_mode_warps_vertices_and_normals_of_the_rest_mesh) {

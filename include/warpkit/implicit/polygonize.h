@@ -29,7 +29,8 @@ enum class PolygonizeMode {
 };
 
 struct PolygonizeOptions {
-  int resolution = 64;      ///< cells along the longest side of the bounds (used when cell == 0)
+  int resolution = 64;      ///< cells along the longest side of the bounds (used when cell == 0);
+                            ///< automatic bounds add one margin cell on every side
   double cell = 0.0;        ///< cell edge length, model units; > 0 overrides resolution
   /// The box to grid, in the space being polygonised (deformed space in field mode, rest
   /// space in mesh mode). Unset: the field's bounds padded by `padding`, forward-warped by
@@ -81,7 +82,8 @@ PolygonizeResult polygonize(const Field& field, const PolygonizeOptions& options
 ///    `padding` of its longest side and one cell. Samples without preimage are +∞ (outside):
 ///    tetrahedra touching them emit nothing (stats.no_preimage; the mesh has a hole there,
 ///    reported in boundary_edges, rather than an invented surface). Normals ∝ J⁻ᵀ∇f.
-///  - mesh mode: polygonises f over the rest bounds, then v' = D(v), n' ∝ cof(J(v))·n.
+///  - mesh mode: polygonises f over the rest bounds, then v' = D(v), n' ∝ cof(J(v))·n; the
+///    triangles keep their orientation (a folding warp, det J < 0, turns them inside out).
 /// In both modes stats.max_deviation measures |f(D⁻¹(v))|/|∇g(v)| on the output vertices.
 /// \throw as polygonize(field, options).
 PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const Warp>& warp,
