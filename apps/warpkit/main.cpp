@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", global.quiet, "No progress indicator or warnings on stderr");
   add_deform_command(app, global);
   add_info_command(app, global);
+  add_polygonize_command(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
