@@ -1,9 +1,11 @@
 // `warpkit deform RIG IN OUT`: read the rig and the object, check the warp's domain on the
 // object, deform, write OUT atomically (io/atomic_file.h) - nothing is written on any error.
+// IN ending in .json is a surface file, deformed by deform_surfaces.cpp.
 #include <filesystem>
 #include <iostream>
 
 #include "commands.h"
+#include "deform_surfaces.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
@@ -15,6 +17,8 @@ namespace {
 
 struct DeformArgs {
   std::string rig, input, output;
+  bool stats = false;
+  SurfaceDeformArgs surface;
 };
 
 /// Errors for points where a stage is undefined, warnings where it folds.
@@ -49,12 +53,18 @@ void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std
 
 void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<DeformArgs>();
-  CLI::App* cmd = app.add_subcommand("deform", "Deform a mesh file by a rig; formats by extension");
+  CLI::App* cmd = app.add_subcommand("deform", "Deform a mesh or surface file by a rig; formats by extension");
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
-  cmd->add_option("IN", args->input, "Input mesh: .obj .ply .stl .off")->required();
-  cmd->add_option("OUT", args->output, "Output mesh: .obj .ply .stl .off")->required();
+  cmd->add_option("IN", args->input, "Input mesh (.obj .ply .stl .off) or surface file (.json)")->required();
+  cmd->add_option("OUT", args->output, "Output mesh (.obj .ply .stl .off) or, for surfaces, .json")->required();
+  cmd->add_flag("--stats", args->stats, "Surface files: print time and the deviation from the exactly warped surface");
+  add_surface_deform_options(*cmd, args->surface);
   cmd->callback([args, &global]() {
     refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
+    if (is_surface_file(args->input))
+      return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats, global);
+    refuse_surface_options(args->surface);
+    if (args->stats) throw CLI::ValidationError("--stats", "applies only to surface files (IN ending in .json)");
     const Rig rig = read_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
     check_rig_domain(rig, mesh, args->rig, global);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "io/rig_parsers.h"
+#include "io/surface_json.h"
 #include "warpkit/warps/points.h"
 #include "warpkit/warps/surface.h"
 #include "warpkit/warps/wires.h"
@@ -161,8 +162,31 @@ std::shared_ptr<const Warp> parse_points(json::Object& deformer) {
   }
 }
 
-/// SURFACE = {"type": "bspline_surface"|"bezier_surface", "size": [nu, nv], "degree": [pu, pv],
-/// "points": [...], "knots_u", "knots_v", "weights"}.
+std::shared_ptr<const Warp> parse_surface_warp(json::Object& deformer) {
+  Surface reference = parse_surface(deformer["reference"]);
+  const json::Value deformed_value = deformer["deformed"];
+  Surface deformed = parse_surface(deformed_value);
+  try {
+    check_same_structure(reference, deformed);
+  } catch (const InputError& e) {
+    rethrow_at(e, deformed_value.file(), deformed_value.path());
+  }
+  SurfaceOptions o;
+  o.radius = deformer["radius"].positive_number();
+  o.scale = deformer.number("scale", 1.0);
+  o.rotation = parse_rotation(deformer);
+  o.falloff = parse_falloff(deformer);
+  deformer.finish();
+  try {
+    return std::make_shared<const SurfaceDeformer>(std::move(reference), std::move(deformed), o);
+  } catch (const InputError& e) {
+    rethrow_at(e, deformer.file(), deformer.path());
+  }
+}
+
+}  // namespace
+
+// SURFACE (io/surface_json.h).
 Surface parse_surface(const json::Value& value) {
   json::Object o = value.object();
   const json::Value type_value = o["type"];
@@ -204,30 +228,6 @@ Surface parse_surface(const json::Value& value) {
     rethrow_at(e, value.file(), value.path());
   }
 }
-
-std::shared_ptr<const Warp> parse_surface_warp(json::Object& deformer) {
-  Surface reference = parse_surface(deformer["reference"]);
-  const json::Value deformed_value = deformer["deformed"];
-  Surface deformed = parse_surface(deformed_value);
-  try {
-    check_same_structure(reference, deformed);
-  } catch (const InputError& e) {
-    rethrow_at(e, deformed_value.file(), deformed_value.path());
-  }
-  SurfaceOptions o;
-  o.radius = deformer["radius"].positive_number();
-  o.scale = deformer.number("scale", 1.0);
-  o.rotation = parse_rotation(deformer);
-  o.falloff = parse_falloff(deformer);
-  deformer.finish();
-  try {
-    return std::make_shared<const SurfaceDeformer>(std::move(reference), std::move(deformed), o);
-  } catch (const InputError& e) {
-    rethrow_at(e, deformer.file(), deformer.path());
-  }
-}
-
-}  // namespace
 
 std::shared_ptr<const Warp> parse_local_warp(json::Object& deformer, const std::string& type) {
   if (type == "wires") return parse_wires(deformer);

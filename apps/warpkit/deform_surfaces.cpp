@@ -1,0 +1,202 @@
+// The surface-file path of `warpkit deform` (deform_surfaces.h, docs/representations.md).
+#include "deform_surfaces.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+
+#include "warpkit/core/errors.h"
+#include "warpkit/io/mesh_io.h"
+#include "warpkit/io/rig.h"
+#include "warpkit/io/surface_file.h"
+#include "warpkit/mesh/mesh.h"
+#include "warpkit/surfaces/deform_surface.h"
+
+namespace warpkit::cli {
+
+namespace {
+
+SurfaceMode mode_of(const std::string& name) {
+  if (name == "control") return SurfaceMode::control;
+  if (name == "exact") return SurfaceMode::exact;
+  return SurfaceMode::refit;
+}
+
+/// Errors where a stage is undefined on the points the mode warps (control points, or the
+/// surface sampled on the stats grid), warnings where it folds.
+void check_surface_domain(const Rig& rig, const Surface& surface, std::size_t index,
+                          SurfaceMode mode, int intervals, const std::string& rig_path,
+                          const std::string& input, const GlobalOptions& global) {
+  PointMatrix points;
+  if (mode == SurfaceMode::control) {
+    points.resize(static_cast<Eigen::Index>(surface.points().size()), 3);
+    for (std::size_t i = 0; i < surface.points().size(); ++i)
+      points.row(static_cast<Eigen::Index>(i)) = surface.points()[i].transpose();
+  } else {
+    points = sample_grid(surface, intervals);
+  }
+  const char* what = mode == SurfaceMode::control ? "control points" : "surface samples";
+  const std::string of = std::to_string(points.rows()) + " " + what + " of " + input +
+                         " surfaces[" + std::to_string(index) + "]";
+  for (const StageReport& s : rig.check_domain_stages(points_view(
+           static_cast<const double*>(points.data()), static_cast<std::size_t>(points.rows())))) {
+    const std::string where = "deformers[" + std::to_string(s.stage) + "]";
+    if (s.report.invalid)
+      throw InputError::at_path(
+          rig_path, where, s.report.what + " at " + std::to_string(s.report.invalid) + " of " + of);
+    if (s.report.folded)
+      warn(global, rig_path + ": " + where + ": " + s.report.what + " at " +
+                       std::to_string(s.report.folded) + " of " + of);
+  }
+}
+
+void append(TriangleMesh& all, const TriangleMesh& part) {
+  const Eigen::Index base = all.positions.rows(), n = part.positions.rows();
+  all.positions.conservativeResize(base + n, 3);
+  all.positions.bottomRows(n) = part.positions;
+  all.normals.conservativeResize(base + n, 3);
+  all.normals.bottomRows(n) = part.normals;
+  all.uvs.conservativeResize(base + n, 2);
+  all.uvs.bottomRows(n) = part.uvs;
+  for (const auto& t : part.triangles)
+    all.triangles.push_back({t[0] + static_cast<std::uint32_t>(base),
+                             t[1] + static_cast<std::uint32_t>(base),
+                             t[2] + static_cast<std::uint32_t>(base)});
+}
+
+}  // namespace
+
+void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args) {
+  args.mode_option =
+      cmd.add_option(
+             "--mode", args.mode,
+             "Surface files: control (warp the control points), exact (tessellate and warp: a "
+             "mesh), refit (fit a surface to the warped samples); default exact for a mesh "
+             "OUT, refit for a .json OUT")
+          ->check(CLI::IsMember({"control", "exact", "refit"}));
+  args.tessellate_option =
+      cmd.add_option("--tessellate", args.tessellate,
+                     "Surface files: quads per patch side of a mesh OUT (default 16)")
+          ->check(CLI::Range(1, 1024));
+  args.tolerance_option = cmd.add_option("--tolerance", args.tolerance,
+                                         "Surface files, refit: largest deviation from the exact "
+                                         "warp, model units (default 1e-4 of the "
+                                         "bounding-box diagonal)")
+                              ->check(CLI::PositiveNumber);
+}
+
+bool is_surface_file(const std::string& path) {
+  if (path.size() < 5) return false;
+  std::string ext = path.substr(path.size() - 5);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".json";
+}
+
+void refuse_surface_options(const SurfaceDeformArgs& args) {
+  for (const CLI::Option* o : {args.mode_option, args.tessellate_option, args.tolerance_option})
+    if (o && o->count() > 0)
+      throw CLI::ValidationError(o->get_name(),
+                                 "applies only to surface files (IN ending in .json)");
+}
+
+void deform_surface_file(const std::string& rig_path, const std::string& input,
+                         const std::string& output, const SurfaceDeformArgs& args, bool stats,
+                         const GlobalOptions& global) {
+  const bool surface_out = is_surface_file(output);
+  const std::string mode_name = !args.mode.empty() ? args.mode : surface_out ? "refit" : "exact";
+  const SurfaceMode mode = mode_of(mode_name);
+  if (mode == SurfaceMode::exact && surface_out)
+    throw CLI::ValidationError(
+        "--mode",
+        "exact makes a triangle mesh, not a surface: give a mesh OUT (.obj .ply .stl "
+        ".off), or --mode control or refit for " +
+            output);
+  if (!surface_out) format_from_path(output);  // an unknown extension fails before any work
+  if (args.tolerance_option && args.tolerance_option->count() > 0 && mode != SurfaceMode::refit)
+    throw CLI::ValidationError("--tolerance", "applies only to --mode refit");
+
+  const Rig rig = read_rig(rig_path);
+  const std::vector<Surface> surfaces = read_surfaces(input);
+  SurfaceDeformOptions options;
+  options.mode = mode;
+  options.tessellation = args.tessellate;
+  options.tolerance = args.tolerance;
+  options.measure_deviation = stats;
+  const int intervals = std::max(options.deviation_samples, 2 * options.tessellation);
+  for (std::size_t i = 0; i < surfaces.size(); ++i)
+    check_surface_domain(rig, surfaces[i], i, mode, intervals, rig_path, input, global);
+
+  std::vector<Surface> deformed;
+  TriangleMesh mesh;
+  SurfaceDeformStats total;
+  std::size_t input_points = 0, samples = 0;
+  double tessellation_seconds = 0;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    SurfaceDeformResult r = deform_surface(surfaces[i], rig, options);
+    const SurfaceDeformStats& s = r.stats;
+    if (!s.tolerance_met)
+      warn(global, "refit of " + input + " surfaces[" + std::to_string(i) + "] stopped at " +
+                       std::to_string(s.control_points) +
+                       " control points (the cap) with deviation " +
+                       std::to_string(s.fit_deviation) + " above the tolerance " +
+                       std::to_string(s.tolerance));
+    total.seconds += s.seconds;
+    total.deviation_seconds += s.deviation_seconds;
+    total.max_deviation = std::max(total.max_deviation, s.max_deviation);
+    total.diagonal = std::max(total.diagonal, s.diagonal);
+    total.control_points += s.control_points;
+    total.refinements = std::max(total.refinements, s.refinements);
+    total.tolerance = std::max(total.tolerance, s.tolerance);
+    total.tolerance_met = total.tolerance_met && s.tolerance_met;
+    input_points += surfaces[i].points().size();
+    samples += s.grid_u * s.grid_v;
+    if (r.surface) {
+      if (!surface_out) {
+        const auto start = std::chrono::steady_clock::now();
+        append(mesh, tessellate(*r.surface, options.tessellation));
+        tessellation_seconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+      deformed.push_back(std::move(*r.surface));
+    } else {
+      append(mesh, r.mesh);
+    }
+  }
+
+  if (surface_out) {
+    write_surfaces(deformed, output);
+  } else {
+    // UVs and normals go where the format holds them per corner (OBJ); PLY, OFF and STL get
+    // positions.
+    const MeshFormat format = format_from_path(output);
+    if (format != MeshFormat::obj) {
+      mesh.normals.resize(0, 3);
+      mesh.uvs.resize(0, 2);
+    }
+    write_mesh(mesh_from_triangles(mesh), output);
+  }
+  if (!stats) return;
+  std::printf("mode: %s\n", mode_name.c_str());
+  std::printf("surfaces: %zu\n", surfaces.size());
+  if (mode != SurfaceMode::exact) {
+    std::printf("control points: %zu -> %zu", input_points, total.control_points);
+    if (mode == SurfaceMode::refit) std::printf(" (%d knot refinements)", total.refinements);
+    std::printf("\n");
+  }
+  if (!surface_out)
+    std::printf("vertices: %zu, triangles: %zu\n", mesh.vertex_count(), mesh.triangles.size());
+  std::printf("time: %.3g s (deviation measured in %.3g s", total.seconds, total.deviation_seconds);
+  if (mode != SurfaceMode::exact && !surface_out)
+    std::printf(", tessellated in %.3g s", tessellation_seconds);
+  std::printf(")\n");
+  const double diagonal = total.diagonal > 0 ? total.diagonal : 1.0;
+  std::printf("max deviation: %.3g (%.3g of the diagonal) from D(S(u,v)) at %zu (u,v) samples\n",
+              total.max_deviation, total.max_deviation / diagonal, samples);
+  if (mode == SurfaceMode::refit)
+    std::printf("tolerance: %.3g, %s\n", total.tolerance,
+                total.tolerance_met ? "met" : "not met (control-point cap)");
+}
+
+}  // namespace warpkit::cli

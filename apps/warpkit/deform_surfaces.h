@@ -1,0 +1,35 @@
+#pragma once
+// `warpkit deform RIG IN.json OUT --mode control|exact|refit [--tessellate N] [--tolerance T]`:
+// the surface-file path of the deform command (docs/representations.md).
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "commands.h"
+
+namespace warpkit::cli {
+
+struct SurfaceDeformArgs {
+  std::string mode;      ///< "control", "exact", "refit"; "": exact for a mesh OUT, refit for .json
+  int tessellate = 16;   ///< quads per patch side (exact mode, and any mesh OUT)
+  double tolerance = 0;  ///< refit, model units; 0: the library default (1e-4 of the diagonal)
+  CLI::Option* mode_option = nullptr;
+  CLI::Option* tessellate_option = nullptr;
+  CLI::Option* tolerance_option = nullptr;
+};
+
+/// Registers --mode, --tessellate and --tolerance on the deform command.
+void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args);
+
+/// Whether a path names a surface file (ends in .json, any case).
+bool is_surface_file(const std::string& path);
+
+/// \throw CLI::ValidationError (usage, exit 2) if a surface-only option was given.
+void refuse_surface_options(const SurfaceDeformArgs& args);
+
+/// Reads the rig and the surfaces, checks the rig's domain, deforms every surface, writes OUT
+/// (surfaces for .json, else the tessellation) atomically and prints --stats on stdout.
+void deform_surface_file(const std::string& rig_path, const std::string& input,
+                         const std::string& output, const SurfaceDeformArgs& args, bool stats,
+                         const GlobalOptions& global);
+
+}  // namespace warpkit::cli
