@@ -17,8 +17,14 @@ run: build
 test: build
 	ctest --preset release -j $(JOBS)
 
+# Benchmarks (docs/performance.md): Google Benchmark suites, then `warpkit bench` on the
+# million-vertex sphere and 8-wire rig written by the wires benchmark.
 bench: build
-	$(BUILD_RELEASE)/bench/warpkit_io_bench --benchmark_min_time=0.5
+	$(BUILD_RELEASE)/bench/warpkit_warps_bench
+	$(BUILD_RELEASE)/bench/warpkit_io_bench
+	mkdir -p build/bench-inputs
+	$(BUILD_RELEASE)/bench/warpkit_wires_bench --write=build/bench-inputs
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
 
 test-asan: deps
 	@cmake --preset asan >/dev/null

@@ -19,6 +19,7 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global);
 void add_info_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit polygonize RIG SCENE OUT` (cmd_polygonize.cpp): implicit surfaces, docs/implicit.md.
 void add_polygonize_command(CLI::App& app, const GlobalOptions& global);
+void add_bench_command(CLI::App& app, const GlobalOptions& global);
 
 /// \throw InputError if `output` names the same file as one of `inputs` (also via links).
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add_deform_command(app, global);
   add_info_command(app, global);
   add_polygonize_command(app, global);
+  add_bench_command(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
