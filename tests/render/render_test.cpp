@@ -259,6 +259,32 @@ TEST(RenderTest, fitted_camera_frames_every_point_within_the_margins) {
   }
 }
 
+TEST(RenderTest, picture_unchanged_when_the_scene_is_scaled) {
+  // Float rounding in GL may move a few silhouette samples (measured here: none); nothing else
+  // may change.
+  constexpr int kLevelTolerance = 2;
+  constexpr double kChangedShare = 0.002;
+  auto scene_at = [](double scale) {
+    Scene scene;
+    scene.meshes.push_back({sphere(scale, Vec3(3.0, -1.0, 2.0) * scale)});
+    PointMatrix curve(3, 3);
+    curve << 2.0, -1.0, 3.2, 3.0, 0.0, 3.3, 4.0, -1.0, 3.2;
+    scene.polylines.push_back(deformed_curve(curve * scale));
+    return scene;
+  };
+  const RenderOptions options = small(View::iso);
+  const Image unit = render(scene_at(1.0), options);
+  for (double scale : {1e-6, 1e6}) {
+    const Image scaled = render(scene_at(scale), options);
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < unit.rgba.size(); ++i) {
+      const int difference = std::abs(int(unit.rgba[i]) - int(scaled.rgba[i]));
+      if (difference > kLevelTolerance) ++changed;
+    }
+    EXPECT_LE(changed, kChangedShare * unit.rgba.size()) << "scale " << scale;
+  }
+}
+
 TEST(RenderTest, views_follow_the_documented_axes) {
   Scene scene = sphere_scene();
   auto offset = [&](View view, Axis up, const Vec3& direction) {
