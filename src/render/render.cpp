@@ -300,7 +300,7 @@ void main() {
   vec3 v = orthographic == 1 ? vec3(0.0, 0.0, 1.0) : normalize(-position_eye);
   if (mode == 1) {
     float edge = 1.0 - abs(dot(n, v));
-    float a = opacity * (0.35 + 0.65 * edge * edge);
+    float a = min(opacity * (0.3 + 2.2 * edge * edge * edge), 0.75);
     gl_FragColor = vec4(gl_Color.rgb * a, a);
     return;
   }
