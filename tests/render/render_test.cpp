@@ -110,6 +110,10 @@ TEST(RenderTest, background_gradient_at_the_corners) {
     expect_colour(image, x, image.height - 1, 0.2, 0.4, 0.6, "bottom corner");
     EXPECT_EQ(image.pixel(x, 0)[3], 255);
   }
+  options.transparent_background = true;
+  const Image clear = render(sphere_scene(), options);
+  EXPECT_EQ(clear.pixel(0, 0)[3], 0);
+  EXPECT_EQ(clear.pixel(clear.width / 2, clear.height / 2)[3], 255);
   // The object is in the middle, and not in background colours.
   const std::uint8_t* centre = image.pixel(image.width / 2, image.height / 2);
   EXPECT_GT(std::abs(int(centre[0]) - int(centre[2])) + std::abs(int(centre[1]) - 153), 10);
@@ -300,6 +304,42 @@ TEST(RenderTest, views_follow_the_documented_axes) {
   EXPECT_GT(offset(View::top, Axis::y, Vec3::UnitZ()).y(), 10.0);  // from +y: front at the bottom
   EXPECT_LT(offset(View::front, Axis::z, Vec3::UnitZ()).y(), -10.0);  // z-up: +z up
   EXPECT_GT(offset(View::front, Axis::z, Vec3::UnitX()).x(), 10.0);   // z-up: +x right
+}
+
+TEST(RenderTest, missing_normals_are_computed) {
+  // The angle-weighted normals of a fine UV sphere are within ~1e-3 of the exact ones the
+  // primitive stores: shading may move by a level or two, not more.
+  constexpr int kLevelTolerance = 2;
+  Scene with = sphere_scene();
+  Scene without = with;
+  without.meshes[0].mesh.normals.resize(0, 3);
+  const RenderOptions options = small(View::iso);
+  const Image a = render(with, options), b = render(without, options);
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+    ASSERT_LE(std::abs(int(a.rgba[i]) - int(b.rgba[i])), kLevelTolerance) << "byte " << i;
+  Scene wrong = with;
+  wrong.meshes[0].mesh.normals.conservativeResize(5, 3);
+  EXPECT_THROW(render(wrong, options), std::invalid_argument);
+}
+
+TEST(RenderTest, wire_frame_darkens_the_edges_only_on_the_object) {
+  const Scene scene = sphere_scene();
+  RenderOptions options = small();
+  const Image plain = render(scene, options);
+  options.wire_frame = true;
+  const Image wired = render(scene, options);
+  std::size_t darker = 0;
+  for (int y = 0; y < plain.height; ++y) {
+    for (int x = 0; x < plain.width; ++x) {
+      const int before = plain.pixel(x, y)[1], after = wired.pixel(x, y)[1];
+      EXPECT_LE(after, before + 1) << "pixel (" << x << ", " << y << ") got lighter";
+      if (after + 8 < before) ++darker;
+    }
+  }
+  EXPECT_GT(darker, std::size_t(500)) << "a 48×96 sphere has many edges in view";
+  for (int x : {0, plain.width - 1})
+    for (int y : {0, plain.height - 1})
+      EXPECT_EQ(plain.pixel(x, y)[1], wired.pixel(x, y)[1]) << "corner (" << x << ", " << y << ")";
 }
 
 TEST(RenderTest, crease_angle_shades_a_box_face_flat) {
