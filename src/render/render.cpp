@@ -29,8 +29,10 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180.0;
 constexpr int kMaxSide = 16384;         // OSMESA_MAX_WIDTH / HEIGHT of Mesa's llvmpipe
 constexpr double kMaxSamples = 40.0e6;  // supersampled pixels, bounds the buffers to ~320 MB
-constexpr double kOverlayDepthBias =
-    0.01;  // overlays pulled towards the eye by this fraction of the view height
+// Overlays are pulled towards the eye by this fraction of the view height before the depth test,
+// so that curves lying on a (tessellated) surface stay visible.
+constexpr double kOverlayDepthBias = 0.01;
+// Opacity of the faint pass that shows the hidden parts of overlays.
 constexpr double kHiddenOverlayAlpha = 0.28;
 
 /// Build messages only on failure in loops: `if (!ok) require(false, "..." + ...)`.

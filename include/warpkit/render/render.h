@@ -58,8 +58,8 @@ struct PointMarkers {
 };
 
 /// A faint translucent region of influence: a tube of `radius` around a polyline (round ends),
-/// or a sphere when the centreline is one point. Brighter at its outline, so it reads as a halo
-/// around the curve or point; hidden where a mesh is in front of it.
+/// or a sphere when the centreline is one point. More opaque towards its outline, so it reads as a
+/// glass tube (or ball) around the curve (or point); hidden where a mesh is in front of it.
 struct InfluenceRegion {
   PointMatrix centerline;  ///< N×3 model coordinates, N ≥ 1
   double radius = 1.0;     ///< model units, > 0
@@ -67,8 +67,8 @@ struct InfluenceRegion {
   double opacity = 0.2;  ///< in [0, 1]: opacity where the surface is seen face-on
 };
 
-/// Everything one picture shows. Overlays are drawn in the order: influence regions, polylines,
-/// points, each in vector order (later ones on top).
+/// Everything one picture shows, held by value (move big meshes in). Overlays are drawn in the
+/// order: influence regions, polylines, points, each in vector order (later ones on top).
 struct Scene {
   std::vector<SceneMesh> meshes;
   std::vector<InfluenceRegion> influences;
@@ -139,7 +139,8 @@ struct Camera {
 
 /// Projects a model point: (x, y, depth) with x pixels right of the image's left edge, y pixels
 /// down from its top edge (pixel (i, j) covers [i, i+1)×[j, j+1)), depth the distance in front of
-/// the eye along forward(), model units.
+/// the eye along forward(), model units. With perspective, a point at or behind the eye gives
+/// x = y = NaN (quiet, test with std::isnan).
 Vec3 project(const Camera& camera, const Vec3& point);
 
 /// The camera for `scene` seen as options.view says: looking at the centre of the projected
