@@ -140,12 +140,13 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
 bool lossless_path(const Mesh& mesh, MeshFormat target) {
   if (!mesh.source || mesh.source->format != target) return false;
   const MeshSource& s = *mesh.source;
-  const bool normals_ok = target == MeshFormat::obj ? mesh.normals.size() >= s.normals.size()
-                                                     : mesh.normals.size() == s.normals.size();
-  return mesh.positions.size() == s.positions.size() && normals_ok && mesh.face_count() == s.face_count &&
-         mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count &&
-         (target != MeshFormat::obj || mesh.corner_normals.size() == s.corner_count ||
-          mesh.normals.size() == s.normals.size());
+  // OBJ may have gained split normals (appended, with the corners re-pointed to them).
+  const bool normals_ok = target == MeshFormat::obj
+                              ? mesh.normals.size() == s.normal_values ||
+                                    (mesh.normals.size() > s.normal_values && mesh.corner_normals.size() == s.corner_count)
+                              : mesh.normals.size() == s.normal_values;
+  return mesh.positions.size() == s.position_values && normals_ok && mesh.face_count() == s.face_count &&
+         mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count;
 }
 
 void append_xyz(std::string& out, const double* v) {
@@ -326,8 +327,12 @@ Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source
     case MeshFormat::off: parse_off(mesh, *source); break;
   }
   mesh.encoding = !source->binary ? "ascii" : source->big_endian ? "binary_big_endian" : "binary_little_endian";
-  source->positions = mesh.positions;
-  source->normals = mesh.normals;
+  if (!source->binary) {
+    source->positions = mesh.positions;
+    source->normals = mesh.normals;
+  }
+  source->position_values = mesh.positions.size();
+  source->normal_values = mesh.normals.size();
   source->face_count = mesh.face_count();
   source->corner_count = mesh.corner_count();
   source->uv_count = mesh.uv_count();

@@ -45,9 +45,11 @@ struct MeshSource {
   bool big_endian = false;
   std::string bytes;                   ///< the file exactly as read
 
-  // The geometry as parsed, to tell what changed.
-  std::vector<double> positions;
-  std::vector<double> normals;
+  // The geometry as parsed, to tell what changed. Binary files keep no copy (the writers decode
+  // the original values from `bytes`), which saves a third of the memory traffic of parsing.
+  std::vector<double> positions;  ///< text formats only
+  std::vector<double> normals;    ///< text formats only
+  std::size_t position_values = 0, normal_values = 0;  ///< 3·V and 3·M as parsed
   std::size_t face_count = 0, corner_count = 0, uv_count = 0;
 
   /// Text formats: byte offset where vertex i's record starts (OBJ/STL `v`/`vertex` line, OFF

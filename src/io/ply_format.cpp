@@ -1,7 +1,6 @@
 // PLY (ascii, binary_little_endian, binary_big_endian) reading and lossless writing.
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <cstring>
 #include <limits>
 
@@ -52,10 +51,33 @@ bool parse_type(std::string_view s, PlyType& t) {
   return false;
 }
 
-std::uint64_t load_bits(const unsigned char* p, std::size_t n, bool big) {
-  std::uint64_t u = 0;
-  for (std::size_t k = 0; k < n; ++k) u |= static_cast<std::uint64_t>(p[big ? n - 1 - k : k]) << (8 * k);
-  return u;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+constexpr bool kHostBigEndian = true;
+#else
+constexpr bool kHostBigEndian = false;
+#endif
+
+/// The n-byte unsigned integer at p in the file's byte order (memcpy + swap: no alignment needed).
+inline std::uint64_t load_bits(const unsigned char* p, std::size_t n, bool big) {
+  const bool swap = big != kHostBigEndian;
+  switch (n) {
+    case 1: return p[0];
+    case 2: {
+      std::uint16_t u;
+      std::memcpy(&u, p, 2);
+      return swap ? __builtin_bswap16(u) : u;
+    }
+    case 4: {
+      std::uint32_t u;
+      std::memcpy(&u, p, 4);
+      return swap ? __builtin_bswap32(u) : u;
+    }
+    default: {
+      std::uint64_t u;
+      std::memcpy(&u, p, 8);
+      return swap ? __builtin_bswap64(u) : u;
+    }
+  }
 }
 void store_bits(char* p, std::uint64_t u, std::size_t n, bool big) {
   for (std::size_t k = 0; k < n; ++k) p[big ? n - 1 - k : k] = static_cast<char>((u >> (8 * k)) & 0xff);
@@ -329,6 +351,8 @@ class PlyParser {
   }
   void begin_faces(const PlyElement& el) {
     mesh_.face_offsets.reserve(el.count + 1);
+    // Most faces are triangles; the file size bounds the count, so this never over-allocates much.
+    mesh_.corner_positions.reserve(3 * el.count);
     mesh_.face_offsets.push_back(0);
     if (face_colours_) mesh_.colored_faces = el.count;
   }
@@ -343,13 +367,15 @@ class PlyParser {
   }
   const std::vector<PlyProperty>& vertex_props() const { return source_.elements[source_.vertex_element].properties; }
 
-  void face_size_check(long long n, const std::function<void(const std::string&)>& fail) const {
+  template <class Fail>
+  void face_size_check(long long n, const Fail& fail) const {
     if (n < 3) fail("face needs at least 3 vertices, got " + std::to_string(n));
     if (static_cast<unsigned long long>(n) > kMaxFaceCorners)
       fail("face has " + std::to_string(n) + " vertices (at most " + std::to_string(kMaxFaceCorners) + ")");
   }
-  void face_index(long long index, const std::function<void(const std::string&)>& fail) {
-    if (index < 0 || static_cast<unsigned long long>(index) >= vertex_count_)
+  template <class Fail>
+  void face_index(long long index, const Fail& fail) {
+    if (index < 0 || static_cast<unsigned long long>(index) >= vertex_count_) [[unlikely]]
       fail("face vertex index " + std::to_string(index) + " out of range (" + std::to_string(vertex_count_) + " vertices)");
     mesh_.corner_positions.push_back(static_cast<std::uint32_t>(index));
   }
@@ -403,6 +429,11 @@ class PlyParser {
         }
         continue;
       }
+      if (is_face && el.properties.size() == 1 && type_size(el.properties[0].count_type) == 1 &&
+          type_size(el.properties[0].type) == 4) {
+        face_records(el, at);
+        continue;
+      }
       if (is_vertex) source_.vertex_record.resize(el.count);
       for (std::size_t i = 0; i < el.count; ++i) {
         if (is_vertex) source_.vertex_record[i] = at;
@@ -447,6 +478,29 @@ class PlyParser {
           at += n * type_size(prop.type);
         }
       }
+    }
+  }
+
+  /// The common binary face element: only `list uchar int|uint vertex_indices`.
+  void face_records(const PlyElement& el, std::size_t& at) {
+    const auto* base = reinterpret_cast<const unsigned char*>(source_.bytes.data());
+    const std::size_t size = source_.bytes.size();
+    const bool big = source_.big_endian;
+    const bool is_signed = el.properties[0].type == PlyType::int32;
+    for (std::size_t i = 0; i < el.count; ++i) {
+      if (at >= size) fail_byte(size, "file ends inside element face record " + std::to_string(i) + " (of " + std::to_string(el.count) + ")");
+      const std::size_t count_at = at;
+      const unsigned n = base[at++];
+      face_size_check(n, [&](const std::string& m) { fail_byte(count_at, m); });
+      if (4 * n > size - at) fail_byte(count_at, "list of " + std::to_string(n) + " items runs past the end of the file");
+      for (unsigned q = 0; q < n; ++q, at += 4) {
+        const auto bits = static_cast<std::uint32_t>(load_bits(base + at, 4, big));
+        const long long index = is_signed ? static_cast<long long>(static_cast<std::int32_t>(bits)) : static_cast<long long>(bits);
+        const std::size_t where = at;
+        face_index(index, [&](const std::string& m) { fail_byte(where, m); });
+      }
+      if (mesh_.corner_positions.size() >= kNoIndex) fail_byte(count_at, "more than 4294967294 face corners");
+      mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
     }
   }
 
@@ -599,38 +653,44 @@ std::string write_ply_lossless(const Mesh& mesh) {
   bool variable = false;
   for (const PlyProperty& p : el.properties) variable |= p.is_list;
 
+  const auto value = [&](std::size_t i, int slot) {
+    return slot <= kZ ? mesh.positions[3 * i + slot] : mesh.normals[3 * i + slot - kNx];
+  };
+  const int last_slot = normals ? kNz : kZ;
   // Slots whose value changed, per vertex: position components, then normal components.
   const auto changed_slots = [&](std::size_t i, int* slots) {
     int count = 0;
-    for (int a = 0; a < 3; ++a)
-      if (!same_bits(mesh.positions[3 * i + a], s.positions[3 * i + a])) slots[count++] = kX + a;
-    if (normals)
-      for (int a = 0; a < 3; ++a)
-        if (!same_bits(mesh.normals[3 * i + a], s.normals[3 * i + a])) slots[count++] = kNx + a;
+    for (int slot = kX; slot <= last_slot; ++slot) {
+      const double old = slot <= kZ ? s.positions[3 * i + slot] : s.normals[3 * i + slot - kNx];
+      if (!same_bits(value(i, slot), old)) slots[count++] = slot;
+    }
     return count;
-  };
-  const auto value = [&](std::size_t i, int slot) {
-    return slot <= kZ ? mesh.positions[3 * i + slot] : mesh.normals[3 * i + slot - kNx];
   };
 
   int slots[6];
   if (s.binary) {
+    // The original values are decoded from the bytes themselves (no copy was kept).
+    const auto* base = reinterpret_cast<const unsigned char*>(s.bytes.data());
     std::string out;
     std::size_t fixed_offset[kSlotCount] = {};
     for (int slot = 0; slot < kSlotCount; ++slot) {
       const int pi = s.slot_property[slot];
       for (int q = 0; q < pi; ++q) fixed_offset[slot] += type_size(el.properties[q].type);
     }
+    std::size_t offset[kSlotCount];
     for (std::size_t i = 0; i < n; ++i) {
-      const int count = changed_slots(i, slots);
-      if (!count) continue;
-      if (out.empty()) out = s.bytes;
-      std::size_t offset[kSlotCount];
       if (variable) {
         walk_binary_record(s, s.vertex_record[i], offset);
       } else {
-        for (int slot = 0; slot < kSlotCount; ++slot) offset[slot] = s.vertex_data_begin + i * s.vertex_stride + fixed_offset[slot];
+        for (int slot = kX; slot <= last_slot; ++slot) offset[slot] = s.vertex_data_begin + i * s.vertex_stride + fixed_offset[slot];
       }
+      int count = 0;
+      for (int slot = kX; slot <= last_slot; ++slot) {
+        const double old = load_value(base + offset[slot], el.properties[s.slot_property[slot]].type, s.big_endian);
+        if (!same_bits(value(i, slot), old)) slots[count++] = slot;
+      }
+      if (!count) continue;
+      if (out.empty()) out = s.bytes;
       for (int k = 0; k < count; ++k)
         store_value(mesh, &out[offset[slots[k]]], el.properties[s.slot_property[slots[k]]], s.big_endian, value(i, slots[k]));
     }

@@ -196,8 +196,14 @@ std::string write_stl_lossless(const Mesh& mesh) {
   const std::size_t facets = mesh.face_count();
   std::vector<std::uint8_t> changed(facets, 0);
   bool any = false;
+  const auto* data = reinterpret_cast<const unsigned char*>(s.bytes.data());
   for (std::size_t f = 0; f < facets; ++f) {
-    for (int k = 0; k < 3; ++k) changed[f] |= !same_point(&mesh.positions[9 * f + 3 * k], &s.positions[9 * f + 3 * k]);
+    if (s.binary) {
+      for (int k = 0; k < 9; ++k)
+        changed[f] |= !same_bits(mesh.positions[9 * f + k], load_float(data + kHeader + kFacet * f + 12 + 4 * k));
+    } else {
+      for (int k = 0; k < 3; ++k) changed[f] |= !same_point(&mesh.positions[9 * f + 3 * k], &s.positions[9 * f + 3 * k]);
+    }
     any |= changed[f] != 0;
   }
   if (!any) return s.bytes;
