@@ -160,6 +160,8 @@ void append_xyz(std::string& out, const double* v) {
 std::string fresh_obj(const Mesh& m) {
   std::string out;
   for (const std::string& c : m.comments) out += "# " + c + "\n";
+  // An empty file is not a mesh (it reads as an error); an empty mesh says so.
+  if (out.empty() && m.vertex_count() == 0) out = "# empty mesh\n";
   for (std::size_t i = 0; i < m.vertex_count(); ++i) {
     out += "v ";
     append_xyz(out, &m.positions[3 * i]);
@@ -351,7 +353,28 @@ Mesh read_mesh(const std::string& path) {
   return parse_owned(read_file(path), format, path);
 }
 
+namespace {
+
+/// A file never gets NaN or infinity: a warp that produced one (outside its domain) is an error.
+void check_finite(const Mesh& mesh) {
+  const auto check = [&](const std::vector<double>& values, int width, const char* what) {
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k])) {
+        std::string text;
+        append_number(text, values[k]);
+        throw Error("cannot write " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) + ": " +
+                    what + " " + std::to_string(k / width) + " is not finite (" + text + ")");
+      }
+  };
+  check(mesh.positions, 3, "vertex");
+  check(mesh.normals, 3, "normal");
+  check(mesh.uvs, 2, "texture coordinate");
+}
+
+}  // namespace
+
 std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
+  check_finite(mesh);
   if (lossless_path(mesh, format)) {
     switch (format) {
       case MeshFormat::obj: return write_obj_lossless(mesh);

@@ -4,6 +4,7 @@
 /// text helpers the four format readers and writers share.
 
 #include <charconv>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -159,6 +160,19 @@ inline void append_number(std::string& out, float v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
+}
+
+/// `v` rounded to float. \throw LossError when it is beyond the float range (it would become
+/// infinite); `where` names the file format's field for the message.
+inline float checked_float(double v, const Mesh& mesh, const char* where) {
+  const float f = static_cast<float>(v);
+  if (std::isinf(f) && !std::isinf(v)) {
+    std::string text;
+    append_number(text, v);
+    throw LossError(std::string(where) + " of " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
+                    " cannot hold " + text + " (beyond the float range); write .obj");
+  }
+  return f;
 }
 
 /// Bitwise equality (so 0.0 and -0.0 differ and the empty rig changes nothing).

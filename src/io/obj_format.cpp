@@ -63,7 +63,7 @@ class ObjParser {
       } else if (key == "p") {
         point(ke, line.end);
       } else if (key == "o") {
-        name_once(std::string(skip_space(ke, line.end), trim_end(ke, line.end)), mesh_.objects, objects_);
+        name_once(rest_of_line(ke, line.end), mesh_.objects, objects_);
       } else if (key == "g") {
         for (const char* q = skip_space(ke, line.end); q < line.end; q = skip_space(q, line.end)) {
           const char* qe = token_end(q, line.end);
@@ -71,9 +71,9 @@ class ObjParser {
           q = qe;
         }
       } else if (key == "usemtl") {
-        name_once(std::string(skip_space(ke, line.end), trim_end(ke, line.end)), mesh_.materials, materials_);
+        name_once(rest_of_line(ke, line.end), mesh_.materials, materials_);
       } else if (key == "mtllib") {
-        mesh_.material_libraries.emplace_back(skip_space(ke, line.end), trim_end(ke, line.end));
+        mesh_.material_libraries.push_back(rest_of_line(ke, line.end));
       } else if (key == "s") {
         ++mesh_.smoothing_statements;
       } else {
@@ -89,9 +89,11 @@ class ObjParser {
   }
 
  private:
-  static const char* trim_end(const char* b, const char* e) {
+  /// The text after the keyword, without surrounding whitespace.
+  static std::string rest_of_line(const char* b, const char* e) {
+    b = skip_space(b, e);
     while (e > b && is_space(e[-1])) --e;
-    return e;
+    return std::string(b, e);
   }
   static void name_once(std::string name, std::vector<std::string>& names, std::unordered_set<std::string>& seen) {
     if (seen.insert(name).second) names.push_back(std::move(name));

@@ -218,7 +218,7 @@ std::string write_stl_lossless(const Mesh& mesh) {
       triangle_normal(p, p + 3, p + 6, normal);
       char* facet = &out[kHeader + kFacet * f];
       for (int k = 0; k < 3; ++k) store_float(facet + 4 * k, static_cast<float>(normal[k]));
-      for (int k = 0; k < 9; ++k) store_float(facet + 12 + 4 * k, static_cast<float>(p[k]));
+      for (int k = 0; k < 9; ++k) store_float(facet + 12 + 4 * k, checked_float(p[k], mesh, "binary STL"));
     }
     return out;
   }

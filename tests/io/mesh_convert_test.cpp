@@ -2,6 +2,8 @@
 // naming what would be lost (and no output file).
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "io/mesh_test_support.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/atomic_file.h"
@@ -102,6 +104,43 @@ TEST(MeshConvertTest, off_and_obj_convert_both_ways) {
   EXPECT_EQ(back.positions, off.positions);
   EXPECT_EQ(back.normals, off.normals);
   EXPECT_EQ(back.corner_positions, off.corner_positions);
+}
+
+}  // namespace
+}  // namespace warpkit
+
+namespace warpkit {
+namespace {
+
+// Regressions found by random mutation of the fixtures.
+TEST(MeshConvertTest, keyword_without_a_name_is_kept) {
+  const std::string text = "#c\nmtllib \no\t\nusemtl  \n";
+  const Mesh m = parse_mesh(text, MeshFormat::obj, "k.obj");
+  EXPECT_EQ(m.material_libraries, std::vector<std::string>{""});
+  EXPECT_EQ(serialize_mesh(m, MeshFormat::obj), text);
+}
+
+TEST(MeshConvertTest, empty_mesh_converts_to_a_readable_file) {
+  const Mesh off = parse_mesh("OFF\n0 0 0\n", MeshFormat::off, "e.off");
+  for (MeshFormat f : {MeshFormat::obj, MeshFormat::ply, MeshFormat::stl}) {
+    const Mesh back = parse_mesh(serialize_mesh(off, f), f, "e");
+    EXPECT_EQ(back.vertex_count(), 0u) << format_name(f);
+  }
+}
+
+TEST(MeshConvertTest, values_a_format_cannot_hold_are_refused) {
+  std::string stl(80, ' ');
+  stl += std::string("\x01\x00\x00\x00", 4) + std::string(50, '\0');
+  Mesh m = parse_mesh(stl, MeshFormat::stl, "big.stl");
+  m.positions[4] = 1e39;  // beyond float
+  EXPECT_EQ(loss_message(m, MeshFormat::stl), "binary STL of big.stl cannot hold 1e+39 (beyond the float range); write .obj");
+  m.positions[4] = std::numeric_limits<double>::infinity();
+  try {
+    serialize_mesh(m, MeshFormat::obj);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write big.stl: vertex 1 is not finite (inf)");
+  }
 }
 
 }  // namespace

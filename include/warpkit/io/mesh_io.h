@@ -38,7 +38,8 @@ Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& so
 /// is the one it was read from and its faces are as read, else a fresh file of the shared
 /// geometry (OBJ/PLY/OFF as text with shortest round-trip numbers, STL as ascii).
 /// \throw LossError naming what `format` cannot hold, e.g.
-///        "STL cannot hold texture coordinates (vt) of mesh.obj; write .obj or .ply".
+///        "STL cannot hold texture coordinates (vt) of mesh.obj; write .obj or .ply";
+///        Error when a position, normal or uv is NaN or infinite (nothing is written).
 std::string serialize_mesh(const Mesh& mesh, MeshFormat format);
 
 /// Writes `mesh` to `path` in the format of its extension, atomically (write_file_atomically):
