@@ -84,11 +84,27 @@ std::string read_file(const std::string& path) {
     ::close(fd);
     throw InputError::in_file(path, "cannot read: " + reason(error));
   }
-  std::string bytes;
-  if (info.st_size > 0) bytes.reserve(static_cast<std::size_t>(info.st_size));
-  char buffer[1 << 16];
+  // Read straight into a buffer of the file's size (no intermediate copies); keep reading in case
+  // the file is longer than stat said (a pipe, or a file still growing).
+  std::string bytes(info.st_size > 0 ? static_cast<std::size_t>(info.st_size) : std::size_t{1} << 16, '\0');
+  std::size_t used = 0;
   for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (used == bytes.size()) {  // full: probe for more before growing
+      char probe[4096];
+      const ssize_t n = ::read(fd, probe, sizeof probe);
+      if (n == 0) break;
+      if (n > 0) {
+        bytes.resize(2 * bytes.size());
+        std::memcpy(&bytes[used], probe, static_cast<std::size_t>(n));
+        used += static_cast<std::size_t>(n);
+        continue;
+      }
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      throw InputError::in_file(path, "cannot read: " + reason(error));
+    }
+    const ssize_t n = ::read(fd, &bytes[used], bytes.size() - used);
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -96,8 +112,9 @@ std::string read_file(const std::string& path) {
       ::close(fd);
       throw InputError::in_file(path, "cannot read: " + reason(error));
     }
-    bytes.append(buffer, static_cast<std::size_t>(n));
+    used += static_cast<std::size_t>(n);
   }
+  bytes.resize(used);
   ::close(fd);
   return bytes;
 }

@@ -44,6 +44,10 @@ TEST(AtomicFileTest, writes_a_new_file_and_replaces_an_old_one) {
   EXPECT_EQ(read_file(path), std::string("second\0with a zero", 18));
   EXPECT_EQ(mode_of(path), 0640u) << "an existing file keeps its mode";
   EXPECT_EQ(dir.files(), std::vector<std::string>{"out.obj"}) << "no temporary file left";
+  std::string big(200001, 'x');
+  for (std::size_t i = 0; i < big.size(); i += 7) big[i] = static_cast<char>(i);
+  write_file_atomically(path, big);
+  EXPECT_EQ(read_file(path), big);
 }
 
 TEST(AtomicFileTest, unwritable_place_is_an_error_and_creates_nothing) {
