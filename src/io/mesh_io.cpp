@@ -157,6 +157,15 @@ void append_xyz(std::string& out, const double* v) {
   append_number(out, v[2]);
 }
 
+/// PLY and OFF faces: `n i0 … in-1` per line, 0-based.
+void append_face_lists(std::string& out, const Mesh& m) {
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
+    out += '\n';
+  }
+}
+
 std::string fresh_obj(const Mesh& m) {
   std::string out;
   for (const std::string& c : m.comments) out += "# " + c + "\n";
@@ -229,11 +238,7 @@ std::string fresh_ply(const Mesh& m) {
     }
     out += '\n';
   }
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
-    out += '\n';
-  }
+  append_face_lists(out, m);
   return out;
 }
 
@@ -252,11 +257,7 @@ std::string fresh_off(const Mesh& m) {
     }
     out += '\n';
   }
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
-    out += '\n';
-  }
+  append_face_lists(out, m);
   return out;
 }
 

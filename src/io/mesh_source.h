@@ -149,6 +149,25 @@ inline bool parse_int(const char* b, const char* e, long long& out) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
+/// Parses the whitespace-separated numbers of [p, e), up to a `#` comment, storing the first
+/// `max` in `out`; returns how many there are. A token that is not a number, or (when `what` is
+/// not null) a value that is not finite, goes to `fail` with the message (fail must throw).
+template <class Fail>
+int read_numbers(const char* p, const char* e, double* out, int max, const char* what, const Fail& fail) {
+  int n = 0;
+  for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+    const char* te = token_end(p, e);
+    const std::string_view token(p, static_cast<std::size_t>(te - p));
+    double v;
+    if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(token));
+    if (what && !std::isfinite(v)) fail(std::string(what) + " is not finite: " + quoted(token));
+    if (n < max) out[n] = v;
+    ++n;
+    p = te;
+  }
+  return n;
+}
+
 /// Appends the shortest decimal text that reads back as exactly `v`.
 inline void append_number(std::string& out, double v) {
   char buf[32];

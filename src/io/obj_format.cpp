@@ -100,25 +100,16 @@ class ObjParser {
   }
   [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
 
-  /// Reads up to `max` numbers to the end of the line (or a `#` comment); returns how many.
-  int numbers(const char* p, const char* e, double* out, int max, const char* what) {
-    int n = 0;
-    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
-      const char* te = token_end(p, e);
-      double v;
-      if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
-      if (!std::isfinite(v))
-        fail(std::string(what) + " is not finite: " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
-      if (n == max) fail(std::string("too many numbers for ") + what + " (at most " + std::to_string(max) + ")");
-      out[n++] = v;
-      p = te;
-    }
+  /// The numbers of a `v`/`vt`/`vn` line; more than `max` is an error naming `line_kind`.
+  int numbers(const char* p, const char* e, double* out, int max, const char* what, const char* line_kind) {
+    const int n = read_numbers(p, e, out, max, what, [this](const std::string& m) { fail(m); });
+    if (n > max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
     return n;
   }
 
   void vertex(const char* p, const char* e, std::size_t record) {
     double v[7];
-    const int n = numbers(p, e, v, 7, "vertex coordinate");
+    const int n = numbers(p, e, v, 7, "vertex coordinate", "vertex");
     if (n < 3) fail("vertex needs 3 coordinates, got " + std::to_string(n));
     if (n == 5) fail("vertex needs 3, 4 (x y z w) or 6-7 (x y z r g b [a]) numbers, got 5");
     if (n == 4 && extra_.insert("vertex weights (v x y z w)").second) mesh_.extra_data.push_back("vertex weights (v x y z w)");
@@ -130,7 +121,7 @@ class ObjParser {
 
   void texture_coordinate(const char* p, const char* e) {
     double v[3];
-    const int n = numbers(p, e, v, 3, "texture coordinate");
+    const int n = numbers(p, e, v, 3, "texture coordinate", "texture coordinate");
     if (n < 1) fail("texture coordinate needs 1 to 3 numbers, got 0");
     if (n == 3 && extra_.insert("3D texture coordinates (vt u v w)").second)
       mesh_.extra_data.push_back("3D texture coordinates (vt u v w)");
@@ -140,7 +131,7 @@ class ObjParser {
 
   void normal(const char* p, const char* e, std::size_t record) {
     double v[3];
-    const int n = numbers(p, e, v, 3, "normal");
+    const int n = read_numbers(p, e, v, 3, "normal", [this](const std::string& m) { fail(m); });
     if (n != 3) fail("normal needs 3 numbers, got " + std::to_string(n));
     mesh_.normals.insert(mesh_.normals.end(), v, v + 3);
     source_.normal_record.push_back(record);

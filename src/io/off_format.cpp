@@ -93,19 +93,10 @@ class OffParser {
     return false;
   }
 
-  /// Reads the numbers of a line: `what` names one for messages, `line_kind` the line.
+  /// The numbers of a vertex or face-colour part of a line; more than `max` is an error.
   int numbers(const char* p, const char* e, double* out, int max, const char* what, const char* line_kind) {
-    int n = 0;
-    for (p = skip_space(p, e); p < e; p = skip_space(p, e)) {
-      const char* te = token_end(p, e);
-      const std::string_view token(p, static_cast<std::size_t>(te - p));
-      double v;
-      if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(token));
-      if (!std::isfinite(v)) fail(std::string(what) + " is not finite: " + quoted(token));
-      if (n == max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
-      out[n++] = v;
-      p = te;
-    }
+    const int n = read_numbers(p, e, out, max, what, [this](const std::string& m) { fail(m); });
+    if (n > max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
     return n;
   }
 

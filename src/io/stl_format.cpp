@@ -1,5 +1,6 @@
 // STL (ascii and binary) reading and lossless writing. Positions are per facet corner (no
 // welding: a warp is a function, so corners that coincide stay coincident).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -107,7 +108,7 @@ class AsciiStlParser {
           if (key == "endloop") fail("facet has " + std::to_string(vertices) + " vertices, STL needs 3");
           if (key != "vertex") expected("\"vertex\"", key);
           double v[3];
-          numbers(te, line.end, v, true, "vertex coordinate");
+          numbers(te, line.end, v, true, "vertex");
           mesh_.positions.insert(mesh_.positions.end(), v, v + 3);
           source_.vertex_record.push_back(record);
           if (++vertices == 3) state = State::end_loop;
@@ -139,19 +140,12 @@ class AsciiStlParser {
     fail(std::string("expected ") + what + ", got " + quoted(got));
   }
 
+  /// Exactly three numbers; `finite` checks them (vertices), facet normals are not checked.
   void numbers(const char* p, const char* e, double* out, bool finite, const char* what) {
-    int n = 0;
-    for (p = skip_space(p, e); p < e; p = skip_space(p, e)) {
-      const char* te = token_end(p, e);
-      const std::string_view token(p, static_cast<std::size_t>(te - p));
-      double v;
-      if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(token));
-      if (finite && !std::isfinite(v)) fail(std::string(what) + " is not finite: " + quoted(token));
-      if (n == 3) fail(std::string(what) + " needs 3 numbers, got more");
-      out[n++] = v;
-      p = te;
-    }
-    if (n != 3) fail(std::string(what) + " needs 3 numbers, got " + std::to_string(n));
+    double v[3];
+    const int n = read_numbers(p, e, v, 3, finite ? "vertex coordinate" : nullptr, [this](const std::string& m) { fail(m); });
+    if (n != 3) fail(std::string(what) + " needs 3 " + (finite ? "coordinates" : "numbers") + ", got " + std::to_string(n));
+    std::copy(v, v + 3, out);
   }
 
   void add_facet() {
