@@ -1,6 +1,7 @@
 // OBJ (Wavefront) reading and lossless writing. See docs/mesh-formats.md.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <unordered_set>
 
 #include "io/mesh_source.h"
@@ -30,6 +31,7 @@ class ObjParser {
   void run() {
     const std::string_view text = source_.bytes;
     if (text.empty()) throw InputError::in_file(file_, "empty file");
+    reserve(text);
     LineReader reader(text);
     Line line;
     bool eol_known = false;
@@ -89,6 +91,26 @@ class ObjParser {
   }
 
  private:
+  /// Sizes the arrays from a quick count of `v ` and `f ` lines (faces counted as triangles), so
+  /// they are not regrown (and copied) a dozen times on a big file.
+  void reserve(std::string_view text) {
+    std::size_t vertices = 0, faces = 0;
+    for (const char* p = text.data(), *e = text.data() + text.size(); p < e;) {
+      if (e - p > 1 && p[1] == ' ') {
+        vertices += p[0] == 'v';
+        faces += p[0] == 'f';
+      }
+      const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(e - p));
+      if (!nl) break;
+      p = static_cast<const char*>(nl) + 1;
+    }
+    mesh_.positions.reserve(3 * vertices);
+    source_.vertex_record.reserve(vertices);
+    mesh_.face_offsets.reserve(faces + 1);
+    source_.face_record.reserve(faces);
+    for (auto* corners : {&mesh_.corner_positions, &mesh_.corner_uvs, &mesh_.corner_normals}) corners->reserve(3 * faces);
+  }
+
   /// The text after the keyword, without surrounding whitespace.
   static std::string rest_of_line(const char* b, const char* e) {
     b = skip_space(b, e);
