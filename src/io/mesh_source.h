@@ -182,13 +182,13 @@ inline void append_number(std::string& out, float v) {
 }
 
 /// `v` rounded to float. \throw LossError when it is beyond the float range (it would become
-/// infinite); `where` names the file format's field for the message.
-inline float checked_float(double v, const Mesh& mesh, const char* where) {
+/// infinite); `where` + `name` (may be null) name the file format's field for the message.
+inline float checked_float(double v, const Mesh& mesh, const char* where, const std::string* name = nullptr) {
   const float f = static_cast<float>(v);
-  if (std::isinf(f) && !std::isinf(v)) {
+  if (std::isinf(f) && !std::isinf(v)) [[unlikely]] {
     std::string text;
     append_number(text, v);
-    throw LossError(std::string(where) + " of " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
+    throw LossError(std::string(where) + (name ? *name : std::string()) + " of " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
                     " cannot hold " + text + " (beyond the float range); write .obj");
   }
   return f;

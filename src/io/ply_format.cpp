@@ -136,7 +136,7 @@ void store_value(const Mesh& mesh, char* p, const PlyProperty& prop, bool big, d
   std::uint64_t u = 0;
   switch (prop.type) {
     case PlyType::float32: {
-      const float f = checked_float(v, mesh, ("PLY float property vertex." + prop.name).c_str());
+      const float f = checked_float(v, mesh, "PLY float property vertex.", &prop.name);
       std::uint32_t b;
       std::memcpy(&b, &f, 4);
       u = b;
@@ -154,7 +154,7 @@ void store_value(const Mesh& mesh, char* p, const PlyProperty& prop, bool big, d
 std::string value_text(const Mesh& mesh, const PlyProperty& prop, double v) {
   std::string text;
   if (prop.type == PlyType::float32) {
-    append_number(text, checked_float(v, mesh, ("PLY float property vertex." + prop.name).c_str()));
+    append_number(text, checked_float(v, mesh, "PLY float property vertex.", &prop.name));
   } else if (prop.type == PlyType::float64) {
     append_number(text, v);
   } else {

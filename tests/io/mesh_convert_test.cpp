@@ -134,6 +134,16 @@ TEST(MeshConvertTest, values_a_format_cannot_hold_are_refused) {
   Mesh m = parse_mesh(stl, MeshFormat::stl, "big.stl");
   m.positions[4] = 1e39;  // beyond float
   EXPECT_EQ(loss_message(m, MeshFormat::stl), "binary STL of big.stl cannot hold 1e+39 (beyond the float range); write .obj");
+  Mesh ply = parse_mesh("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty int z\nend_header\n1 2 3\n",
+                        MeshFormat::ply, "f.ply");
+  ply.positions[0] = -1e39;
+  EXPECT_EQ(loss_message(ply, MeshFormat::ply), "PLY float property vertex.x of f.ply cannot hold -1e+39 (beyond the float range); write .obj");
+  ply.positions[0] = 1;
+  ply.positions[2] = 3.5;
+  EXPECT_EQ(loss_message(ply, MeshFormat::ply),
+            "PLY vertex property z of f.ply is int and cannot hold 3.5; write .obj or convert the file to float properties");
+  ply.positions[2] = 4;
+  EXPECT_EQ(parse_mesh(serialize_mesh(ply, MeshFormat::ply), MeshFormat::ply, "g.ply").positions[2], 4.0);
   m.positions[4] = std::numeric_limits<double>::infinity();
   try {
     serialize_mesh(m, MeshFormat::obj);
