@@ -89,7 +89,10 @@ struct Line {
 /// Walks a buffer line by line ('\n' or "\r\n"; a lone '\r' stays part of the line).
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {}
+  /// A UTF-8 byte order mark before the first line is skipped (it stays in the file's bytes).
+  explicit LineReader(std::string_view text) : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") p_ += 3;
+  }
   bool next(Line& line) {
     if (p_ >= end_) return false;
     const char* nl = static_cast<const char*>(std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_)));

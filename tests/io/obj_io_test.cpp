@@ -168,6 +168,16 @@ TEST(ObjIoTest, shared_normal_is_split_where_the_jacobian_differs) {
   }
 }
 
+TEST(ObjIoTest, byte_order_mark_is_skipped_and_kept) {
+  const std::string text = "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  Mesh m = parse_mesh(text, MeshFormat::obj, "bom.obj");
+  EXPECT_EQ(m.vertex_count(), 3u);
+  EXPECT_TRUE(m.extra_data.empty());
+  EXPECT_EQ(serialize_mesh(m, MeshFormat::obj), text);
+  m.positions[0] = 0.5;
+  EXPECT_EQ(serialize_mesh(m, MeshFormat::obj), "\xEF\xBB\xBFv 0.5 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+}
+
 TEST(ObjIoTest, forward_references_are_checked_at_the_end) {
   const Mesh m = parse_mesh("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", MeshFormat::obj, "late.obj");
   EXPECT_EQ(m.face_count(), 1u);
