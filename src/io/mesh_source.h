@@ -131,8 +131,9 @@ inline std::string quoted(std::string_view token) {
 
 /// Parses a whole token as a double (a leading '+' allowed). False if it is not a number.
 inline bool parse_double(const char* b, const char* e, double& out) {
-  if (b < e && *b == '+') ++b;
-  if (b == e) return false;
+  const bool plus = b < e && *b == '+';
+  if (plus) ++b;
+  if (b == e || (plus && *b == '-')) return false;  // "+" alone and "+-1" are not numbers
   const auto r = std::from_chars(b, e, out);
   if (r.ec == std::errc::result_out_of_range) {
     // from_chars leaves `out` unchanged on overflow/underflow; the text is a number, so keep its
@@ -146,8 +147,9 @@ inline bool parse_double(const char* b, const char* e, double& out) {
 
 /// Parses a whole token as a signed 64-bit integer (a leading '+' allowed).
 inline bool parse_int(const char* b, const char* e, long long& out) {
-  if (b < e && *b == '+') ++b;
-  if (b == e) return false;
+  const bool plus = b < e && *b == '+';
+  if (plus) ++b;
+  if (b == e || (plus && *b == '-')) return false;
   const auto r = std::from_chars(b, e, out);
   return r.ec == std::errc() && r.ptr == e;
 }

@@ -60,6 +60,7 @@ std::vector<BadInput> catalogue() {
       // --- OBJ ---
       {"obj empty", obj, "", "m.obj: empty file"},
       {"obj not a number", obj, "v 1 abc 3\n", "m.obj:1: expected a number, got \"abc\""},
+      {"obj plus minus", obj, "v 1 +-2 3\n", "m.obj:1: expected a number, got \"+-2\""},
       {"obj truncated vertex", obj, "v 0 0 0\nv 1 2", "m.obj:2: vertex needs 3 coordinates, got 2"},
       {"obj five numbers", obj, "v 1 2 3 4 5\n", "m.obj:1: vertex needs 3, 4 (x y z w) or 6-7 (x y z r g b [a]) numbers, got 5"},
       {"obj too many numbers", obj, "v 1 2 3 4 5 6 7 8\n", "m.obj:1: too many numbers on a vertex line (at most 7)"},
