@@ -140,12 +140,13 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
 bool lossless_path(const Mesh& mesh, MeshFormat target) {
   if (!mesh.source || mesh.source->format != target) return false;
   const MeshSource& s = *mesh.source;
-  const bool normals_ok = target == MeshFormat::obj ? mesh.normals.size() >= s.normals.size()
-                                                     : mesh.normals.size() == s.normals.size();
-  return mesh.positions.size() == s.positions.size() && normals_ok && mesh.face_count() == s.face_count &&
-         mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count &&
-         (target != MeshFormat::obj || mesh.corner_normals.size() == s.corner_count ||
-          mesh.normals.size() == s.normals.size());
+  // OBJ may have gained split normals (appended, with the corners re-pointed to them).
+  const bool normals_ok = target == MeshFormat::obj
+                              ? mesh.normals.size() == s.normal_values ||
+                                    (mesh.normals.size() > s.normal_values && mesh.corner_normals.size() == s.corner_count)
+                              : mesh.normals.size() == s.normal_values;
+  return mesh.positions.size() == s.position_values && normals_ok && mesh.face_count() == s.face_count &&
+         mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count;
 }
 
 void append_xyz(std::string& out, const double* v) {
@@ -156,9 +157,20 @@ void append_xyz(std::string& out, const double* v) {
   append_number(out, v[2]);
 }
 
+/// PLY and OFF faces: `n i0 … in-1` per line, 0-based.
+void append_face_lists(std::string& out, const Mesh& m) {
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
+    out += '\n';
+  }
+}
+
 std::string fresh_obj(const Mesh& m) {
   std::string out;
   for (const std::string& c : m.comments) out += "# " + c + "\n";
+  // An empty file is not a mesh (it reads as an error); an empty mesh says so.
+  if (out.empty() && m.vertex_count() == 0) out = "# empty mesh\n";
   for (std::size_t i = 0; i < m.vertex_count(); ++i) {
     out += "v ";
     append_xyz(out, &m.positions[3 * i]);
@@ -226,11 +238,7 @@ std::string fresh_ply(const Mesh& m) {
     }
     out += '\n';
   }
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
-    out += '\n';
-  }
+  append_face_lists(out, m);
   return out;
 }
 
@@ -249,11 +257,7 @@ std::string fresh_off(const Mesh& m) {
     }
     out += '\n';
   }
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
-    out += '\n';
-  }
+  append_face_lists(out, m);
   return out;
 }
 
@@ -326,8 +330,12 @@ Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source
     case MeshFormat::off: parse_off(mesh, *source); break;
   }
   mesh.encoding = !source->binary ? "ascii" : source->big_endian ? "binary_big_endian" : "binary_little_endian";
-  source->positions = mesh.positions;
-  source->normals = mesh.normals;
+  if (!source->binary) {
+    source->positions = mesh.positions;
+    source->normals = mesh.normals;
+  }
+  source->position_values = mesh.positions.size();
+  source->normal_values = mesh.normals.size();
   source->face_count = mesh.face_count();
   source->corner_count = mesh.corner_count();
   source->uv_count = mesh.uv_count();
@@ -346,7 +354,28 @@ Mesh read_mesh(const std::string& path) {
   return parse_owned(read_file(path), format, path);
 }
 
+namespace {
+
+/// A file never gets NaN or infinity: a warp that produced one (outside its domain) is an error.
+void check_finite(const Mesh& mesh) {
+  const auto check = [&](const std::vector<double>& values, int width, const char* what) {
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k])) {
+        std::string text;
+        append_number(text, values[k]);
+        throw Error("cannot write " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) + ": " +
+                    what + " " + std::to_string(k / width) + " is not finite (" + text + ")");
+      }
+  };
+  check(mesh.positions, 3, "vertex");
+  check(mesh.normals, 3, "normal");
+  check(mesh.uvs, 2, "texture coordinate");
+}
+
+}  // namespace
+
 std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
+  check_finite(mesh);
   if (lossless_path(mesh, format)) {
     switch (format) {
       case MeshFormat::obj: return write_obj_lossless(mesh);

@@ -4,6 +4,7 @@
 /// text helpers the four format readers and writers share.
 
 #include <charconv>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -45,9 +46,11 @@ struct MeshSource {
   bool big_endian = false;
   std::string bytes;                   ///< the file exactly as read
 
-  // The geometry as parsed, to tell what changed.
-  std::vector<double> positions;
-  std::vector<double> normals;
+  // The geometry as parsed, to tell what changed. Binary files keep no copy (the writers decode
+  // the original values from `bytes`), which saves a third of the memory traffic of parsing.
+  std::vector<double> positions;  ///< text formats only
+  std::vector<double> normals;    ///< text formats only
+  std::size_t position_values = 0, normal_values = 0;  ///< 3·V and 3·M as parsed
   std::size_t face_count = 0, corner_count = 0, uv_count = 0;
 
   /// Text formats: byte offset where vertex i's record starts (OBJ/STL `v`/`vertex` line, OFF
@@ -86,7 +89,10 @@ struct Line {
 /// Walks a buffer line by line ('\n' or "\r\n"; a lone '\r' stays part of the line).
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {}
+  /// A UTF-8 byte order mark before the first line is skipped (it stays in the file's bytes).
+  explicit LineReader(std::string_view text) : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") p_ += 3;
+  }
   bool next(Line& line) {
     if (p_ >= end_) return false;
     const char* nl = static_cast<const char*>(std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_)));
@@ -125,8 +131,9 @@ inline std::string quoted(std::string_view token) {
 
 /// Parses a whole token as a double (a leading '+' allowed). False if it is not a number.
 inline bool parse_double(const char* b, const char* e, double& out) {
-  if (b < e && *b == '+') ++b;
-  if (b == e) return false;
+  const bool plus = b < e && *b == '+';
+  if (plus) ++b;
+  if (b == e || (plus && *b == '-')) return false;  // "+" alone and "+-1" are not numbers
   const auto r = std::from_chars(b, e, out);
   if (r.ec == std::errc::result_out_of_range) {
     // from_chars leaves `out` unchanged on overflow/underflow; the text is a number, so keep its
@@ -140,10 +147,30 @@ inline bool parse_double(const char* b, const char* e, double& out) {
 
 /// Parses a whole token as a signed 64-bit integer (a leading '+' allowed).
 inline bool parse_int(const char* b, const char* e, long long& out) {
-  if (b < e && *b == '+') ++b;
-  if (b == e) return false;
+  const bool plus = b < e && *b == '+';
+  if (plus) ++b;
+  if (b == e || (plus && *b == '-')) return false;
   const auto r = std::from_chars(b, e, out);
   return r.ec == std::errc() && r.ptr == e;
+}
+
+/// Parses the whitespace-separated numbers of [p, e), up to a `#` comment, storing the first
+/// `max` in `out`; returns how many there are. A token that is not a number, or (when `what` is
+/// not null) a value that is not finite, goes to `fail` with the message (fail must throw).
+template <class Fail>
+int read_numbers(const char* p, const char* e, double* out, int max, const char* what, const Fail& fail) {
+  int n = 0;
+  for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
+    const char* te = token_end(p, e);
+    const std::string_view token(p, static_cast<std::size_t>(te - p));
+    double v;
+    if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(token));
+    if (what && !std::isfinite(v)) fail(std::string(what) + " is not finite: " + quoted(token));
+    if (n < max) out[n] = v;
+    ++n;
+    p = te;
+  }
+  return n;
 }
 
 /// Appends the shortest decimal text that reads back as exactly `v`.
@@ -157,6 +184,19 @@ inline void append_number(std::string& out, float v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
+}
+
+/// `v` rounded to float. \throw LossError when it is beyond the float range (it would become
+/// infinite); `where` + `name` (may be null) name the file format's field for the message.
+inline float checked_float(double v, const Mesh& mesh, const char* where, const std::string* name = nullptr) {
+  const float f = static_cast<float>(v);
+  if (std::isinf(f) && !std::isinf(v)) [[unlikely]] {
+    std::string text;
+    append_number(text, v);
+    throw LossError(std::string(where) + (name ? *name : std::string()) + " of " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
+                    " cannot hold " + text + " (beyond the float range); write .obj");
+  }
+  return f;
 }
 
 /// Bitwise equality (so 0.0 and -0.0 differ and the empty rig changes nothing).
