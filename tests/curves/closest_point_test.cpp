@@ -16,41 +16,50 @@ struct Brute {
   double distance = INFINITY, parameter = 0;
 };
 
-// Dense sampling of every span, then Newton on (C − P)·C' = 0 from the best sample.
+// Dense sampling of every span (400 samples), then Newton on (C − P)·C' = 0 from the best
+// sample of each span, clamped to the span.
 Brute brute_force(const Curve& c, const Vec3& p) {
   Brute best;
   const int samples = 400;
   for (const BezierSpan& s : c.spans()) {
+    double t = 0, best_d = INFINITY;
     for (int i = 0; i <= samples; ++i) {
-      double t = static_cast<double>(i) / samples;
-      for (int it = 0; it < 20 && i > 0 && i < samples; ++it) {
-        Vec3 d[3];
-        bezier_derivatives(s, t, 2, d);
-        const double f = (d[0] - p).dot(d[1]);
-        const double df = d[1].squaredNorm() + (d[0] - p).dot(d[2]);
-        const double h = s.end - s.begin;
-        if (!(df > 0)) break;
-        const double next = std::clamp(t - f / df / h, 0.0, 1.0);
-        if (std::abs(next - t) < 1e-16) break;
-        t = next;
-      }
       Vec3 d[1];
-      bezier_derivatives(s, t, 0, d);
+      bezier_derivatives(s, static_cast<double>(i) / samples, 0, d);
       const double dist = (d[0] - p).norm();
-      if (dist < best.distance) best = {dist, s.begin + t * (s.end - s.begin)};
-      if (i > 0 && i < samples) {  // keep the polish local: restart from the raw sample next time
+      if (dist < best_d) {
+        best_d = dist;
+        t = static_cast<double>(i) / samples;
       }
     }
+    for (int it = 0; it < 30; ++it) {
+      Vec3 d[3];
+      bezier_derivatives(s, t, 2, d);
+      const double h = s.end - s.begin;
+      const double f = (d[0] - p).dot(d[1]) * h;
+      const double df = (d[1].squaredNorm() + (d[0] - p).dot(d[2])) * h * h;
+      if (!(df > 0)) break;
+      const double next = std::clamp(t - f / df, 0.0, 1.0);
+      if (std::abs(next - t) < 1e-16) break;
+      t = next;
+    }
+    Vec3 d[1];
+    bezier_derivatives(s, t, 0, d);
+    const double dist = std::min(best_d, (d[0] - p).norm());
+    if (dist < best.distance) best = {dist, s.begin + t * (s.end - s.begin)};
   }
   return best;
 }
 
 void expect_matches_brute_force(const Curve& c, int queries, unsigned seed, const char* name) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-2, 2);
+  std::uniform_real_distribution<double> coord(-2, 2), along(0, 1), offset(-0.05, 0.05);
   const CurveTree tree(c);
   for (int q = 0; q < queries; ++q) {
-    const Vec3 p(coord(rng), coord(rng), coord(rng));
+    // Half the queries anywhere, half close to the curve, where minima crowd.
+    const Vec3 p = q % 2 ? Vec3(coord(rng), coord(rng), coord(rng))
+                         : Vec3(c.point(c.begin() + along(rng) * (c.end() - c.begin())) +
+                                Vec3(offset(rng), offset(rng), offset(rng)));
     const Brute b = brute_force(c, p);
     const std::optional<CurvePoint> r = tree.closest_point(p);
     ASSERT_TRUE(r.has_value()) << name << " query " << q;
@@ -58,6 +67,11 @@ void expect_matches_brute_force(const Curve& c, int queries, unsigned seed, cons
     EXPECT_NEAR(r->distance, b.distance, kDistanceTol) << name << " query " << q;
     EXPECT_LT((c.point(r->parameter) - r->point).norm(), 1e-12) << name << " query " << q;
     EXPECT_NEAR((r->point - p).norm(), r->distance, 1e-12) << name << " query " << q;
+    if (r->local > 1e-9 && r->local < 1 - 1e-9) {
+      // An interior minimum is an orthogonal foot: (C − P)·t̂ = 0 to the parameter accuracy.
+      const Vec3 t = c.derivative(r->parameter).normalized();
+      EXPECT_LT(std::abs((r->point - p).dot(t)), 1e-10) << name << " query " << q;
+    }
   }
 }
 
@@ -70,14 +84,14 @@ std::vector<Vec3> random_points(std::mt19937& rng, std::size_t n) {
 
 TEST(CurveClosestPointTest, polyline_matches_brute_force) {
   std::mt19937 rng(1);
-  expect_matches_brute_force(Curve::polyline(random_points(rng, 12)), 200, 2, "polyline");
-  expect_matches_brute_force(Curve::polyline(random_points(rng, 7), true), 200, 3, "closed polyline");
+  expect_matches_brute_force(Curve::polyline(random_points(rng, 12)), 1000, 2, "polyline");
+  expect_matches_brute_force(Curve::polyline(random_points(rng, 7), true), 600, 3, "closed polyline");
 }
 
 TEST(CurveClosestPointTest, cubic_bspline_matches_brute_force) {
   std::mt19937 rng(4);
-  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 20)), 200, 5, "cubic");
-  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 9), {}, {}, true), 100, 6, "closed cubic");
+  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 20)), 1000, 5, "cubic");
+  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 9), {}, {}, true), 500, 6, "closed cubic");
 }
 
 TEST(CurveClosestPointTest, rational_and_high_degree_match_brute_force) {
@@ -85,11 +99,11 @@ TEST(CurveClosestPointTest, rational_and_high_degree_match_brute_force) {
   std::uniform_real_distribution<double> weight(0.2, 5);
   std::vector<double> w;
   for (int i = 0; i < 10; ++i) w.push_back(weight(rng));
-  expect_matches_brute_force(Curve::bspline(4, random_points(rng, 10), {}, w), 150, 9, "rational quartic");
-  expect_matches_brute_force(Curve::bezier(random_points(rng, 12)), 100, 10, "degree 11 bezier");
+  expect_matches_brute_force(Curve::bspline(4, random_points(rng, 10), {}, w), 500, 9, "rational quartic");
+  expect_matches_brute_force(Curve::bezier(random_points(rng, 12)), 300, 10, "degree 11 bezier");
   std::vector<double> w16;
   for (int i = 0; i < 16; ++i) w16.push_back(weight(rng));
-  expect_matches_brute_force(Curve::bezier(random_points(rng, 16), w16), 60, 11, "rational degree 15 bezier");
+  expect_matches_brute_force(Curve::bezier(random_points(rng, 16), w16), 200, 11, "rational degree 15 bezier");
 }
 
 TEST(CurveClosestPointTest, exact_circle_distance) {

@@ -2,6 +2,9 @@
 // text, and the catalogue of malformed fields with the exact message each must produce.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "io/rig_parsers.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/warps/points.h"
@@ -119,6 +122,32 @@ TEST(RigLocalTest, surface_error_catalogue) {
       {surface(kSquare, kSquareUp, R"("radius": 1, "holder": 1)"), "rig.json: deformers[0].holder: unknown field"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(error_of(cases[i].first), cases[i].second) << "case " << i;
+}
+
+// The JSON examples of the docs parse and build (docs cannot drift from the parser). The lead
+// merges docs/rig-format-local.md into docs/rig-format.md: either file is read.
+TEST(RigLocalTest, docs_examples_parse) {
+  const std::string data = WARPKIT_TEST_DATA;  // <root>/tests/data, which need not exist
+  const std::string docs = data.substr(0, data.rfind("/tests/data")) + "/docs/";
+  std::ifstream in(docs + "rig-format-local.md");
+  if (!in) in.open(docs + "rig-format.md");
+  ASSERT_TRUE(in) << "docs/rig-format-local.md or docs/rig-format.md not found";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  int parsed = 0;
+  for (std::size_t at = all.find("```json\n"); at != std::string::npos; at = all.find("```json\n", at + 1)) {
+    const std::size_t begin = at + 8, end = all.find("```", begin);
+    const std::string block = all.substr(begin, end - begin);
+    for (const char* type : {"\"wires\"", "\"points\"", "\"surface\""}) {
+      if (block.find(std::string("{\"type\": ") + type) != 0) continue;
+      std::shared_ptr<const Warp> w;
+      EXPECT_NO_THROW(w = parse(block)) << block;
+      EXPECT_TRUE(w) << block;
+      ++parsed;
+    }
+  }
+  EXPECT_EQ(parsed, 3);
 }
 
 TEST(RigLocalTest, other_types_are_not_local) { EXPECT_EQ(parse(R"({"type": "twist"})"), nullptr); }

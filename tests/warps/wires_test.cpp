@@ -250,6 +250,47 @@ TEST(WiresTest, jacobian_is_identity_far_away_and_matches_differences_nearby) {
   EXPECT_GT(j.determinant(), 0);
 }
 
+TEST(WiresTest, results_scale_with_the_input) {
+  // The same rig at 1e6 and 1e-6: outputs scale exactly as the inputs (up to rounding).
+  std::vector<Vec3> r = {Vec3(0, 0, 0), Vec3(1, 0.2, 0), Vec3(2, -0.1, 0.3), Vec3(3, 0, 0)};
+  std::vector<Vec3> w = {Vec3(0, 0, 0), Vec3(1, 0.5, 0), Vec3(2, 0.2, 0.6), Vec3(3, 0.1, 0)};
+  const Vec3 p(1.3, 0.4, 0.1);
+  auto run = [&](double k) {
+    std::vector<Vec3> rk = r, wk = w;
+    for (Vec3& q : rk) q *= k;
+    for (Vec3& q : wk) q *= k;
+    Wire wire{Curve::bspline(3, rk), Curve::bspline(3, wk), {}};
+    wire.options.radius = 0.8 * k;
+    wire.options.scale = 1.3;
+    return WireDeformer({wire}).apply_point(p * k) / k;
+  };
+  const Vec3 base = run(1);
+  EXPECT_GT((base - p).norm(), 0.05);
+  for (double k : {1e6, 1e-6}) EXPECT_LT((run(k) - base).norm(), 1e-9) << "scale " << k;
+}
+
+TEST(WiresTest, closed_polyline_seam_is_a_corner) {
+  const std::vector<Vec3> sq = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  std::vector<Vec3> moved = sq;
+  moved[0] = Vec3(-0.2, -0.2, 0);
+  Wire wire{Curve::polyline(sq, true), Curve::polyline(moved, true), {}};
+  wire.options.radius = 0.5;
+  const WireDeformer d({wire});
+  // Outside the seam vertex (0, 0): the corner of the last and first segments.
+  const Vec3 p(-0.1, -0.1, 0);
+  const WiresBinding b = d.bind(ConstPointsView(p.data(), 1, 3));
+  ASSERT_EQ(b.influences.size(), 1u);
+  EXPECT_EQ(b.influences[0].span, 0u);
+  EXPECT_NEAR(b.influences[0].corner, 0.5, kTol);
+  EXPECT_LT((b.influences[0].direction - Vec3(1, -1, 0).normalized()).norm(), kTol);
+  // Continuity around the seam.
+  const double ratio = max_jump_ratio(d, [](double s) {
+    const double a = M_PI / 2 + 1.5 * M_PI * s;  // from the last segment's side to the first's
+    return Vec3(0.2 * std::cos(a), 0.2 * std::sin(a), 0.05);
+  }, 3000);
+  EXPECT_LT(ratio, 10.0);
+}
+
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
