@@ -95,8 +95,23 @@ inline double refine_root(const double* c, int d) {
 /// the critical-point polynomial c (degree d) changes sign from − to +, with s mapped from
 /// the sub-interval [a, b] of [0, 1]. Depth-limited: an interval too small to split is
 /// reported by its midpoint (the caller compares distances, so an extra candidate is harmless).
+/// `noise`: coefficients all within it mean g vanishes on the interval up to rounding (e.g. P
+/// at the centre of a circular arc): the distance is constant there, the ends are reported and
+/// the interval is not split (noise signs would split it without end). `budget` caps the
+/// number of sub-intervals visited in any case.
 template <class F>
-void isolate(const double* c, int d, double a, double b, int depth, F& minimum) {
+void isolate(const double* c, int d, double a, double b, int depth, F& minimum, double noise, int& budget) {
+  if (--budget < 0) {
+    minimum(0.5 * (a + b));
+    return;
+  }
+  double largest = 0;
+  for (int k = 0; k <= d; ++k) largest = std::max(largest, std::abs(c[k]));
+  if (largest <= noise) {
+    minimum(a);
+    minimum(b);
+    return;
+  }
   int changes = 0, last = 0;
   for (int k = 0; k <= d; ++k) {
     const int sign = (c[k] > 0) - (c[k] < 0);
@@ -119,16 +134,17 @@ void isolate(const double* c, int d, double a, double b, int depth, F& minimum) 
   double left[max_degree + 1], right[max_degree + 1];
   split(c, d, left, right);
   const double m = 0.5 * (a + b);
-  isolate(left, d, a, m, depth + 1, minimum);
-  isolate(right, d, m, b, depth + 1, minimum);
+  isolate(left, d, a, m, depth + 1, minimum, noise, budget);
+  isolate(right, d, m, b, depth + 1, minimum, noise, budget);
 }
 
 /// Builds the Bernstein coefficients of the critical-point polynomial of a span for the query
-/// point P (its sign is the sign of d/dt |C(t) − P|²) and returns its degree.
+/// point P (its sign is the sign of d/dt |C(t) − P|²) and returns its degree; `magnitude`
+/// receives a bound on the size of the products summed, the scale of its rounding errors.
 ///  polynomial (equal weights): g = Q·Q', Q = C − P, degree 2p − 1;
 ///  rational: g = Q·(Q'w − Qw'), Q = w·(C − P) (homogeneous), degree 3p − 1, since
 ///  d/dt |Q/w|² = 2 Q·(Q'w − Qw')/w³ and w > 0.
-inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g) {
+inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g, double& magnitude) {
   const int p = span.degree;
   const Binomials& B = binomials();
   double q[max_spline_degree + 1][3], w[max_spline_degree + 1];
@@ -141,6 +157,16 @@ inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g)
   double dq[max_spline_degree][3];
   for (int j = 0; j < p; ++j)
     for (int e = 0; e < 3; ++e) dq[j][e] = q[j + 1][e] - q[j][e];
+  double q_max = 0, dq_max = 0, w_max = 0, dw_max = 0;
+  for (int i = 0; i <= p; ++i) {
+    q_max = std::max(q_max, std::abs(q[i][0]) + std::abs(q[i][1]) + std::abs(q[i][2]));
+    w_max = std::max(w_max, std::abs(w[i]));
+  }
+  for (int j = 0; j < p; ++j) {
+    dq_max = std::max(dq_max, std::abs(dq[j][0]) + std::abs(dq[j][1]) + std::abs(dq[j][2]));
+    dw_max = std::max(dw_max, std::abs(w[j + 1] - w[j]));
+  }
+  magnitude = rational ? q_max * (dq_max * w_max + dw_max * q_max) : q_max * dq_max;
   if (!rational) {
     const int d = 2 * p - 1;
     for (int k = 0; k <= d; ++k) g[k] = 0;
@@ -175,8 +201,10 @@ inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g)
 template <class F>
 void critical_point_minima(const BezierSpan& span, const Vec3& P, F& minimum) {
   double g[max_degree + 1];
-  const int d = critical_polynomial(span, P, g);
-  isolate(g, d, 0.0, 1.0, 0, minimum);
+  double magnitude = 0;
+  const int d = critical_polynomial(span, P, g, magnitude);
+  int budget = 4096;
+  isolate(g, d, 0.0, 1.0, 0, minimum, 1e-13 * magnitude, budget);
 }
 
 }  // namespace warpkit::bernstein

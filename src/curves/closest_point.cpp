@@ -9,62 +9,18 @@
 
 namespace warpkit {
 
-namespace {
-
-double box_distance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  const Vec3 d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
-  return d.squaredNorm();
-}
-
-}  // namespace
-
 CurveTree::CurveTree(Curve curve) : curve_(std::move(curve)) {
   const std::vector<BezierSpan>& spans = curve_.spans();
-  span_lo_.resize(spans.size());
-  span_hi_.resize(spans.size());
+  std::vector<Vec3> lo(spans.size()), hi(spans.size());
   for (std::size_t k = 0; k < spans.size(); ++k) {
-    Vec3 lo = spans[k].point(0), hi = lo;
+    lo[k] = hi[k] = spans[k].point(0);
     for (int i = 1; i <= spans[k].degree; ++i) {
-      lo = lo.cwiseMin(spans[k].point(i));
-      hi = hi.cwiseMax(spans[k].point(i));
+      lo[k] = lo[k].cwiseMin(spans[k].point(i));
+      hi[k] = hi[k].cwiseMax(spans[k].point(i));
     }
-    span_lo_[k] = lo;
-    span_hi_[k] = hi;
   }
+  boxes_ = BoxTree(lo, hi);
   tie_ = 1e-12 * curve_.scale();
-  std::vector<int> order(spans.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  nodes_.reserve(2 * spans.size());
-  build(order, 0, static_cast<int>(order.size()));
-}
-
-int CurveTree::build(std::vector<int>& order, int first, int last) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  Vec3 lo = span_lo_[static_cast<std::size_t>(order[static_cast<std::size_t>(first)])], hi = span_hi_[static_cast<std::size_t>(order[static_cast<std::size_t>(first)])];
-  for (int i = first + 1; i < last; ++i) {
-    lo = lo.cwiseMin(span_lo_[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
-    hi = hi.cwiseMax(span_hi_[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
-  }
-  nodes_[static_cast<std::size_t>(index)].lo = lo;
-  nodes_[static_cast<std::size_t>(index)].hi = hi;
-  if (last - first == 1) {
-    nodes_[static_cast<std::size_t>(index)].span = order[static_cast<std::size_t>(first)];
-    return index;
-  }
-  // Median split of the span-box centres along the widest axis of the node box.
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  const int mid = (first + last) / 2;
-  std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + last, [&](int a, int b) {
-    return span_lo_[static_cast<std::size_t>(a)][axis] + span_hi_[static_cast<std::size_t>(a)][axis] <
-           span_lo_[static_cast<std::size_t>(b)][axis] + span_hi_[static_cast<std::size_t>(b)][axis];
-  });
-  const int left = build(order, first, mid);
-  const int right = build(order, mid, last);
-  nodes_[static_cast<std::size_t>(index)].left = left;
-  nodes_[static_cast<std::size_t>(index)].right = right;
-  return index;
 }
 
 void CurveTree::solve_span(const Vec3& p, std::size_t k, double& best_distance, double& best_parameter,
@@ -108,31 +64,9 @@ std::optional<CurvePoint> CurveTree::closest_point(const Vec3& p, double max_dis
     const double b = std::min(best_distance + tie_, max_distance);
     return b * b;
   };
-  // Best-first: a binary heap of (squared box distance, node), nearest first.
-  thread_local std::vector<std::pair<double, int>> heap;
-  heap.clear();
-  auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first > b.first; };
-  const double root = box_distance2(p, nodes_[0].lo, nodes_[0].hi);
-  if (root <= max_distance * max_distance) heap.emplace_back(root, 0);
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), greater);
-    const auto [lb, index] = heap.back();
-    heap.pop_back();
-    if (lb > bound2()) break;
-    const Node& node = nodes_[static_cast<std::size_t>(index)];
-    if (node.span >= 0) {
-      solve_span(p, static_cast<std::size_t>(node.span), best_distance, best_parameter, best_span, best_local);
-      continue;
-    }
-    for (int child : {node.left, node.right}) {
-      const Node& c = nodes_[static_cast<std::size_t>(child)];
-      const double d2 = box_distance2(p, c.lo, c.hi);
-      if (d2 <= bound2()) {
-        heap.emplace_back(d2, child);
-        std::push_heap(heap.begin(), heap.end(), greater);
-      }
-    }
-  }
+  boxes_.search(p, bound2, [&](std::size_t span) {
+    solve_span(p, span, best_distance, best_parameter, best_span, best_local);
+  });
   if (!(best_distance <= max_distance)) return std::nullopt;
 
   const std::vector<BezierSpan>& spans = curve_.spans();

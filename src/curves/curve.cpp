@@ -5,6 +5,7 @@
 #include <string>
 
 #include "warpkit/core/errors.h"
+#include "core/number_text.h"
 
 namespace warpkit {
 
@@ -16,11 +17,6 @@ namespace {
   throw InputError::at_path("<curve>", field, message);
 }
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 }  // namespace
 

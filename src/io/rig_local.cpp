@@ -7,6 +7,7 @@
 #include "warpkit/warps/points.h"
 #include "warpkit/warps/surface.h"
 #include "warpkit/warps/wires.h"
+#include "core/number_text.h"
 
 namespace warpkit::rig_detail {
 
@@ -20,11 +21,6 @@ namespace {
   throw InputError::at_path(file, path, e.message());
 }
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 Falloff parse_falloff(json::Object& o) {
   const std::optional<json::Value> v = o.get("falloff");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "warpkit/core/errors.h"
+#include "core/number_text.h"
 
 namespace warpkit {
 
@@ -15,11 +16,6 @@ namespace {
   throw InputError::at_path("<surface>", path, message);
 }
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 using H = std::array<double, 4>;
 

@@ -12,10 +12,6 @@ namespace {
 
 using H = std::array<double, 4>;
 
-double box_distance2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
-}
-
 void control_box(const std::vector<H>& c, Vec3& lo, Vec3& hi) {
   lo = Vec3::Constant(INFINITY);
   hi = Vec3::Constant(-INFINITY);
@@ -57,8 +53,7 @@ struct SurfaceTree::Best {
 
 SurfaceTree::SurfaceTree(Surface surface) : surface_(std::move(surface)) {
   const std::vector<BezierPatch>& patches = surface_.patches();
-  patch_lo_.resize(patches.size());
-  patch_hi_.resize(patches.size());
+  std::vector<Vec3> lo(patches.size()), hi(patches.size());
   edges_.resize(patches.size());
   double u_min = INFINITY, u_max = -INFINITY, v_min = INFINITY, v_max = -INFINITY;
   for (const BezierPatch& q : patches) {
@@ -69,7 +64,7 @@ SurfaceTree::SurfaceTree(Surface surface) : surface_(std::move(surface)) {
   }
   for (std::size_t k = 0; k < patches.size(); ++k) {
     const BezierPatch& q = patches[k];
-    control_box(q.control, patch_lo_[k], patch_hi_[k]);
+    control_box(q.control, lo[k], hi[k]);
     const int pu = q.degree_u, pv = q.degree_v;
     auto edge = [&](int e) {
       BezierSpan s;
@@ -95,38 +90,8 @@ SurfaceTree::SurfaceTree(Surface surface) : surface_(std::move(surface)) {
     if (q.v0 == v_min) edges_[k][2] = edge(2);
     if (q.v1 == v_max) edges_[k][3] = edge(3);
   }
+  boxes_ = BoxTree(lo, hi);
   tie_ = 1e-12 * surface_.scale();
-  std::vector<int> order(patches.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  build(order, 0, static_cast<int>(order.size()));
-}
-
-int SurfaceTree::build(std::vector<int>& order, int first, int last) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-  for (int i = first; i < last; ++i) {
-    lo = lo.cwiseMin(patch_lo_[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
-    hi = hi.cwiseMax(patch_hi_[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
-  }
-  nodes_[static_cast<std::size_t>(index)].lo = lo;
-  nodes_[static_cast<std::size_t>(index)].hi = hi;
-  if (last - first == 1) {
-    nodes_[static_cast<std::size_t>(index)].patch = order[static_cast<std::size_t>(first)];
-    return index;
-  }
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  const int mid = (first + last) / 2;
-  std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + last, [&](int a, int b) {
-    return patch_lo_[static_cast<std::size_t>(a)][axis] + patch_hi_[static_cast<std::size_t>(a)][axis] <
-           patch_lo_[static_cast<std::size_t>(b)][axis] + patch_hi_[static_cast<std::size_t>(b)][axis];
-  });
-  const int left = build(order, first, mid);
-  const int right = build(order, mid, last);
-  nodes_[static_cast<std::size_t>(index)].left = left;
-  nodes_[static_cast<std::size_t>(index)].right = right;
-  return index;
 }
 
 void SurfaceTree::solve_patch(const Vec3& p, std::size_t k, Best& best, double max_distance) const {
@@ -236,34 +201,11 @@ void SurfaceTree::solve_patch(const Vec3& p, std::size_t k, Best& best, double m
 
 std::optional<SurfacePoint> SurfaceTree::closest_point(const Vec3& p, double max_distance) const {
   Best best;
-  thread_local std::vector<std::pair<double, int>> heap;
-  heap.clear();
-  auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first > b.first; };
   auto bound2 = [&]() {
     const double b = std::min(best.distance + tie_, max_distance);
     return b * b;
   };
-  const double root = box_distance2(p, nodes_[0].lo, nodes_[0].hi);
-  if (root <= max_distance * max_distance) heap.emplace_back(root, 0);
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), greater);
-    const auto [lb, index] = heap.back();
-    heap.pop_back();
-    if (lb > bound2()) break;
-    const Node& node = nodes_[static_cast<std::size_t>(index)];
-    if (node.patch >= 0) {
-      solve_patch(p, static_cast<std::size_t>(node.patch), best, max_distance);
-      continue;
-    }
-    for (int child : {node.left, node.right}) {
-      const Node& c = nodes_[static_cast<std::size_t>(child)];
-      const double d2 = box_distance2(p, c.lo, c.hi);
-      if (d2 <= bound2()) {
-        heap.emplace_back(d2, child);
-        std::push_heap(heap.begin(), heap.end(), greater);
-      }
-    }
-  }
+  boxes_.search(p, bound2, [&](std::size_t patch) { solve_patch(p, patch, best, max_distance); });
   if (!(best.distance <= max_distance)) return std::nullopt;
   SurfacePoint r;
   r.u = best.u;

@@ -96,6 +96,10 @@ Binding bind_points(ConstPointsView points, F influences_of) {
   b.rest = points;
   const std::size_t n = static_cast<std::size_t>(points.rows());
   if (n > 0xffffffffu) throw Error("cannot bind more than 2^32 − 1 points");
+  // Checked before the parallel loop, which must not throw.
+  for (std::size_t i = 0; i < n; ++i)
+    if (!points.row(static_cast<Eigen::Index>(i)).allFinite())
+      throw Error("bind: point " + std::to_string(i) + " is not finite");
   const std::size_t chunk = 1024;
   const std::size_t chunks = (n + chunk - 1) / chunk;
   std::vector<std::vector<Influence>> parts(chunks);
@@ -115,6 +119,29 @@ Binding bind_points(ConstPointsView points, F influences_of) {
   b.influences.reserve(b.offsets[n]);
   for (auto& part : parts) b.influences.insert(b.influences.end(), part.begin(), part.end());
   return b;
+}
+
+/// Deforms every bound point: out_i = p_i + blend(Δ_1 … Δ_k) over its influences, with
+/// Δ = delta(p_i, influence); unbound points are copied. Parallel over points.
+template <class Delta>
+void deform_points(const Binding& b, PointsView out, Blend mode, double m, double skip, Delta delta) {
+  const Eigen::Index n = static_cast<Eigen::Index>(b.point_count());
+#pragma omp parallel
+  {
+    std::vector<Vec3> deltas;
+#pragma omp for schedule(dynamic, 1024)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Vec3 p = b.rest.row(i).transpose();
+      const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)], k1 = b.offsets[static_cast<std::size_t>(i) + 1];
+      if (k0 == k1) {
+        out.row(i) = p.transpose();
+        continue;
+      }
+      deltas.clear();
+      for (std::size_t k = k0; k < k1; ++k) deltas.push_back(delta(p, b.influences[k]));
+      out.row(i) = (p + blend(deltas.data(), deltas.size(), mode, m, skip)).transpose();
+    }
+  }
 }
 
 /// Checks that a binding can be deformed into out by a deformer with `sources` reference sets.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "warps/local_math.h"
+#include "core/number_text.h"
 
 namespace warpkit {
 
@@ -15,11 +16,6 @@ namespace {
   throw InputError::at_path("<points>", path, message);
 }
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 std::string indexed(const char* field, std::size_t i) { return std::string(field) + "[" + std::to_string(i) + "]"; }
 
@@ -166,29 +162,11 @@ PointsBinding PointDeformer::bind(ConstPointsView points) const {
 void PointDeformer::deform(const PointsBinding& binding, PointsView out) const {
   local::check_binding(binding, out, reference_.size());
   const bool tangents = !options_.reference_tangents.empty();
-  const Eigen::Index n = static_cast<Eigen::Index>(binding.point_count());
-#pragma omp parallel
-  {
-    std::vector<Vec3> deltas;
-#pragma omp for schedule(dynamic, 1024)
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Vec3 p = binding.rest.row(i).transpose();
-      const std::size_t k0 = binding.offsets[static_cast<std::size_t>(i)], k1 = binding.offsets[static_cast<std::size_t>(i) + 1];
-      deltas.clear();
-      for (std::size_t k = k0; k < k1; ++k) {
-        const Influence& inf = binding.influences[k];
-        const std::size_t j = inf.source;
-        const Vec3 tw = tangents ? options_.deformed_tangents[j] : Vec3::Zero();
-        deltas.push_back(local::displacement(p, inf.closest, deformed_[j], inf.direction, tw, inf.falloff, scale(j),
-                                             options_.rotation));
-      }
-      Vec3 delta = Vec3::Zero();
-      if (!deltas.empty())
-        delta = deltas.size() == 1 ? deltas[0]
-                                   : local::blend(deltas.data(), deltas.size(), Blend::biased, options_.localization, skip_);
-      out.row(i) = (p + delta).transpose();
-    }
-  }
+  local::deform_points(binding, out, Blend::biased, options_.localization, skip_, [&](const Vec3& p, const Influence& inf) {
+    const std::size_t j = inf.source;
+    const Vec3 tw = tangents ? options_.deformed_tangents[j] : Vec3::Zero();
+    return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw, inf.falloff, scale(j), options_.rotation);
+  });
 }
 
 }  // namespace warpkit

@@ -4,16 +4,12 @@
 #include <string>
 
 #include "warps/local_math.h"
+#include "core/number_text.h"
 
 namespace warpkit {
 
 namespace {
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 [[noreturn]] void fail(const std::string& path, const std::string& message) {
   throw InputError::at_path("<surface>", path, message);
@@ -61,20 +57,13 @@ SurfaceBinding SurfaceDeformer::bind(ConstPointsView points) const {
 
 void SurfaceDeformer::deform(const SurfaceBinding& binding, PointsView out) const {
   local::check_binding(binding, out, 1);
-  const Eigen::Index n = static_cast<Eigen::Index>(binding.point_count());
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Vec3 p = binding.rest.row(i).transpose();
-    Vec3 q = p;
-    for (std::size_t k = binding.offsets[static_cast<std::size_t>(i)]; k < binding.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
-      const Influence& inf = binding.influences[k];
-      const BezierPatch& patch = deformed_.patches()[inf.span];
-      const Vec3 wp = patch_point(patch, inf.u, inf.v);
-      const Vec3 nw = patch_normal(patch, inf.u, inf.v, deformed_.scale());
-      q = p + local::displacement(p, inf.closest, wp, inf.direction, nw, inf.falloff, options_.scale, options_.rotation);
-    }
-    out.row(i) = q.transpose();
-  }
+  // One influence per point: the sum blend returns it unchanged.
+  local::deform_points(binding, out, Blend::sum, 1.0, 0.0, [this](const Vec3& p, const Influence& inf) {
+    const BezierPatch& patch = deformed_.patches()[inf.span];
+    const Vec3 wp = patch_point(patch, inf.u, inf.v);
+    const Vec3 nw = patch_normal(patch, inf.u, inf.v, deformed_.scale());
+    return local::displacement(p, inf.closest, wp, inf.direction, nw, inf.falloff, options_.scale, options_.rotation);
+  });
 }
 
 }  // namespace warpkit

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "warps/local_math.h"
+#include "core/number_text.h"
 
 namespace warpkit {
 
@@ -16,11 +17,6 @@ namespace {
                             message);
 }
 
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 /// unit((1 − t)·d₁ + t·d₂), falling back to d₂ where the blend vanishes (a cusp turning back).
 Vec3 corner_blend(const Vec3& d1, const Vec3& d2, double t) {
@@ -128,41 +124,23 @@ WiresBinding WireDeformer::bind(ConstPointsView points) const {
 
 void WireDeformer::deform(const WiresBinding& binding, PointsView out) const {
   local::check_binding(binding, out, wires_.size());
-  const Eigen::Index n = static_cast<Eigen::Index>(binding.point_count());
-#pragma omp parallel
-  {
-    std::vector<Vec3> deltas;
-#pragma omp for schedule(dynamic, 1024)
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Vec3 p = binding.rest.row(i).transpose();
-      const std::size_t k0 = binding.offsets[static_cast<std::size_t>(i)], k1 = binding.offsets[static_cast<std::size_t>(i) + 1];
-      if (k0 == k1) {
-        out.row(i) = p.transpose();
-        continue;
-      }
-      deltas.clear();
-      for (std::size_t k = k0; k < k1; ++k) {
-        const Influence& inf = binding.influences[k];
-        const WireData& d = wires_[inf.source];
-        const Curve& W = d.wire.deformed;
-        const BezierSpan& span = W.spans()[inf.span];
-        Vec3 wp, dw;
-        bezier_point_derivative(span, inf.u, wp, dw);
-        Vec3 tw;
-        if (inf.corner >= 0) {
-          tw = corner_direction(W, inf.span, inf.corner);
-        } else if (dw.norm() * (span.end - span.begin) > 1e-12 * W.scale()) {
-          tw = dw.normalized();
-        } else {
-          tw = W.direction(span.begin + inf.u * (span.end - span.begin), Side::above);
-        }
-        const WireOptions& o = d.wire.options;
-        deltas.push_back(local::displacement(p, inf.closest, wp, inf.direction, tw, inf.falloff, o.scale, o.rotation));
-      }
-      const Vec3 delta = local::blend(deltas.data(), deltas.size(), options_.blend, options_.localization, skip_);
-      out.row(i) = (p + delta).transpose();
+  local::deform_points(binding, out, options_.blend, options_.localization, skip_, [this](const Vec3& p, const Influence& inf) {
+    const WireData& d = wires_[inf.source];
+    const Curve& W = d.wire.deformed;
+    const BezierSpan& span = W.spans()[inf.span];
+    Vec3 wp, dw;
+    bezier_point_derivative(span, inf.u, wp, dw);
+    Vec3 tw;
+    if (inf.corner >= 0) {
+      tw = corner_direction(W, inf.span, inf.corner);
+    } else if (dw.norm() * (span.end - span.begin) > 1e-12 * W.scale()) {
+      tw = dw.normalized();
+    } else {
+      tw = W.direction(span.begin + inf.u * (span.end - span.begin), Side::above);  // vanishing W'
     }
-  }
+    const WireOptions& o = d.wire.options;
+    return local::displacement(p, inf.closest, wp, inf.direction, tw, inf.falloff, o.scale, o.rotation);
+  });
 }
 
 }  // namespace warpkit

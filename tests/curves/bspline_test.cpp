@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include <random>
 
 #include "warpkit/core/errors.h"
@@ -138,14 +140,7 @@ TEST(BSplineTest, closed_bspline_is_smooth_at_the_seam) {
   EXPECT_FALSE(c.corner_before(0));
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 TEST(BSplineTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> four = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0), Vec3(3, 0, 0)};

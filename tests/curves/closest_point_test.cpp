@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <random>
 
@@ -137,6 +139,21 @@ TEST(CurveClosestPointTest, ties_resolve_to_the_smallest_parameter) {
   const auto c = CurveTree(circle).closest_point(Vec3(0, 0, 0));
   ASSERT_TRUE(c);
   EXPECT_EQ(c->parameter, 0.0);
+}
+
+TEST(CurveClosestPointTest, centre_of_a_rotated_circular_arc_terminates) {
+  // A circular arc as a rational quadratic, rotated and moved so that rounding makes the
+  // critical-point polynomial noise around 0: the search must stop and return distance ≈ radius.
+  const double a = 0.7, h = std::cos(a / 2);
+  const Vec3 c(0.3, -1.7, 2.9);
+  const Vec3 e1 = Vec3(1, 2, 3).normalized(), e2 = Vec3(1, 2, 3).cross(Vec3(0, 0, 1)).normalized();
+  const double r = 2.3;
+  const Curve arc = Curve::bezier({c + r * e1, c + r / h * (std::cos(a / 2) * e1 + std::sin(a / 2) * e2),
+                                   c + r * (std::cos(a) * e1 + std::sin(a) * e2)},
+                                  {1, h, 1});
+  const auto hit = CurveTree(arc).closest_point(c);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, r, 1e-12);
 }
 
 TEST(CurveClosestPointTest, far_points_are_pruned_by_max_distance) {

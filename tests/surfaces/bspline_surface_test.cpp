@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include <Eigen/Geometry>
 #include <functional>
 #include <random>
@@ -169,14 +171,7 @@ TEST(SurfaceClosestPointTest, ties_take_smallest_u_then_v) {
   EXPECT_NEAR(r->v, 0.3, 1e-12);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 TEST(BSplineSurfaceTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> four(4, Vec3::Zero());

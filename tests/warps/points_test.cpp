@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include <cmath>
 #include <functional>
 #include <random>
@@ -101,14 +103,7 @@ TEST(PointsTest, set_deformed_keeps_the_binding) {
   EXPECT_LT((q - (p + smooth(0.5) * Vec3(0, 1, 0))).norm(), kTol);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 TEST(PointsTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> one = {Vec3(0, 0, 0)}, two = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
@@ -119,7 +114,7 @@ TEST(PointsTest, invalid_input_gives_clear_errors) {
   EXPECT_EQ(error_of([&] { PointDeformer(two, two, with_radius({1, 0})); }), "<points>: radius[1]: must be > 0, got 0");
   PointsOptions o;
   o.rotation = -0.1;
-  EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }), "<points>: rotation: must be in [0, 1], got -0.10000000000000001");
+  EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }), "<points>: rotation: must be in [0, 1], got -0.1");
   o = {};
   o.reference_tangents = {Vec3(1, 0, 0)};
   EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }),

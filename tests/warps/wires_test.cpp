@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
+
 #include <Eigen/LU>
 
 #include <cmath>
@@ -291,14 +293,7 @@ TEST(WiresTest, closed_polyline_seam_is_a_corner) {
   EXPECT_LT(ratio, 10.0);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 TEST(WiresTest, invalid_options_give_clear_errors) {
   const Wire ok = straight_wire(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), 1.0);

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "warpkit/core/box_tree.h"
 #include "warpkit/curves/curve.h"
 
 namespace warpkit {
@@ -49,17 +50,10 @@ class CurveTree {
   CurvePoint closest_point_on_span(const Vec3& p, std::size_t span) const;
 
  private:
-  struct Node {
-    Vec3 lo, hi;
-    int left = -1, right = -1;  ///< children; a leaf has left < 0 and span = right... see cpp
-    int span = -1;
-  };
-  int build(std::vector<int>& order, int first, int last);
   void solve_span(const Vec3& p, std::size_t span, double& best_distance, double& best_parameter,
                   std::size_t& best_span, double& best_local) const;
   Curve curve_;
-  std::vector<Node> nodes_;
-  std::vector<Vec3> span_lo_, span_hi_;
+  BoxTree boxes_;  ///< over the spans' control-point boxes
   double tie_ = 0;
 };
 

@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "warpkit/core/box_tree.h"
 #include "warpkit/surfaces/bspline_surface.h"
 
 namespace warpkit {
@@ -37,16 +38,10 @@ class SurfaceTree {
                                             double max_distance = std::numeric_limits<double>::infinity()) const;
 
  private:
-  struct Node {
-    Vec3 lo, hi;
-    int left = -1, right = -1, patch = -1;
-  };
   struct Best;
-  int build(std::vector<int>& order, int first, int last);
   void solve_patch(const Vec3& p, std::size_t patch, Best& best, double max_distance) const;
   Surface surface_;
-  std::vector<Node> nodes_;
-  std::vector<Vec3> patch_lo_, patch_hi_;
+  BoxTree boxes_;  ///< over the patches' control-point boxes
   /// The four boundary curves of each patch that lies on the surface's boundary (else empty):
   /// edge e = 0 (u = u0), 1 (u = u1), 2 (v = v0), 3 (v = v1).
   std::vector<std::array<std::vector<BezierSpan>, 4>> edges_;
