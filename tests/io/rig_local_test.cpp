@@ -150,6 +150,19 @@ TEST(RigLocalTest, docs_examples_parse) {
   EXPECT_EQ(parsed, 3);
 }
 
+// The benchmark rig (bench/data/wires_1m.json, written by warpkit_wires_bench --write) parses.
+TEST(RigLocalTest, benchmark_rig_parses) {
+  const std::string data = WARPKIT_TEST_DATA;
+  const std::string path = data.substr(0, data.rfind("/tests/data")) + "/bench/data/wires_1m.json";
+  const nlohmann::json j = json::parse_file(path);
+  json::Object o(j.at("deformers").at(0), path, "deformers[0]");
+  const std::string type = o["type"].string();
+  const auto w = rig_detail::parse_local_warp(o, type);
+  ASSERT_TRUE(w);
+  EXPECT_EQ(dynamic_cast<const WireDeformer&>(*w).wire_count(), 8u);
+  EXPECT_EQ(dynamic_cast<const WireDeformer&>(*w).wire(0).reference.spans().size(), 64u);
+}
+
 TEST(RigLocalTest, other_types_are_not_local) { EXPECT_EQ(parse(R"({"type": "twist"})"), nullptr); }
 
 TEST(RigLocalTest, error_catalogue) {
