@@ -22,8 +22,9 @@ test: build
 bench: build
 	$(BUILD_RELEASE)/bench/warpkit_warps_bench
 	$(BUILD_RELEASE)/bench/warpkit_io_bench
+	$(BUILD_RELEASE)/bench/warpkit_wires_bench
 	mkdir -p build/bench-inputs
-	$(BUILD_RELEASE)/bench/warpkit_wires_bench --write=build/bench-inputs
+	$(BUILD_RELEASE)/bench/warpkit_wires_bench --write=build/bench-inputs --benchmark_filter=none
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
 
 test-asan: deps
