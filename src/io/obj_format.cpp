@@ -1,6 +1,7 @@
 // OBJ (Wavefront) reading and lossless writing. See docs/mesh-formats.md.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <unordered_set>
 
 #include "io/mesh_source.h"
@@ -30,6 +31,7 @@ class ObjParser {
   void run() {
     const std::string_view text = source_.bytes;
     if (text.empty()) throw InputError::in_file(file_, "empty file");
+    reserve(text);
     LineReader reader(text);
     Line line;
     bool eol_known = false;
@@ -63,7 +65,7 @@ class ObjParser {
       } else if (key == "p") {
         point(ke, line.end);
       } else if (key == "o") {
-        name_once(std::string(skip_space(ke, line.end), trim_end(ke, line.end)), mesh_.objects, objects_);
+        name_once(rest_of_line(ke, line.end), mesh_.objects, objects_);
       } else if (key == "g") {
         for (const char* q = skip_space(ke, line.end); q < line.end; q = skip_space(q, line.end)) {
           const char* qe = token_end(q, line.end);
@@ -71,9 +73,9 @@ class ObjParser {
           q = qe;
         }
       } else if (key == "usemtl") {
-        name_once(std::string(skip_space(ke, line.end), trim_end(ke, line.end)), mesh_.materials, materials_);
+        name_once(rest_of_line(ke, line.end), mesh_.materials, materials_);
       } else if (key == "mtllib") {
-        mesh_.material_libraries.emplace_back(skip_space(ke, line.end), trim_end(ke, line.end));
+        mesh_.material_libraries.push_back(rest_of_line(ke, line.end));
       } else if (key == "s") {
         ++mesh_.smoothing_statements;
       } else {
@@ -89,34 +91,47 @@ class ObjParser {
   }
 
  private:
-  static const char* trim_end(const char* b, const char* e) {
+  /// Sizes the arrays from a quick count of `v ` and `f ` lines (faces counted as triangles), so
+  /// they are not regrown (and copied) a dozen times on a big file.
+  void reserve(std::string_view text) {
+    std::size_t vertices = 0, faces = 0;
+    for (const char* p = text.data(), *e = text.data() + text.size(); p < e;) {
+      if (e - p > 1 && p[1] == ' ') {
+        vertices += p[0] == 'v';
+        faces += p[0] == 'f';
+      }
+      const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(e - p));
+      if (!nl) break;
+      p = static_cast<const char*>(nl) + 1;
+    }
+    mesh_.positions.reserve(3 * vertices);
+    source_.vertex_record.reserve(vertices);
+    mesh_.face_offsets.reserve(faces + 1);
+    source_.face_record.reserve(faces);
+    for (auto* corners : {&mesh_.corner_positions, &mesh_.corner_uvs, &mesh_.corner_normals}) corners->reserve(3 * faces);
+  }
+
+  /// The text after the keyword, without surrounding whitespace.
+  static std::string rest_of_line(const char* b, const char* e) {
+    b = skip_space(b, e);
     while (e > b && is_space(e[-1])) --e;
-    return e;
+    return std::string(b, e);
   }
   static void name_once(std::string name, std::vector<std::string>& names, std::unordered_set<std::string>& seen) {
     if (seen.insert(name).second) names.push_back(std::move(name));
   }
   [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
 
-  /// Reads up to `max` numbers to the end of the line (or a `#` comment); returns how many.
-  int numbers(const char* p, const char* e, double* out, int max, const char* what) {
-    int n = 0;
-    for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
-      const char* te = token_end(p, e);
-      double v;
-      if (!parse_double(p, te, v)) fail("expected a number, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
-      if (!std::isfinite(v))
-        fail(std::string(what) + " is not finite: " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
-      if (n == max) fail(std::string("too many numbers for ") + what + " (at most " + std::to_string(max) + ")");
-      out[n++] = v;
-      p = te;
-    }
+  /// The numbers of a `v`/`vt`/`vn` line; more than `max` is an error naming `line_kind`.
+  int numbers(const char* p, const char* e, double* out, int max, const char* what, const char* line_kind) {
+    const int n = read_numbers(p, e, out, max, what, [this](const std::string& m) { fail(m); });
+    if (n > max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
     return n;
   }
 
   void vertex(const char* p, const char* e, std::size_t record) {
     double v[7];
-    const int n = numbers(p, e, v, 7, "vertex coordinate");
+    const int n = numbers(p, e, v, 7, "vertex coordinate", "vertex");
     if (n < 3) fail("vertex needs 3 coordinates, got " + std::to_string(n));
     if (n == 5) fail("vertex needs 3, 4 (x y z w) or 6-7 (x y z r g b [a]) numbers, got 5");
     if (n == 4 && extra_.insert("vertex weights (v x y z w)").second) mesh_.extra_data.push_back("vertex weights (v x y z w)");
@@ -128,7 +143,7 @@ class ObjParser {
 
   void texture_coordinate(const char* p, const char* e) {
     double v[3];
-    const int n = numbers(p, e, v, 3, "texture coordinate");
+    const int n = numbers(p, e, v, 3, "texture coordinate", "texture coordinate");
     if (n < 1) fail("texture coordinate needs 1 to 3 numbers, got 0");
     if (n == 3 && extra_.insert("3D texture coordinates (vt u v w)").second)
       mesh_.extra_data.push_back("3D texture coordinates (vt u v w)");
@@ -138,7 +153,7 @@ class ObjParser {
 
   void normal(const char* p, const char* e, std::size_t record) {
     double v[3];
-    const int n = numbers(p, e, v, 3, "normal");
+    const int n = read_numbers(p, e, v, 3, "normal", [this](const std::string& m) { fail(m); });
     if (n != 3) fail("normal needs 3 numbers, got " + std::to_string(n));
     mesh_.normals.insert(mesh_.normals.end(), v, v + 3);
     source_.normal_record.push_back(record);
