@@ -84,6 +84,10 @@ void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args) {
                                          "warp, model units (default 1e-4 of the "
                                          "bounding-box diagonal)")
                               ->check(CLI::PositiveNumber);
+  args.max_control_points_option = cmd.add_option("--max-control-points", args.max_control_points,
+                                                  "Surface files, refit: never refine a surface "
+                                                  "beyond this many control points (default 40000)")
+                                       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
 }
 
 bool is_surface_file(const std::string& path) {
@@ -95,7 +99,8 @@ bool is_surface_file(const std::string& path) {
 }
 
 void refuse_surface_options(const SurfaceDeformArgs& args) {
-  for (const CLI::Option* o : {args.mode_option, args.tessellate_option, args.tolerance_option})
+  for (const CLI::Option* o : {args.mode_option, args.tessellate_option, args.tolerance_option,
+                               args.max_control_points_option})
     if (o && o->count() > 0)
       throw CLI::ValidationError(o->get_name(),
                                  "applies only to surface files (IN ending in .json)");
@@ -114,8 +119,9 @@ void deform_surface_file(const std::string& rig_path, const std::string& input,
         ".off), or --mode control or refit for " +
             output);
   if (!surface_out) format_from_path(output);  // an unknown extension fails before any work
-  if (args.tolerance_option && args.tolerance_option->count() > 0 && mode != SurfaceMode::refit)
-    throw CLI::ValidationError("--tolerance", "applies only to --mode refit");
+  for (const CLI::Option* o : {args.tolerance_option, args.max_control_points_option})
+    if (o && o->count() > 0 && mode != SurfaceMode::refit)
+      throw CLI::ValidationError(o->get_name(), "applies only to --mode refit");
 
   const Rig rig = read_rig(rig_path);
   const std::vector<Surface> surfaces = read_surfaces(input);
@@ -123,6 +129,7 @@ void deform_surface_file(const std::string& rig_path, const std::string& input,
   options.mode = mode;
   options.tessellation = args.tessellate;
   options.tolerance = args.tolerance;
+  options.max_control_points = args.max_control_points;
   options.measure_deviation = stats;
   const int intervals = std::max(options.deviation_samples, 2 * options.tessellation);
   for (std::size_t i = 0; i < surfaces.size(); ++i)
@@ -136,12 +143,14 @@ void deform_surface_file(const std::string& rig_path, const std::string& input,
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     SurfaceDeformResult r = deform_surface(surfaces[i], rig, options);
     const SurfaceDeformStats& s = r.stats;
-    if (!s.tolerance_met)
+    if (!s.tolerance_met) {
+      char numbers[96];
+      std::snprintf(numbers, sizeof numbers, "deviation %.3g above the tolerance %.3g",
+                    s.fit_deviation, s.tolerance);
       warn(global, "refit of " + input + " surfaces[" + std::to_string(i) + "] stopped at " +
-                       std::to_string(s.control_points) +
-                       " control points (the cap) with deviation " +
-                       std::to_string(s.fit_deviation) + " above the tolerance " +
-                       std::to_string(s.tolerance));
+                       std::to_string(s.control_points) + " control points (the cap) with " +
+                       numbers);
+    }
     total.seconds += s.seconds;
     total.deviation_seconds += s.deviation_seconds;
     total.max_deviation = std::max(total.max_deviation, s.max_deviation);
@@ -168,13 +177,10 @@ void deform_surface_file(const std::string& rig_path, const std::string& input,
   if (surface_out) {
     write_surfaces(deformed, output);
   } else {
-    // UVs and normals go where the format holds them per corner (OBJ); PLY, OFF and STL get
-    // positions.
+    // OBJ and PLY hold the tessellation's UVs and normals, OFF its normals, STL neither.
     const MeshFormat format = format_from_path(output);
-    if (format != MeshFormat::obj) {
-      mesh.normals.resize(0, 3);
-      mesh.uvs.resize(0, 2);
-    }
+    if (format == MeshFormat::off || format == MeshFormat::stl) mesh.uvs.resize(0, 2);
+    if (format == MeshFormat::stl) mesh.normals.resize(0, 3);
     write_mesh(mesh_from_triangles(mesh), output);
   }
   if (!stats) return;

@@ -1,10 +1,12 @@
 #pragma once
-// `warpkit deform RIG IN.json OUT --mode control|exact|refit [--tessellate N] [--tolerance T]`:
+// `warpkit deform RIG IN.json OUT --mode control|exact|refit [--tessellate N] [--tolerance T]
+// [--max-control-points N] [--stats]`:
 // the surface-file path of the deform command (docs/representations.md).
 #include <CLI/CLI.hpp>
 #include <string>
 
 #include "commands.h"
+#include "warpkit/surfaces/deform_surface.h"
 
 namespace warpkit::cli {
 
@@ -12,12 +14,14 @@ struct SurfaceDeformArgs {
   std::string mode;      ///< "control", "exact", "refit"; "": exact for a mesh OUT, refit for .json
   int tessellate = 16;   ///< quads per patch side (exact mode, and any mesh OUT)
   double tolerance = 0;  ///< refit, model units; 0: the library default (1e-4 of the diagonal)
+  std::size_t max_control_points = SurfaceDeformOptions{}.max_control_points;  ///< refit cap
   CLI::Option* mode_option = nullptr;
   CLI::Option* tessellate_option = nullptr;
   CLI::Option* tolerance_option = nullptr;
+  CLI::Option* max_control_points_option = nullptr;
 };
 
-/// Registers --mode, --tessellate and --tolerance on the deform command.
+/// Registers --mode, --tessellate, --tolerance and --max-control-points on the deform command.
 void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args);
 
 /// Whether a path names a surface file (ends in .json, any case).

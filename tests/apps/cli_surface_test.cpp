@@ -99,6 +99,28 @@ TEST(CliSurfaceTest, default_mode_follows_the_output) {
   EXPECT_EQ(count_lines_starting(read_text(f.dir / "c.obj"), "v "), 18u);
 }
 
+TEST(CliSurfaceTest, refit_at_the_cap_warns_and_still_writes) {
+  Files f;
+  const auto r = run_cli(f.args("out.json", "--mode refit --tolerance 1e-9 --max-control-points 30 --stats"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string prefix = "warpkit: warning: refit of " + (f.dir / "surf.json").string() +
+                             " surfaces[0] stopped at 25 control points (the cap) with deviation ";
+  EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << r.err;
+  EXPECT_NE(r.out.find("\ntolerance: 1e-09, not met (control-point cap)\n"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(f.dir / "out.json"));
+}
+
+TEST(CliSurfaceTest, every_mesh_format_is_written) {
+  Files f;
+  for (const char* out : {"out.obj", "out.ply", "out.off", "out.stl"}) {
+    const auto r = run_cli(f.args(out, "--mode exact --tessellate 2"));
+    EXPECT_EQ(r.exit_code, 0) << out << ": " << r.err;
+    EXPECT_TRUE(std::filesystem::exists(f.dir / out)) << out;
+  }
+  EXPECT_NE(read_text(f.dir / "out.ply").find("property double u\n"), std::string::npos);
+  EXPECT_EQ(read_text(f.dir / "out.off").rfind("NOFF\n", 0), 0u);
+}
+
 struct BadSurfaceRun {
   const char* options;
   const char* surfaces;  ///< nullptr: the good file
@@ -130,6 +152,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "or --mode control or refit for DIR/out.json"},
         BadSurfaceRun{"--mode control --tolerance 0.1", nullptr, "out.json", 2,
                       "--tolerance: applies only to --mode refit"},
+        BadSurfaceRun{"--mode exact --max-control-points 10", nullptr, "out.obj", 2,
+                      "--max-control-points: applies only to --mode refit"},
         BadSurfaceRun{"--mode spline", nullptr, "out.json", 2,
                       "--mode: spline not in {control,exact,refit}"},
         BadSurfaceRun{"", R"({"surfaces": []})", "out.json", 1,
