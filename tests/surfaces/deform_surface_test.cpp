@@ -240,6 +240,27 @@ TEST(DeformSurfaceTest,
   EXPECT_LT(coarse / fine, 22) << coarse << " vs " << fine;
 }
 
+TEST(DeformSurfaceTest, refit_is_unchanged_up_to_scale) {
+  // S scaled by c and the twist rate by 1/c: the warped surface scales by c, so the relative
+  // tolerance must refine the same way and the deviation scale by c.
+  const Surface unit = plane_patch(false);
+  SurfaceDeformOptions o;
+  o.mode = SurfaceMode::refit;
+  o.measure_deviation = true;
+  const SurfaceDeformResult reference = deform_surface(unit, *twist(1.5), o);
+  for (double c : {1e-6, 1e6}) {
+    std::vector<Vec3> points = unit.points();
+    for (Vec3& p : points) p *= c;
+    const SurfaceDeformResult r = deform_surface(unit.with_points(points), *twist(1.5 / c), o);
+    EXPECT_EQ(r.stats.refinements, reference.stats.refinements) << c;
+    constexpr double kRelative =
+        1e-9;  // rounding of the scaled fit, far below the deviation itself
+    EXPECT_NEAR(r.stats.max_deviation / c, reference.stats.max_deviation,
+                kRelative * reference.stats.diagonal)
+        << c;
+  }
+}
+
 TEST(DeformSurfaceTest, bad_options_throw) {
   const Surface s = plane_patch(false);
   const Rig identity;
