@@ -81,30 +81,28 @@ std::size_t knot_span(const std::vector<double>& knots, int degree, std::size_t 
 /// Rows: the B-spline basis N_{i,p}(params[r]) of all `count` functions (The NURBS Book A2.2).
 Eigen::MatrixXd basis_matrix(const std::vector<double>& knots, int degree, std::size_t count,
                              const std::vector<double>& params) {
+  const std::size_t p = static_cast<std::size_t>(degree);
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(params.size()),
                                             static_cast<Eigen::Index>(count));
-  const int p = degree;
-  std::vector<double> n(static_cast<std::size_t>(p) + 1), left(n.size()), right(n.size());
+  std::vector<double> n(p + 1), left(p + 1), right(p + 1);
   for (std::size_t r = 0; r < params.size(); ++r) {
     const double u = params[r];
     const std::size_t i = knot_span(knots, degree, count, u);
     n[0] = 1;
-    for (int j = 1; j <= p; ++j) {
-      left[static_cast<std::size_t>(j)] = u - knots[i + 1 - static_cast<std::size_t>(j)];
-      right[static_cast<std::size_t>(j)] = knots[i + static_cast<std::size_t>(j)] - u;
+    for (std::size_t j = 1; j <= p; ++j) {
+      left[j] = u - knots[i + 1 - j];
+      right[j] = knots[i + j] - u;
       double saved = 0;
-      for (int k = 0; k < j; ++k) {
-        const double t = n[static_cast<std::size_t>(k)] / (right[static_cast<std::size_t>(k + 1)] +
-                                                           left[static_cast<std::size_t>(j - k)]);
-        n[static_cast<std::size_t>(k)] = saved + right[static_cast<std::size_t>(k + 1)] * t;
-        saved = left[static_cast<std::size_t>(j - k)] * t;
+      for (std::size_t k = 0; k < j; ++k) {
+        // right[k+1] + left[j-k] = knots[i+k+1] − knots[i+k+1−j] > 0: the span is not empty.
+        const double t = n[k] / (right[k + 1] + left[j - k]);
+        n[k] = saved + right[k + 1] * t;
+        saved = left[j - k] * t;
       }
-      n[static_cast<std::size_t>(j)] = saved;
+      n[j] = saved;
     }
-    for (int k = 0; k <= p; ++k)
-      m(static_cast<Eigen::Index>(r),
-        static_cast<Eigen::Index>(i - static_cast<std::size_t>(p) + static_cast<std::size_t>(k))) =
-          n[static_cast<std::size_t>(k)];
+    for (std::size_t k = 0; k <= p; ++k)
+      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i - p + k)) = n[k];
   }
   return m;
 }
