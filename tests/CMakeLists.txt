@@ -20,3 +20,8 @@ target_compile_definitions(warpkit_tests PRIVATE
   WARPKIT_CLI="$<TARGET_FILE:warpkit_cli>")
 add_dependencies(warpkit_tests warpkit_cli)
 gtest_discover_tests(warpkit_tests DISCOVERY_TIMEOUT 60)
+
+# find_package(warpkit) from an installed tree works (issue 2: exported package config).
+add_test(NAME package.find_package_after_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)
