@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const warpkit::Rig rig = warpkit::parse_rig(all.substr(0, split), "fuzz.json");
     warpkit::Mesh mesh = warpkit::parse_mesh(all.substr(split + 1), warpkit::MeshFormat::obj, "fuzz.obj");
-    const warpkit::ConstPointsView points = warpkit::points_view(mesh.positions.data(), mesh.vertex_count());
+    const warpkit::ConstPointsView points = warpkit::as_const(warpkit::points_view(mesh.positions.data(), mesh.vertex_count()));
     for (const warpkit::StageReport& s : rig.check_domain_stages(points))
       if (s.report.invalid) return 0;
     warpkit::deform_mesh(mesh, rig);
