@@ -9,8 +9,8 @@ BoxTree::BoxTree(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi) {
   build(lo, hi, order, 0, static_cast<int>(order.size()));
 }
 
-int BoxTree::build(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi, std::vector<int>& order, int first,
-                   int last) {
+int BoxTree::build(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi,
+                   std::vector<int>& order, int first, int last) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
   auto at = [&](int i) { return static_cast<std::size_t>(order[static_cast<std::size_t>(i)]); };
@@ -28,10 +28,11 @@ int BoxTree::build(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi, std
   int axis = 0;
   (box_hi - box_lo).maxCoeff(&axis);
   const int mid = (first + last) / 2;
-  std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + last, [&](int a, int b) {
-    const std::size_t i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
-    return lo[i][axis] + hi[i][axis] < lo[j][axis] + hi[j][axis];
-  });
+  std::nth_element(
+      order.begin() + first, order.begin() + mid, order.begin() + last, [&](int a, int b) {
+        const std::size_t i = static_cast<std::size_t>(a), j = static_cast<std::size_t>(b);
+        return lo[i][axis] + hi[i][axis] < lo[j][axis] + hi[j][axis];
+      });
   const int left = build(lo, hi, order, first, mid);
   const int right = build(lo, hi, order, mid, last);
   nodes_[static_cast<std::size_t>(index)].left = left;

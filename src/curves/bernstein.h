@@ -35,7 +35,8 @@ inline Vec3 span_point(const BezierSpan& span, double t) {
   const int p = span.degree;
   double w[max_spline_degree + 1][4];
   for (int i = 0; i <= p; ++i)
-    for (int e = 0; e < 4; ++e) w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
+    for (int e = 0; e < 4; ++e)
+      w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
   const double s = 1 - t;
   for (int r = 1; r <= p; ++r)
     for (int i = 0; i <= p - r; ++i)
@@ -78,8 +79,10 @@ inline double refine_root(const double* c, int d) {
     double df = 0;
     const double f = evaluate(c, d, s, df);
     if (f == 0) return s;
-    if (f < 0) lo = s;
-    else hi = s;
+    if (f < 0)
+      lo = s;
+    else
+      hi = s;
     double next = 0.5 * (lo + hi);
     if (df != 0) {
       const double newton = s - f / df;
@@ -100,7 +103,8 @@ inline double refine_root(const double* c, int d) {
 /// the interval is not split (noise signs would split it without end). `budget` caps the
 /// number of sub-intervals visited in any case.
 template <class F>
-void isolate(const double* c, int d, double a, double b, int depth, F& minimum, double noise, int& budget) {
+void isolate(const double* c, int d, double a, double b, int depth, F& minimum, double noise,
+             int& budget) {
   if (--budget < 0) {
     minimum(0.5 * (a + b));
     return;
@@ -144,14 +148,17 @@ void isolate(const double* c, int d, double a, double b, int depth, F& minimum, 
 ///  polynomial (equal weights): g = Q·Q', Q = C − P, degree 2p − 1;
 ///  rational: g = Q·(Q'w − Qw'), Q = w·(C − P) (homogeneous), degree 3p − 1, since
 ///  d/dt |Q/w|² = 2 Q·(Q'w − Qw')/w³ and w > 0.
-inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g, double& magnitude) {
+inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g,
+                               double& magnitude) {
   const int p = span.degree;
   const Binomials& B = binomials();
   double q[max_spline_degree + 1][3], w[max_spline_degree + 1];
   bool rational = false;
   for (int i = 0; i <= p; ++i) {
     w[i] = span.control[static_cast<std::size_t>(i)][3];
-    for (int e = 0; e < 3; ++e) q[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)] - w[i] * P[e];
+    for (int e = 0; e < 3; ++e)
+      q[i][e] =
+          span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)] - w[i] * P[e];
     rational = rational || w[i] != w[0];
   }
   double dq[max_spline_degree][3];
@@ -172,7 +179,8 @@ inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g,
     for (int k = 0; k <= d; ++k) g[k] = 0;
     for (int i = 0; i <= p; ++i)
       for (int j = 0; j < p; ++j)
-        g[i + j] += B.c[p][i] * B.c[p - 1][j] * (q[i][0] * dq[j][0] + q[i][1] * dq[j][1] + q[i][2] * dq[j][2]);
+        g[i + j] += B.c[p][i] * B.c[p - 1][j] *
+                    (q[i][0] * dq[j][0] + q[i][1] * dq[j][1] + q[i][2] * dq[j][2]);
     for (int k = 0; k <= d; ++k) g[k] /= B.c[d][k];
     return d;
   }
@@ -192,7 +200,8 @@ inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g,
   for (int k = 0; k <= d; ++k) g[k] = 0;
   for (int i = 0; i <= p; ++i)
     for (int j = 0; j <= de; ++j)
-      g[i + j] += B.c[p][i] * B.c[de][j] * (q[i][0] * E[j][0] + q[i][1] * E[j][1] + q[i][2] * E[j][2]);
+      g[i + j] +=
+          B.c[p][i] * B.c[de][j] * (q[i][0] * E[j][0] + q[i][1] * E[j][1] + q[i][2] * E[j][2]);
   for (int k = 0; k <= d; ++k) g[k] /= B.c[d][k];
   return d;
 }

@@ -4,19 +4,20 @@
 #include <cmath>
 #include <string>
 
-#include "warpkit/core/errors.h"
 #include "core/number_text.h"
+#include "warpkit/core/errors.h"
 
 namespace warpkit {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw InputError::at_path("<curve>", "", message); }
+[[noreturn]] void fail(const std::string& message) {
+  throw InputError::at_path("<curve>", "", message);
+}
 /// An error about one field of the curve: `<curve>: knots[3]: message`.
 [[noreturn]] void fail_at(const std::string& field, const std::string& message) {
   throw InputError::at_path("<curve>", field, message);
 }
-
 
 using H = Eigen::Vector4d;
 
@@ -45,33 +46,36 @@ void validate(const BSpline& s) {
   for (std::size_t i = 0; i < n; ++i)
     if (!s.points[i].allFinite()) fail("points[" + std::to_string(i) + "] is not finite");
   if (s.knots.size() != n + p + 1)
-    fail_at("knots", "expected " + std::to_string(n + p + 1) + " values (points + degree + 1), got " +
-         std::to_string(s.knots.size()));
+    fail_at("knots", "expected " + std::to_string(n + p + 1) +
+                         " values (points + degree + 1), got " + std::to_string(s.knots.size()));
   for (std::size_t i = 0; i < s.knots.size(); ++i) {
     if (!std::isfinite(s.knots[i])) fail("knots[" + std::to_string(i) + "] is not finite");
     if (i > 0 && s.knots[i] < s.knots[i - 1])
       fail_at("knots[" + std::to_string(i) + "]", "must be non-decreasing, got " +
-           number_text(s.knots[i]) + " after " + number_text(s.knots[i - 1]));
+                                                      number_text(s.knots[i]) + " after " +
+                                                      number_text(s.knots[i - 1]));
   }
   if (!(s.knots[p] < s.knots[n]))
-    fail_at("knots", "empty domain, knots[" + std::to_string(p) + "] = knots[" + std::to_string(n) + "] = " +
-         number_text(s.knots[p]));
+    fail_at("knots", "empty domain, knots[" + std::to_string(p) + "] = knots[" + std::to_string(n) +
+                         "] = " + number_text(s.knots[p]));
   // Inside the domain a knot of multiplicity > p disconnects the curve.
   for (std::size_t i = 0; i < s.knots.size();) {
     std::size_t j = i;
     while (j < s.knots.size() && s.knots[j] == s.knots[i]) ++j;
     if (s.knots[i] > s.knots[p] && s.knots[i] < s.knots[n] && j - i > p)
-      fail_at("knots[" + std::to_string(i) + "]", "interior knot " + number_text(s.knots[i]) + " repeated " +
-           std::to_string(j - i) + " times, at most degree (" + std::to_string(p) + ") allowed");
+      fail_at("knots[" + std::to_string(i) + "]",
+              "interior knot " + number_text(s.knots[i]) + " repeated " + std::to_string(j - i) +
+                  " times, at most degree (" + std::to_string(p) + ") allowed");
     i = j;
   }
   if (!s.weights.empty()) {
     if (s.weights.size() != n)
       fail_at("weights", "expected " + std::to_string(n) + " values (one per point), got " +
-           std::to_string(s.weights.size()));
+                             std::to_string(s.weights.size()));
     for (std::size_t i = 0; i < n; ++i)
       if (!(s.weights[i] > 0) || !std::isfinite(s.weights[i]))
-        fail_at("weights[" + std::to_string(i) + "]", "must be finite and > 0, got " + number_text(s.weights[i]));
+        fail_at("weights[" + std::to_string(i) + "]",
+                "must be finite and > 0, got " + number_text(s.weights[i]));
   }
 }
 
@@ -80,9 +84,12 @@ std::vector<double> clamped_uniform_knots(std::size_t point_count, int degree) {
   const std::size_t spans = point_count - p;
   std::vector<double> knots(point_count + p + 1, 0.0);
   for (std::size_t i = 0; i < knots.size(); ++i) {
-    if (i <= p) knots[i] = 0.0;
-    else if (i >= point_count) knots[i] = 1.0;
-    else knots[i] = static_cast<double>(i - p) / static_cast<double>(spans);
+    if (i <= p)
+      knots[i] = 0.0;
+    else if (i >= point_count)
+      knots[i] = 1.0;
+    else
+      knots[i] = static_cast<double>(i - p) / static_cast<double>(spans);
   }
   return knots;
 }
@@ -97,7 +104,8 @@ std::size_t find_knot_span(const BSpline& s, double u) {
     return k;
   }
   // Largest k in [p, n−1] with knots[k] ≤ u.
-  auto it = std::upper_bound(s.knots.begin() + static_cast<long>(p), s.knots.begin() + static_cast<long>(n), u);
+  auto it = std::upper_bound(s.knots.begin() + static_cast<long>(p),
+                             s.knots.begin() + static_cast<long>(n), u);
   return static_cast<std::size_t>(it - s.knots.begin()) - 1;
 }
 
@@ -106,12 +114,16 @@ Vec3 de_boor(const BSpline& s, double u) {
   u = std::clamp(u, s.domain_begin(), s.domain_end());
   const std::size_t k = find_knot_span(s, u);
   std::vector<H> d(static_cast<std::size_t>(p) + 1);
-  for (int j = 0; j <= p; ++j) d[static_cast<std::size_t>(j)] = homogeneous(s, k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j));
+  for (int j = 0; j <= p; ++j)
+    d[static_cast<std::size_t>(j)] =
+        homogeneous(s, k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j));
   for (int r = 1; r <= p; ++r) {
     for (int j = p; j >= r; --j) {
       const std::size_t i = k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j);
-      const double a = (u - s.knots[i]) / (s.knots[i + static_cast<std::size_t>(p - r) + 1] - s.knots[i]);
-      d[static_cast<std::size_t>(j)] = (1 - a) * d[static_cast<std::size_t>(j - 1)] + a * d[static_cast<std::size_t>(j)];
+      const double a =
+          (u - s.knots[i]) / (s.knots[i + static_cast<std::size_t>(p - r) + 1] - s.knots[i]);
+      d[static_cast<std::size_t>(j)] =
+          (1 - a) * d[static_cast<std::size_t>(j - 1)] + a * d[static_cast<std::size_t>(j)];
     }
   }
   const H& h = d[static_cast<std::size_t>(p)];
@@ -128,8 +140,10 @@ BSpline insert_knot(const BSpline& s, double u, int times) {
     // Insert after any existing copies of u (The NURBS Book A5.1 uses the span with knots[k] ≤ u).
     std::vector<H> q(n + 1);
     for (std::size_t i = 0; i <= n; ++i) {
-      if (i + p <= k) q[i] = homogeneous(cur, i);
-      else if (i > k) q[i] = homogeneous(cur, i - 1);
+      if (i + p <= k)
+        q[i] = homogeneous(cur, i);
+      else if (i > k)
+        q[i] = homogeneous(cur, i - 1);
       else {
         const double a = (u - cur.knots[i]) / (cur.knots[i + p] - cur.knots[i]);
         q[i] = a * homogeneous(cur, i) + (1 - a) * homogeneous(cur, i - 1);
@@ -162,16 +176,22 @@ std::vector<BezierSpan> bezier_spans(const BSpline& s) {
     for (int c = 0; c <= p; ++c) {
       // Blossom f(a^(p−c), b^c) by de Boor's recursion with argument args[r] at level r.
       for (int r = 1; r <= p; ++r) args[static_cast<std::size_t>(r)] = r <= p - c ? a : b;
-      for (int j = 0; j <= p; ++j) d[static_cast<std::size_t>(j)] = homogeneous(s, k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j));
+      for (int j = 0; j <= p; ++j)
+        d[static_cast<std::size_t>(j)] =
+            homogeneous(s, k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j));
       for (int r = 1; r <= p; ++r) {
         const double x = args[static_cast<std::size_t>(r)];
         for (int j = p; j >= r; --j) {
           const std::size_t i = k - static_cast<std::size_t>(p) + static_cast<std::size_t>(j);
-          const double al = (x - s.knots[i]) / (s.knots[i + static_cast<std::size_t>(p - r) + 1] - s.knots[i]);
-          d[static_cast<std::size_t>(j)] = (1 - al) * d[static_cast<std::size_t>(j - 1)] + al * d[static_cast<std::size_t>(j)];
+          const double al =
+              (x - s.knots[i]) / (s.knots[i + static_cast<std::size_t>(p - r) + 1] - s.knots[i]);
+          d[static_cast<std::size_t>(j)] =
+              (1 - al) * d[static_cast<std::size_t>(j - 1)] + al * d[static_cast<std::size_t>(j)];
         }
       }
-      for (int e = 0; e < 4; ++e) span.control[static_cast<std::size_t>(c)][static_cast<std::size_t>(e)] = d[static_cast<std::size_t>(p)][e];
+      for (int e = 0; e < 4; ++e)
+        span.control[static_cast<std::size_t>(c)][static_cast<std::size_t>(e)] =
+            d[static_cast<std::size_t>(p)][e];
     }
     spans.push_back(span);
   }
@@ -190,14 +210,19 @@ void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) 
       continue;
     }
     for (int i = 0; i <= p; ++i)
-      work[static_cast<std::size_t>(i)] = H(span.control[static_cast<std::size_t>(i)][0], span.control[static_cast<std::size_t>(i)][1],
-                                            span.control[static_cast<std::size_t>(i)][2], span.control[static_cast<std::size_t>(i)][3]);
+      work[static_cast<std::size_t>(i)] = H(span.control[static_cast<std::size_t>(i)][0],
+                                            span.control[static_cast<std::size_t>(i)][1],
+                                            span.control[static_cast<std::size_t>(i)][2],
+                                            span.control[static_cast<std::size_t>(i)][3]);
     for (int r = 0; r < k; ++r)
-      for (int i = 0; i < p - r; ++i) work[static_cast<std::size_t>(i)] = work[static_cast<std::size_t>(i + 1)] - work[static_cast<std::size_t>(i)];
+      for (int i = 0; i < p - r; ++i)
+        work[static_cast<std::size_t>(i)] =
+            work[static_cast<std::size_t>(i + 1)] - work[static_cast<std::size_t>(i)];
     const int m = p - k;
     for (int r = 1; r <= m; ++r)
       for (int i = 0; i <= m - r; ++i)
-        work[static_cast<std::size_t>(i)] = (1 - t) * work[static_cast<std::size_t>(i)] + t * work[static_cast<std::size_t>(i + 1)];
+        work[static_cast<std::size_t>(i)] =
+            (1 - t) * work[static_cast<std::size_t>(i)] + t * work[static_cast<std::size_t>(i + 1)];
     double factor = 1;
     for (int i = 0; i < k; ++i) factor *= static_cast<double>(p - i) / h;
     a[static_cast<std::size_t>(k)] = factor * work[0];
@@ -206,7 +231,8 @@ void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) 
   const double w = a[0][3];
   for (int k = 0; k <= order; ++k) {
     Vec3 v = a[static_cast<std::size_t>(k)].head<3>();
-    for (int i = 1; i <= k; ++i) v -= binomial(k, i) * a[static_cast<std::size_t>(i)][3] * out[k - i];
+    for (int i = 1; i <= k; ++i)
+      v -= binomial(k, i) * a[static_cast<std::size_t>(i)][3] * out[k - i];
     out[k] = v / w;
   }
 }
@@ -215,7 +241,8 @@ void bezier_point_derivative(const BezierSpan& span, double t, Vec3& point, Vec3
   const int p = span.degree;
   double w[max_spline_degree + 1][4];
   for (int i = 0; i <= p; ++i)
-    for (int e = 0; e < 4; ++e) w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
+    for (int e = 0; e < 4; ++e)
+      w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
   const double s = 1 - t;
   for (int r = 1; r < p; ++r)
     for (int i = 0; i <= p - r; ++i)

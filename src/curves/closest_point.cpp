@@ -23,8 +23,9 @@ CurveTree::CurveTree(Curve curve) : curve_(std::move(curve)) {
   tie_ = 1e-12 * curve_.scale();
 }
 
-void CurveTree::solve_span(const Vec3& p, std::size_t k, double& best_distance, double& best_parameter,
-                           std::size_t& best_span, double& best_local) const {
+void CurveTree::solve_span(const Vec3& p, std::size_t k, double& best_distance,
+                           double& best_parameter, std::size_t& best_span,
+                           double& best_local) const {
   const BezierSpan& span = curve_.spans()[k];
   const double tie = tie_;
   auto consider = [&](double t) {
@@ -41,19 +42,6 @@ void CurveTree::solve_span(const Vec3& p, std::size_t k, double& best_distance, 
   consider(0.0);
   consider(1.0);
   bernstein::critical_point_minima(span, p, consider);
-}
-
-CurvePoint CurveTree::closest_point_on_span(const Vec3& p, std::size_t span) const {
-  double d = std::numeric_limits<double>::infinity(), u = d, t = 0;
-  std::size_t k = span;
-  solve_span(p, span, d, u, k, t);
-  CurvePoint r;
-  r.parameter = u;
-  r.span = k;
-  r.local = t;
-  r.point = bernstein::span_point(curve_.spans()[k], t);
-  r.distance = d;
-  return r;
 }
 
 std::optional<CurvePoint> CurveTree::closest_point(const Vec3& p, double max_distance) const {
@@ -91,7 +79,8 @@ std::optional<CurvePoint> CurveTree::closest_point(const Vec3& p, double max_dis
   r.corner = r.local == 0.0 && curve_.corner_before(r.span);
   r.outgoing = curve_.direction(r.parameter, Side::above);
   if (r.corner)
-    r.incoming = r.span == 0 ? curve_.direction(curve_.end(), Side::below) : curve_.direction(r.parameter, Side::below);
+    r.incoming = r.span == 0 ? curve_.direction(curve_.end(), Side::below)
+                             : curve_.direction(r.parameter, Side::below);
   else
     r.incoming = r.outgoing;
   return r;

@@ -4,35 +4,39 @@
 #include <cmath>
 #include <string>
 
-#include "warpkit/core/errors.h"
 #include "core/number_text.h"
+#include "warpkit/core/errors.h"
 
 namespace warpkit {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw InputError::at_path("<curve>", "", message); }
+[[noreturn]] void fail(const std::string& message) {
+  throw InputError::at_path("<curve>", "", message);
+}
 /// An error about one field of the curve: `<curve>: knots[3]: message`.
 [[noreturn]] void fail_at(const std::string& field, const std::string& message) {
   throw InputError::at_path("<curve>", field, message);
 }
 
-
 }  // namespace
 
 const char* curve_type_name(CurveType type) {
   switch (type) {
-    case CurveType::polyline: return "polyline";
-    case CurveType::bezier: return "bezier";
-    case CurveType::bspline: break;
+    case CurveType::polyline:
+      return "polyline";
+    case CurveType::bezier:
+      return "bezier";
+    case CurveType::bspline:
+      break;
   }
   return "bspline";
 }
 
 Curve Curve::polyline(std::vector<Vec3> points, bool closed) {
   if (points.size() < (closed ? 3u : 2u))
-    fail(std::string("a ") + (closed ? "closed " : "") + "polyline needs at least " + (closed ? "3" : "2") +
-         " points, got " + std::to_string(points.size()));
+    fail(std::string("a ") + (closed ? "closed " : "") + "polyline needs at least " +
+         (closed ? "3" : "2") + " points, got " + std::to_string(points.size()));
   Curve c;
   c.type_ = CurveType::polyline;
   c.closed_ = closed;
@@ -44,8 +48,9 @@ Curve Curve::polyline(std::vector<Vec3> points, bool closed) {
 
 Curve Curve::bezier(std::vector<Vec3> points, std::vector<double> weights) {
   if (points.size() < 2 || points.size() > static_cast<std::size_t>(max_spline_degree) + 1)
-    fail("a bezier curve needs 2 to " + std::to_string(max_spline_degree + 1) + " points (degree 1 to " +
-         std::to_string(max_spline_degree) + "), got " + std::to_string(points.size()));
+    fail("a bezier curve needs 2 to " + std::to_string(max_spline_degree + 1) +
+         " points (degree 1 to " + std::to_string(max_spline_degree) + "), got " +
+         std::to_string(points.size()));
   Curve c;
   c.type_ = CurveType::bezier;
   c.points_ = std::move(points);
@@ -57,7 +62,8 @@ Curve Curve::bezier(std::vector<Vec3> points, std::vector<double> weights) {
 
 Curve Curve::bspline(int degree, std::vector<Vec3> points, std::vector<double> knots,
                      std::vector<double> weights, bool closed) {
-  if (closed && !knots.empty()) fail_at("knots", "cannot be given for a closed curve (uniform periodic knots are used)");
+  if (closed && !knots.empty())
+    fail_at("knots", "cannot be given for a closed curve (uniform periodic knots are used)");
   if (closed && points.size() < 3)
     fail("a closed curve needs at least 3 points, got " + std::to_string(points.size()));
   Curve c;
@@ -74,23 +80,25 @@ Curve Curve::bspline(int degree, std::vector<Vec3> points, std::vector<double> k
 void Curve::build() {
   const int p = spline_.degree;
   if (p < 1 || p > max_spline_degree)
-    fail("degree must be between 1 and " + std::to_string(max_spline_degree) + ", got " + std::to_string(p));
+    fail("degree must be between 1 and " + std::to_string(max_spline_degree) + ", got " +
+         std::to_string(p));
   const std::size_t n = points_.size();
   for (std::size_t i = 0; i < n; ++i)
     if (!points_[i].allFinite()) fail("points[" + std::to_string(i) + "] is not finite");
   if (!given_weights_.empty() && given_weights_.size() != n)
     fail_at("weights", "expected " + std::to_string(n) + " values (one per point), got " +
-         std::to_string(given_weights_.size()));
+                           std::to_string(given_weights_.size()));
   spline_.points = points_;
   spline_.weights = given_weights_;
   if (closed_) {
     // Periodic: wrap the first p points (weights), uniform knots (i − p)/n, domain [0, 1].
     if (n < static_cast<std::size_t>(p) + 1 && type_ != CurveType::polyline)
-      fail("a closed degree-" + std::to_string(p) + " curve needs at least " + std::to_string(p + 1) +
-           " points, got " + std::to_string(n));
+      fail("a closed degree-" + std::to_string(p) + " curve needs at least " +
+           std::to_string(p + 1) + " points, got " + std::to_string(n));
     for (int i = 0; i < p; ++i) {
       spline_.points.push_back(points_[static_cast<std::size_t>(i)]);
-      if (!given_weights_.empty()) spline_.weights.push_back(given_weights_[static_cast<std::size_t>(i)]);
+      if (!given_weights_.empty())
+        spline_.weights.push_back(given_weights_[static_cast<std::size_t>(i)]);
     }
     const std::size_t count = spline_.points.size() + static_cast<std::size_t>(p) + 1;
     spline_.knots.resize(count);
@@ -104,8 +112,8 @@ void Curve::build() {
     spline_.knots[n + 1] = static_cast<double>(n - 1);
   } else if (given_knots_.empty()) {
     if (n < static_cast<std::size_t>(p) + 1)
-      fail("a degree-" + std::to_string(p) + " curve needs at least " + std::to_string(p + 1) + " points, got " +
-           std::to_string(n));
+      fail("a degree-" + std::to_string(p) + " curve needs at least " + std::to_string(p + 1) +
+           " points, got " + std::to_string(n));
     spline_.knots = clamped_uniform_knots(n, p);
   } else {
     spline_.knots = given_knots_;
@@ -136,8 +144,10 @@ std::size_t Curve::span_index(double u, Side side) const {
     std::size_t lo = 0, hi = last;
     while (lo < hi) {
       const std::size_t mid = (lo + hi + 1) / 2;
-      if (spans_[mid].begin <= u) lo = mid;
-      else hi = mid - 1;
+      if (spans_[mid].begin <= u)
+        lo = mid;
+      else
+        hi = mid - 1;
     }
     return lo;
   }
@@ -146,8 +156,10 @@ std::size_t Curve::span_index(double u, Side side) const {
   std::size_t lo = 0, hi = last;
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (spans_[mid].end >= u) hi = mid;
-    else lo = mid + 1;
+    if (spans_[mid].end >= u)
+      hi = mid;
+    else
+      lo = mid + 1;
   }
   return lo;
 }
@@ -197,7 +209,8 @@ Vec3 Curve::direction(double u, Side side) const {
 
 Curve Curve::with_points(std::vector<Vec3> points) const {
   if (points.size() != points_.size())
-    fail("expected " + std::to_string(points_.size()) + " points, got " + std::to_string(points.size()));
+    fail("expected " + std::to_string(points_.size()) + " points, got " +
+         std::to_string(points.size()));
   Curve c = *this;
   c.points_ = std::move(points);
   c.build();
@@ -206,7 +219,8 @@ Curve Curve::with_points(std::vector<Vec3> points) const {
 
 void check_same_structure(const Curve& r, const Curve& d) {
   if (r.type() != d.type())
-    fail(std::string("deformed is a ") + curve_type_name(d.type()) + " but reference is a " + curve_type_name(r.type()));
+    fail(std::string("deformed is a ") + curve_type_name(d.type()) + " but reference is a " +
+         curve_type_name(r.type()));
   if (r.closed() != d.closed())
     fail(std::string("deformed is ") + (d.closed() ? "closed" : "open") + " but reference is " +
          (r.closed() ? "closed" : "open"));
@@ -214,20 +228,22 @@ void check_same_structure(const Curve& r, const Curve& d) {
     fail("deformed has " + std::to_string(d.points().size()) + " points but reference has " +
          std::to_string(r.points().size()));
   if (r.degree() != d.degree())
-    fail("deformed has degree " + std::to_string(d.degree()) + " but reference has degree " + std::to_string(r.degree()));
+    fail("deformed has degree " + std::to_string(d.degree()) + " but reference has degree " +
+         std::to_string(r.degree()));
   const std::vector<double>& rk = r.spline().knots;
   const std::vector<double>& dk = d.spline().knots;
   for (std::size_t i = 0; i < rk.size(); ++i)
     if (rk[i] != dk[i])
-      fail("deformed knots differ from reference knots at knots[" + std::to_string(i) + "]: " + number_text(dk[i]) +
-           " vs " + number_text(rk[i]));
+      fail("deformed knots differ from reference knots at knots[" + std::to_string(i) +
+           "]: " + number_text(dk[i]) + " vs " + number_text(rk[i]));
   if (r.spline().rational() != d.spline().rational())
-    fail(std::string("deformed ") + (d.spline().rational() ? "has" : "has no") + " weights but reference " +
-         (r.spline().rational() ? "has" : "has none"));
+    fail(std::string("deformed ") + (d.spline().rational() ? "has" : "has no") +
+         " weights but reference " + (r.spline().rational() ? "has" : "has none"));
   for (std::size_t i = 0; i < r.spline().weights.size(); ++i)
     if (r.spline().weights[i] != d.spline().weights[i])
-      fail("deformed weights differ from reference weights at weights[" + std::to_string(i) + "]: " +
-           number_text(d.spline().weights[i]) + " vs " + number_text(r.spline().weights[i]));
+      fail("deformed weights differ from reference weights at weights[" + std::to_string(i) +
+           "]: " + number_text(d.spline().weights[i]) + " vs " +
+           number_text(r.spline().weights[i]));
 }
 
 }  // namespace warpkit

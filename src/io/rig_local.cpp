@@ -3,11 +3,11 @@
 #include <cmath>
 #include <string>
 
+#include "core/number_text.h"
 #include "io/rig_parsers.h"
 #include "warpkit/warps/points.h"
 #include "warpkit/warps/surface.h"
 #include "warpkit/warps/wires.h"
-#include "core/number_text.h"
 
 namespace warpkit::rig_detail {
 
@@ -15,12 +15,12 @@ namespace {
 
 /// A library error (file "<curve>", "<wires>", …, location relative to the object it was
 /// given) re-attributed to the rig file under the JSON path `base`.
-[[noreturn]] void rethrow_at(const InputError& e, const std::string& file, const std::string& base) {
+[[noreturn]] void rethrow_at(const InputError& e, const std::string& file,
+                             const std::string& base) {
   std::string path = base;
   if (!e.location().empty()) path += (path.empty() ? "" : ".") + e.location();
   throw InputError::at_path(file, path, e.message());
 }
-
 
 Falloff parse_falloff(json::Object& o) {
   const std::optional<json::Value> v = o.get("falloff");
@@ -44,11 +44,14 @@ double parse_localization(json::Object& o) {
   const std::optional<json::Value> v = o.get("localization");
   if (!v) return 1.0;
   const double m = v->number();
-  if (!(m > 0)) v->fail("must be > 0, got " + number_text(m) + " (m <= 0 makes the blend jump at influence boundaries)");
+  if (!(m > 0))
+    v->fail("must be > 0, got " + number_text(m) +
+            " (m <= 0 makes the blend jump at influence boundaries)");
   return m;
 }
 
-/// CURVE = {"type": "polyline"|"bezier"|"bspline", "points": [...], "degree", "knots", "weights", "closed"}.
+/// CURVE = {"type": "polyline"|"bezier"|"bspline", "points": [...], "degree", "knots", "weights",
+/// "closed"}.
 Curve parse_curve(const json::Value& value) {
   json::Object o = value.object();
   const json::Value type_value = o["type"];
@@ -72,7 +75,8 @@ Curve parse_curve(const json::Value& value) {
     if (const std::optional<json::Value> d = o.get("degree")) {
       const long long p = d->integer();
       if (p < 1 || p > max_spline_degree)
-        d->fail("must be between 1 and " + std::to_string(max_spline_degree) + ", got " + std::to_string(p));
+        d->fail("must be between 1 and " + std::to_string(max_spline_degree) + ", got " +
+                std::to_string(p));
       degree = static_cast<int>(p);
     }
     std::vector<double> knots;
@@ -90,10 +94,14 @@ std::shared_ptr<const Warp> parse_wires(json::Object& deformer) {
   WiresOptions options;
   if (const std::optional<json::Value> b = deformer.get("blend")) {
     const std::string name = b->string();
-    if (name == "biased") options.blend = Blend::biased;
-    else if (name == "sum") options.blend = Blend::sum;
-    else if (name == "max") options.blend = Blend::max;
-    else b->fail("unknown blend \"" + name + "\" (expected biased, sum or max)");
+    if (name == "biased")
+      options.blend = Blend::biased;
+    else if (name == "sum")
+      options.blend = Blend::sum;
+    else if (name == "max")
+      options.blend = Blend::max;
+    else
+      b->fail("unknown blend \"" + name + "\" (expected biased, sum or max)");
   }
   options.localization = parse_localization(deformer);
   const json::Value list = deformer["wires"];
@@ -143,15 +151,21 @@ std::shared_ptr<const Warp> parse_points(json::Object& deformer) {
   o.localization = parse_localization(deformer);
   if (const std::optional<json::Value> m = deformer.get("mode")) {
     const std::string name = m->string();
-    if (name == "closest") o.mode = PointsMode::closest;
-    else if (name == "blend") o.mode = PointsMode::blend;
-    else m->fail("unknown mode \"" + name + "\" (expected closest or blend)");
+    if (name == "closest")
+      o.mode = PointsMode::closest;
+    else if (name == "blend")
+      o.mode = PointsMode::blend;
+    else
+      m->fail("unknown mode \"" + name + "\" (expected closest or blend)");
   }
-  if (const std::optional<json::Value> t = deformer.get("reference_tangents")) o.reference_tangents = t->points();
-  if (const std::optional<json::Value> t = deformer.get("deformed_tangents")) o.deformed_tangents = t->points();
+  if (const std::optional<json::Value> t = deformer.get("reference_tangents"))
+    o.reference_tangents = t->points();
+  if (const std::optional<json::Value> t = deformer.get("deformed_tangents"))
+    o.deformed_tangents = t->points();
   deformer.finish();
   try {
-    return std::make_shared<const PointDeformer>(std::move(reference), std::move(deformed), std::move(o));
+    return std::make_shared<const PointDeformer>(std::move(reference), std::move(deformed),
+                                                 std::move(o));
   } catch (const InputError& e) {
     rethrow_at(e, deformer.file(), deformer.path());
   }
@@ -164,7 +178,8 @@ Surface parse_surface(const json::Value& value) {
   const json::Value type_value = o["type"];
   const std::string type = type_value.string();
   if (type != "bspline_surface" && type != "bezier_surface")
-    type_value.fail("unknown surface type \"" + type + "\" (expected bspline_surface or bezier_surface)");
+    type_value.fail("unknown surface type \"" + type +
+                    "\" (expected bspline_surface or bezier_surface)");
   auto pair = [](const json::Value& v, long long lo, long long hi) {
     const std::vector<json::Value> items = v.array();
     if (items.size() != 2) v.expected("[u, v] (two whole numbers)");
@@ -172,7 +187,8 @@ Surface parse_surface(const json::Value& value) {
     for (std::size_t i = 0; i < 2; ++i) {
       r[i] = items[i].integer();
       if (r[i] < lo || r[i] > hi)
-        items[i].fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(r[i]));
+        items[i].fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                      ", got " + std::to_string(r[i]));
     }
     return r;
   };
@@ -183,17 +199,19 @@ Surface parse_surface(const json::Value& value) {
   try {
     if (type == "bezier_surface") {
       o.finish();
-      return Surface::bezier(static_cast<std::size_t>(size[0]), static_cast<std::size_t>(size[1]), std::move(points),
-                             std::move(weights));
+      return Surface::bezier(static_cast<std::size_t>(size[0]), static_cast<std::size_t>(size[1]),
+                             std::move(points), std::move(weights));
     }
     std::array<long long, 2> degree = {3, 3};
-    if (const std::optional<json::Value> d = o.get("degree")) degree = pair(*d, 1, max_spline_degree);
+    if (const std::optional<json::Value> d = o.get("degree"))
+      degree = pair(*d, 1, max_spline_degree);
     std::vector<double> knots_u, knots_v;
     if (const std::optional<json::Value> k = o.get("knots_u")) knots_u = k->numbers();
     if (const std::optional<json::Value> k = o.get("knots_v")) knots_v = k->numbers();
     o.finish();
-    return Surface::bspline(static_cast<int>(degree[0]), static_cast<int>(degree[1]), static_cast<std::size_t>(size[0]),
-                            static_cast<std::size_t>(size[1]), std::move(points), std::move(knots_u), std::move(knots_v),
+    return Surface::bspline(static_cast<int>(degree[0]), static_cast<int>(degree[1]),
+                            static_cast<std::size_t>(size[0]), static_cast<std::size_t>(size[1]),
+                            std::move(points), std::move(knots_u), std::move(knots_v),
                             std::move(weights));
   } catch (const InputError& e) {
     if (e.file() != "<surface>") throw;

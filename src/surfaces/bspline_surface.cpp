@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "warpkit/core/errors.h"
 #include "core/number_text.h"
+#include "warpkit/core/errors.h"
 
 namespace warpkit {
 
@@ -16,10 +16,10 @@ namespace {
   throw InputError::at_path("<surface>", path, message);
 }
 
-
 using H = std::array<double, 4>;
 
-/// Homogeneous derivatives 0..order (≤ 2) of a Bézier curve with control c[0..p] at t, local parameter.
+/// Homogeneous derivatives 0..order (≤ 2) of a Bézier curve with control c[0..p] at t, local
+/// parameter.
 void curve_derivatives(const H* c, int p, double t, int order, H* out) {
   H w[max_spline_degree + 1];
   for (int k = 0; k <= order; ++k) {
@@ -30,21 +30,25 @@ void curve_derivatives(const H* c, int p, double t, int order, H* out) {
     std::copy(c, c + p + 1, w);
     for (int r = 0; r < k; ++r)
       for (int i = 0; i < p - r; ++i)
-        for (int e = 0; e < 4; ++e) w[i][static_cast<std::size_t>(e)] = w[i + 1][static_cast<std::size_t>(e)] - w[i][static_cast<std::size_t>(e)];
+        for (int e = 0; e < 4; ++e)
+          w[i][static_cast<std::size_t>(e)] =
+              w[i + 1][static_cast<std::size_t>(e)] - w[i][static_cast<std::size_t>(e)];
     const int m = p - k;
     for (int r = 1; r <= m; ++r)
       for (int i = 0; i <= m - r; ++i)
         for (int e = 0; e < 4; ++e)
-          w[i][static_cast<std::size_t>(e)] = (1 - t) * w[i][static_cast<std::size_t>(e)] + t * w[i + 1][static_cast<std::size_t>(e)];
+          w[i][static_cast<std::size_t>(e)] = (1 - t) * w[i][static_cast<std::size_t>(e)] +
+                                              t * w[i + 1][static_cast<std::size_t>(e)];
     double factor = 1;
     for (int i = 0; i < k; ++i) factor *= p - i;
-    for (int e = 0; e < 4; ++e) out[k][static_cast<std::size_t>(e)] = factor * w[0][static_cast<std::size_t>(e)];
+    for (int e = 0; e < 4; ++e)
+      out[k][static_cast<std::size_t>(e)] = factor * w[0][static_cast<std::size_t>(e)];
   }
 }
 
 /// Validates one direction's knots through the curve validation, reporting at `field`.
-void validate_direction(int degree, std::size_t count, const std::vector<double>& knots, const char* field,
-                        const char* degree_field) {
+void validate_direction(int degree, std::size_t count, const std::vector<double>& knots,
+                        const char* field, const char* degree_field) {
   BSpline s;
   s.degree = degree;
   s.points.assign(count, Vec3::Zero());
@@ -97,7 +101,8 @@ Vec3 patch_point(const BezierPatch& patch, double s, double t) {
   const int pu = patch.degree_u, pv = patch.degree_v;
   H col[max_spline_degree + 1], w[max_spline_degree + 1];
   for (int a = 0; a <= pu; ++a) {
-    std::copy(&patch.control[static_cast<std::size_t>(a * (pv + 1))], &patch.control[static_cast<std::size_t>(a * (pv + 1))] + pv + 1, w);
+    std::copy(&patch.control[static_cast<std::size_t>(a * (pv + 1))],
+              &patch.control[static_cast<std::size_t>(a * (pv + 1))] + pv + 1, w);
     for (int r = 1; r <= pv; ++r)
       for (int i = 0; i <= pv - r; ++i)
         for (std::size_t e = 0; e < 4; ++e) w[i][e] = (1 - t) * w[i][e] + t * w[i + 1][e];
@@ -120,8 +125,8 @@ Vec3 patch_normal(const BezierPatch& patch, double s, double t, double scale) {
 }
 
 Surface Surface::bspline(int degree_u, int degree_v, std::size_t count_u, std::size_t count_v,
-                         std::vector<Vec3> points, std::vector<double> knots_u, std::vector<double> knots_v,
-                         std::vector<double> weights) {
+                         std::vector<Vec3> points, std::vector<double> knots_u,
+                         std::vector<double> knots_v, std::vector<double> weights) {
   Surface s;
   s.type_ = SurfaceType::bspline_surface;
   s.degree_u_ = degree_u;
@@ -136,13 +141,15 @@ Surface Surface::bspline(int degree_u, int degree_v, std::size_t count_u, std::s
   return s;
 }
 
-Surface Surface::bezier(std::size_t count_u, std::size_t count_v, std::vector<Vec3> points, std::vector<double> weights) {
+Surface Surface::bezier(std::size_t count_u, std::size_t count_v, std::vector<Vec3> points,
+                        std::vector<double> weights) {
   const std::size_t cap = static_cast<std::size_t>(max_spline_degree) + 1;
   if (count_u < 2 || count_u > cap || count_v < 2 || count_v > cap)
-    fail("size", "a bezier surface needs 2 to " + std::to_string(cap) + " points in each direction, got " +
-                     std::to_string(count_u) + " x " + std::to_string(count_v));
-  Surface s = bspline(static_cast<int>(count_u) - 1, static_cast<int>(count_v) - 1, count_u, count_v, std::move(points),
-                      {}, {}, std::move(weights));
+    fail("size", "a bezier surface needs 2 to " + std::to_string(cap) +
+                     " points in each direction, got " + std::to_string(count_u) + " x " +
+                     std::to_string(count_v));
+  Surface s = bspline(static_cast<int>(count_u) - 1, static_cast<int>(count_v) - 1, count_u,
+                      count_v, std::move(points), {}, {}, std::move(weights));
   s.type_ = SurfaceType::bezier_surface;
   return s;
 }
@@ -150,15 +157,19 @@ Surface Surface::bezier(std::size_t count_u, std::size_t count_v, std::vector<Ve
 void Surface::build() {
   for (int deg : {degree_u_, degree_v_})
     if (deg < 1 || deg > max_spline_degree)
-      fail("degree", "must be between 1 and " + std::to_string(max_spline_degree) + ", got " + std::to_string(deg));
-  if (count_u_ < static_cast<std::size_t>(degree_u_) + 1 || count_v_ < static_cast<std::size_t>(degree_v_) + 1)
-    fail("size", "degree (" + std::to_string(degree_u_) + ", " + std::to_string(degree_v_) + ") needs at least " +
-                     std::to_string(degree_u_ + 1) + " x " + std::to_string(degree_v_ + 1) + " points, got " +
-                     std::to_string(count_u_) + " x " + std::to_string(count_v_));
+      fail("degree", "must be between 1 and " + std::to_string(max_spline_degree) + ", got " +
+                         std::to_string(deg));
+  if (count_u_ < static_cast<std::size_t>(degree_u_) + 1 ||
+      count_v_ < static_cast<std::size_t>(degree_v_) + 1)
+    fail("size", "degree (" + std::to_string(degree_u_) + ", " + std::to_string(degree_v_) +
+                     ") needs at least " + std::to_string(degree_u_ + 1) + " x " +
+                     std::to_string(degree_v_ + 1) + " points, got " + std::to_string(count_u_) +
+                     " x " + std::to_string(count_v_));
   const std::size_t n = count_u_ * count_v_;
   if (points_.size() != n)
-    fail("points", "expected " + std::to_string(n) + " points (size " + std::to_string(count_u_) + " x " +
-                       std::to_string(count_v_) + "), got " + std::to_string(points_.size()));
+    fail("points", "expected " + std::to_string(n) + " points (size " + std::to_string(count_u_) +
+                       " x " + std::to_string(count_v_) + "), got " +
+                       std::to_string(points_.size()));
   for (std::size_t i = 0; i < n; ++i)
     if (!points_[i].allFinite()) fail("points[" + std::to_string(i) + "]", "not finite");
   if (knots_u_.empty()) knots_u_ = clamped_uniform_knots(count_u_, degree_u_);
@@ -167,10 +178,12 @@ void Surface::build() {
   validate_direction(degree_v_, count_v_, knots_v_, "knots_v", "degree");
   if (!weights_.empty()) {
     if (weights_.size() != n)
-      fail("weights", "expected " + std::to_string(n) + " values (one per point), got " + std::to_string(weights_.size()));
+      fail("weights", "expected " + std::to_string(n) + " values (one per point), got " +
+                          std::to_string(weights_.size()));
     for (std::size_t i = 0; i < n; ++i)
       if (!(weights_[i] > 0) || !std::isfinite(weights_[i]))
-        fail("weights[" + std::to_string(i) + "]", "must be finite and > 0, got " + number_text(weights_[i]));
+        fail("weights[" + std::to_string(i) + "]",
+             "must be finite and > 0, got " + number_text(weights_[i]));
   }
   // Decompose rows in v, then the columns of each v-span in u (knot insertion by blossoming).
   std::vector<std::vector<BezierSpan>> rows(count_u_);
@@ -237,7 +250,8 @@ void Surface::build() {
 std::size_t Surface::patch_index(double u, double v) const {
   auto find = [](const std::vector<double>& breaks, double x) {
     const auto it = std::upper_bound(breaks.begin(), breaks.end(), x);
-    return it == breaks.begin() ? std::size_t{0} : static_cast<std::size_t>(it - breaks.begin()) - 1;
+    return it == breaks.begin() ? std::size_t{0}
+                                : static_cast<std::size_t>(it - breaks.begin()) - 1;
   };
   return find(breaks_u_, u) * breaks_v_.size() + find(breaks_v_, v);
 }
@@ -263,7 +277,8 @@ Vec3 Surface::normal(double u, double v) const {
 
 Surface Surface::with_points(std::vector<Vec3> points) const {
   if (points.size() != points_.size())
-    fail("points", "expected " + std::to_string(points_.size()) + " points, got " + std::to_string(points.size()));
+    fail("points", "expected " + std::to_string(points_.size()) + " points, got " +
+                       std::to_string(points.size()));
   Surface s = *this;
   s.points_ = std::move(points);
   s.build();
@@ -271,27 +286,35 @@ Surface Surface::with_points(std::vector<Vec3> points) const {
 }
 
 void check_same_structure(const Surface& r, const Surface& d) {
-  auto name = [](SurfaceType t) { return t == SurfaceType::bezier_surface ? "bezier_surface" : "bspline_surface"; };
+  auto name = [](SurfaceType t) {
+    return t == SurfaceType::bezier_surface ? "bezier_surface" : "bspline_surface";
+  };
   if (r.type() != d.type())
-    fail("", std::string("deformed is a ") + name(d.type()) + " but reference is a " + name(r.type()));
+    fail("",
+         std::string("deformed is a ") + name(d.type()) + " but reference is a " + name(r.type()));
   if (r.count_u() != d.count_u() || r.count_v() != d.count_v())
-    fail("", "deformed has size " + std::to_string(d.count_u()) + " x " + std::to_string(d.count_v()) +
-                 " but reference has size " + std::to_string(r.count_u()) + " x " + std::to_string(r.count_v()));
+    fail("", "deformed has size " + std::to_string(d.count_u()) + " x " +
+                 std::to_string(d.count_v()) + " but reference has size " +
+                 std::to_string(r.count_u()) + " x " + std::to_string(r.count_v()));
   if (r.degree_u() != d.degree_u() || r.degree_v() != d.degree_v())
-    fail("", "deformed has degree " + std::to_string(d.degree_u()) + " x " + std::to_string(d.degree_v()) +
-                 " but reference has degree " + std::to_string(r.degree_u()) + " x " + std::to_string(r.degree_v()));
+    fail("", "deformed has degree " + std::to_string(d.degree_u()) + " x " +
+                 std::to_string(d.degree_v()) + " but reference has degree " +
+                 std::to_string(r.degree_u()) + " x " + std::to_string(r.degree_v()));
   for (std::size_t i = 0; i < r.knots_u().size(); ++i)
     if (r.knots_u()[i] != d.knots_u()[i])
-      fail("", "deformed knots_u differ from reference knots_u at knots_u[" + std::to_string(i) + "]");
+      fail("",
+           "deformed knots_u differ from reference knots_u at knots_u[" + std::to_string(i) + "]");
   for (std::size_t i = 0; i < r.knots_v().size(); ++i)
     if (r.knots_v()[i] != d.knots_v()[i])
-      fail("", "deformed knots_v differ from reference knots_v at knots_v[" + std::to_string(i) + "]");
+      fail("",
+           "deformed knots_v differ from reference knots_v at knots_v[" + std::to_string(i) + "]");
   if (r.weights().empty() != d.weights().empty())
-    fail("", std::string("deformed ") + (d.weights().empty() ? "has no" : "has") + " weights but reference " +
-                 (r.weights().empty() ? "has none" : "has"));
+    fail("", std::string("deformed ") + (d.weights().empty() ? "has no" : "has") +
+                 " weights but reference " + (r.weights().empty() ? "has none" : "has"));
   for (std::size_t i = 0; i < r.weights().size(); ++i)
     if (r.weights()[i] != d.weights()[i])
-      fail("", "deformed weights differ from reference weights at weights[" + std::to_string(i) + "]");
+      fail("",
+           "deformed weights differ from reference weights at weights[" + std::to_string(i) + "]");
 }
 
 }  // namespace warpkit

@@ -23,7 +23,8 @@ void control_box(const std::vector<H>& c, Vec3& lo, Vec3& hi) {
 }
 
 /// Splits a patch's control net at ½ in u (dir 0) or v (dir 1).
-void split(const std::vector<H>& c, int pu, int pv, int dir, std::vector<H>& first, std::vector<H>& second) {
+void split(const std::vector<H>& c, int pu, int pv, int dir, std::vector<H>& first,
+           std::vector<H>& second) {
   first = c;
   second = c;
   const int n = dir == 0 ? pu : pv;
@@ -81,7 +82,8 @@ SurfaceTree::SurfaceTree(Surface surface) : surface_(std::move(surface)) {
           a = i;
           b = e == 2 ? 0 : pv;
         }
-        s.control[static_cast<std::size_t>(i)] = q.control[static_cast<std::size_t>(a * (pv + 1) + b)];
+        s.control[static_cast<std::size_t>(i)] =
+            q.control[static_cast<std::size_t>(a * (pv + 1) + b)];
       }
       return std::vector<BezierSpan>{s};
     };
@@ -114,8 +116,10 @@ void SurfaceTree::solve_patch(const Vec3& p, std::size_t k, Best& best, double m
     if (edges_[k][static_cast<std::size_t>(e)].empty()) continue;
     const BezierSpan& span = edges_[k][static_cast<std::size_t>(e)][0];
     auto on_edge = [&](double x) {
-      if (e < 2) consider(e == 0 ? 0.0 : 1.0, x);
-      else consider(x, e == 2 ? 0.0 : 1.0);
+      if (e < 2)
+        consider(e == 0 ? 0.0 : 1.0, x);
+      else
+        consider(x, e == 2 ? 0.0 : 1.0);
     };
     on_edge(0.0);
     on_edge(1.0);
@@ -139,7 +143,8 @@ void SurfaceTree::solve_patch(const Vec3& p, std::size_t k, Best& best, double m
       const Vec3 Sss = d[2][0] * hu * hu, Sst = d[1][1] * hu * hv, Stt = d[0][2] * hv * hv;
       const Eigen::Vector2d g(r.dot(Ss), r.dot(St));
       Eigen::Matrix2d Hm;
-      Hm << Ss.dot(Ss) + r.dot(Sss), Ss.dot(St) + r.dot(Sst), Ss.dot(St) + r.dot(Sst), St.dot(St) + r.dot(Stt);
+      Hm << Ss.dot(Ss) + r.dot(Sss), Ss.dot(St) + r.dot(Sst), Ss.dot(St) + r.dot(Sst),
+          St.dot(St) + r.dot(Stt);
       Eigen::Vector2d step;
       const double det = Hm.determinant();
       if (Hm(0, 0) > 0 && det > 1e-300) {

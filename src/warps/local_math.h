@@ -47,8 +47,8 @@ inline bool turn(const Vec3& r, const Vec3& w, Vec3& axis, double& angle) {
 
 /// Δp of one reference set (issue 3):
 /// p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·[(1 + (s − 1)·F)·(p − R_p)], Δp = p' − p.
-inline Vec3 displacement(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr, const Vec3& tw, double f,
-                         double scale, double rotation) {
+inline Vec3 displacement(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr,
+                         const Vec3& tw, double f, double scale, double rotation) {
   Vec3 arm = (1 + (scale - 1) * f) * (p - rp);
   Vec3 axis;
   double angle = 0;
@@ -68,12 +68,14 @@ inline Vec3 blend(const Vec3* d, std::size_t n, Blend mode, double m, double ski
     largest = std::max(largest, d[i].norm());
   }
   switch (mode) {
-    case Blend::sum: return sum;
+    case Blend::sum:
+      return sum;
     case Blend::max: {
       const double length = sum.norm();
       return length > largest ? Vec3(sum * (largest / length)) : sum;
     }
-    case Blend::biased: break;
+    case Blend::biased:
+      break;
   }
   if (!(largest >= skip) || largest == 0) return Vec3::Zero();
   Vec3 num = Vec3::Zero();
@@ -109,7 +111,8 @@ Binding bind_points(ConstPointsView points, F influences_of) {
     const std::size_t end = std::min(n, (c + 1) * chunk);
     for (std::size_t i = c * chunk; i < end; ++i) {
       const std::size_t before = parts[c].size();
-      influences_of(static_cast<std::uint32_t>(i), Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), parts[c]);
+      influences_of(static_cast<std::uint32_t>(i),
+                    Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), parts[c]);
       counts[i] = parts[c].size() - before;
     }
   }
@@ -124,7 +127,8 @@ Binding bind_points(ConstPointsView points, F influences_of) {
 /// Deforms every bound point: out_i = p_i + blend(Δ_1 … Δ_k) over its influences, with
 /// Δ = delta(p_i, influence); unbound points are copied. Parallel over points.
 template <class Delta>
-void deform_points(const Binding& b, PointsView out, Blend mode, double m, double skip, Delta delta) {
+void deform_points(const Binding& b, PointsView out, Blend mode, double m, double skip,
+                   Delta delta) {
   const Eigen::Index n = static_cast<Eigen::Index>(b.point_count());
 #pragma omp parallel
   {
@@ -132,7 +136,8 @@ void deform_points(const Binding& b, PointsView out, Blend mode, double m, doubl
 #pragma omp for schedule(dynamic, 1024)
     for (Eigen::Index i = 0; i < n; ++i) {
       const Vec3 p = b.rest.row(i).transpose();
-      const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)], k1 = b.offsets[static_cast<std::size_t>(i) + 1];
+      const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)],
+                        k1 = b.offsets[static_cast<std::size_t>(i) + 1];
       if (k0 == k1) {
         out.row(i) = p.transpose();
         continue;
@@ -147,8 +152,8 @@ void deform_points(const Binding& b, PointsView out, Blend mode, double m, doubl
 /// Checks that a binding can be deformed into out by a deformer with `sources` reference sets.
 inline void check_binding(const Binding& b, const PointsView& out, std::size_t sources) {
   if (static_cast<std::size_t>(out.rows()) != b.point_count())
-    throw Error("deform: output has " + std::to_string(out.rows()) + " points but the binding has " +
-                std::to_string(b.point_count()));
+    throw Error("deform: output has " + std::to_string(out.rows()) +
+                " points but the binding has " + std::to_string(b.point_count()));
   if (b.offsets.size() != b.point_count() + 1) throw Error("deform: malformed binding (offsets)");
   for (const Influence& inf : b.influences)
     if (inf.source >= sources) throw Error("deform: the binding was made by another deformer");

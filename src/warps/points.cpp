@@ -5,8 +5,8 @@
 #include <nanoflann.hpp>
 #include <string>
 
-#include "warps/local_math.h"
 #include "core/number_text.h"
+#include "warps/local_math.h"
 
 namespace warpkit {
 
@@ -16,25 +16,32 @@ namespace {
   throw InputError::at_path("<points>", path, message);
 }
 
-
-std::string indexed(const char* field, std::size_t i) { return std::string(field) + "[" + std::to_string(i) + "]"; }
+std::string indexed(const char* field, std::size_t i) {
+  return std::string(field) + "[" + std::to_string(i) + "]";
+}
 
 struct Cloud {
   const std::vector<Vec3>* points;
   std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][static_cast<Eigen::Index>(dim)]; }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return (*points)[i][static_cast<Eigen::Index>(dim)];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
   }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::size_t>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud,
+                                                 3, std::size_t>;
 
 void check_tangents(const std::vector<Vec3>& t, std::size_t n, const char* field) {
-  if (t.size() != n) fail(field, "expected " + std::to_string(n) + " tangents (one per point), got " + std::to_string(t.size()));
+  if (t.size() != n)
+    fail(field, "expected " + std::to_string(n) + " tangents (one per point), got " +
+                    std::to_string(t.size()));
   for (std::size_t i = 0; i < n; ++i)
-    if (!(t[i].norm() > 0) || !t[i].allFinite()) fail(indexed(field, i), "a tangent must be finite and non-zero");
+    if (!(t[i].norm() > 0) || !t[i].allFinite())
+      fail(indexed(field, i), "a tangent must be finite and non-zero");
 }
 
 }  // namespace
@@ -44,29 +51,37 @@ struct PointDeformer::Index {
   Cloud cloud;
   Tree tree;
   explicit Index(const std::vector<Vec3>& reference)
-      : points(reference), cloud{&points}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+      : points(reference),
+        cloud{&points},
+        tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
     tree.buildIndex();
   }
 };
 
 PointDeformer::~PointDeformer() = default;
 
-PointDeformer::PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> deformed, PointsOptions options)
-    : reference_(std::move(reference)), deformed_(std::move(deformed)), options_(std::move(options)) {
+PointDeformer::PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> deformed,
+                             PointsOptions options)
+    : reference_(std::move(reference)),
+      deformed_(std::move(deformed)),
+      options_(std::move(options)) {
   const std::size_t n = reference_.size();
   if (n == 0) fail("reference", "a points deformer needs at least one point");
   if (deformed_.size() != n)
-    fail("deformed", "expected " + std::to_string(n) + " points (as reference), got " + std::to_string(deformed_.size()));
+    fail("deformed", "expected " + std::to_string(n) + " points (as reference), got " +
+                         std::to_string(deformed_.size()));
   for (std::size_t i = 0; i < n; ++i) {
     if (!reference_[i].allFinite()) fail(indexed("reference", i), "not finite");
     if (!deformed_[i].allFinite()) fail(indexed("deformed", i), "not finite");
   }
   auto check_array = [n](const std::vector<double>& a, const char* field, bool positive) {
     if (a.size() != 1 && a.size() != n)
-      fail(field, "expected one value or " + std::to_string(n) + " (one per point), got " + std::to_string(a.size()));
+      fail(field, "expected one value or " + std::to_string(n) + " (one per point), got " +
+                      std::to_string(a.size()));
     for (std::size_t i = 0; i < a.size(); ++i) {
       const std::string path = a.size() == 1 ? std::string(field) : indexed(field, i);
-      if (positive && (!(a[i] > 0) || !std::isfinite(a[i]))) fail(path, "must be > 0, got " + number_text(a[i]));
+      if (positive && (!(a[i] > 0) || !std::isfinite(a[i])))
+        fail(path, "must be > 0, got " + number_text(a[i]));
       if (!std::isfinite(a[i])) fail(path, "must be finite");
     }
   };
@@ -77,7 +92,8 @@ PointDeformer::PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> defo
   if (!(options_.localization > 0) || !std::isfinite(options_.localization))
     fail("localization", "must be > 0, got " + number_text(options_.localization));
   if (options_.reference_tangents.empty() != options_.deformed_tangents.empty())
-    fail(options_.reference_tangents.empty() ? "reference_tangents" : "deformed_tangents",  // the missing one
+    fail(options_.reference_tangents.empty() ? "reference_tangents"
+                                             : "deformed_tangents",  // the missing one
          "reference_tangents and deformed_tangents must be given together");
   if (!options_.reference_tangents.empty()) {
     check_tangents(options_.reference_tangents, n, "reference_tangents");
@@ -101,7 +117,8 @@ PointDeformer::PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> defo
 void PointDeformer::set_deformed(std::vector<Vec3> deformed, std::vector<Vec3> deformed_tangents) {
   const std::size_t n = reference_.size();
   if (deformed.size() != n)
-    fail("deformed", "expected " + std::to_string(n) + " points (as reference), got " + std::to_string(deformed.size()));
+    fail("deformed", "expected " + std::to_string(n) + " points (as reference), got " +
+                         std::to_string(deformed.size()));
   if (!options_.reference_tangents.empty()) {
     if (!deformed_tangents.empty()) {
       check_tangents(deformed_tangents, n, "deformed_tangents");
@@ -117,56 +134,61 @@ void PointDeformer::set_deformed(std::vector<Vec3> deformed, std::vector<Vec3> d
 PointsBinding PointDeformer::bind(ConstPointsView points) const {
   const bool tangents = !options_.reference_tangents.empty();
   const std::size_t n = reference_.size();
-  return local::bind_points(points, [&](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
-    auto add = [&](std::size_t j, double distance) {
-      const double f = falloff(options_.falloff, distance / radius(j));
-      if (!(f > 0)) return;
-      Influence inf;
-      inf.point = i;
-      inf.source = static_cast<std::uint32_t>(j);
-      inf.falloff = f;
-      inf.closest = reference_[j];
-      if (tangents) inf.direction = options_.reference_tangents[j];
-      out.push_back(inf);
-    };
-    if (options_.mode == PointsMode::closest) {
-      const std::size_t k = std::min<std::size_t>(n, 4);
-      std::size_t idx[4];
-      double d2[4];
-      nanoflann::KNNResultSet<double, std::size_t> result(k);
-      result.init(idx, d2);
-      index_->tree.findNeighbors(result, p.data(), nanoflann::SearchParams());
-      const double best = std::sqrt(d2[0]);
-      if (!(best < max_radius_)) return;
-      // Ties within tie_ of the nearest: the lowest index.
-      std::size_t chosen = idx[0];
-      for (std::size_t q = 1; q < k; ++q)
-        if (std::sqrt(d2[q]) <= best + tie_) chosen = std::min(chosen, idx[q]);
-      if (k < n && std::sqrt(d2[k - 1]) <= best + tie_) {
+  return local::bind_points(
+      points, [&](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
+        auto add = [&](std::size_t j, double distance) {
+          const double f = falloff(options_.falloff, distance / radius(j));
+          if (!(f > 0)) return;
+          Influence inf;
+          inf.point = i;
+          inf.source = static_cast<std::uint32_t>(j);
+          inf.falloff = f;
+          inf.closest = reference_[j];
+          if (tangents) inf.direction = options_.reference_tangents[j];
+          out.push_back(inf);
+        };
+        if (options_.mode == PointsMode::closest) {
+          const std::size_t k = std::min<std::size_t>(n, 4);
+          std::size_t idx[4];
+          double d2[4];
+          nanoflann::KNNResultSet<double, std::size_t> result(k);
+          result.init(idx, d2);
+          index_->tree.findNeighbors(result, p.data(), nanoflann::SearchParams());
+          const double best = std::sqrt(d2[0]);
+          if (!(best < max_radius_)) return;
+          // Ties within tie_ of the nearest: the lowest index.
+          std::size_t chosen = idx[0];
+          for (std::size_t q = 1; q < k; ++q)
+            if (std::sqrt(d2[q]) <= best + tie_) chosen = std::min(chosen, idx[q]);
+          if (k < n && std::sqrt(d2[k - 1]) <= best + tie_) {
+            std::vector<std::pair<std::size_t, double>> hits;
+            const double r = best + tie_;
+            index_->tree.radiusSearch(p.data(), r * r * (1 + 1e-15), hits,
+                                      nanoflann::SearchParams(32, 0, false));
+            for (const auto& h : hits)
+              if (std::sqrt(h.second) <= best + tie_) chosen = std::min(chosen, h.first);
+          }
+          add(chosen, (p - reference_[chosen]).norm());
+          return;
+        }
         std::vector<std::pair<std::size_t, double>> hits;
-        const double r = best + tie_;
-        index_->tree.radiusSearch(p.data(), r * r * (1 + 1e-15), hits, nanoflann::SearchParams(32, 0, false));
-        for (const auto& h : hits)
-          if (std::sqrt(h.second) <= best + tie_) chosen = std::min(chosen, h.first);
-      }
-      add(chosen, (p - reference_[chosen]).norm());
-      return;
-    }
-    std::vector<std::pair<std::size_t, double>> hits;
-    index_->tree.radiusSearch(p.data(), max_radius_ * max_radius_, hits, nanoflann::SearchParams(32, 0, false));
-    std::sort(hits.begin(), hits.end());
-    for (const auto& h : hits) add(h.first, std::sqrt(h.second));
-  });
+        index_->tree.radiusSearch(p.data(), max_radius_ * max_radius_, hits,
+                                  nanoflann::SearchParams(32, 0, false));
+        std::sort(hits.begin(), hits.end());
+        for (const auto& h : hits) add(h.first, std::sqrt(h.second));
+      });
 }
 
 void PointDeformer::deform(const PointsBinding& binding, PointsView out) const {
   local::check_binding(binding, out, reference_.size());
   const bool tangents = !options_.reference_tangents.empty();
-  local::deform_points(binding, out, Blend::biased, options_.localization, skip_, [&](const Vec3& p, const Influence& inf) {
-    const std::size_t j = inf.source;
-    const Vec3 tw = tangents ? options_.deformed_tangents[j] : Vec3::Zero();
-    return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw, inf.falloff, scale(j), options_.rotation);
-  });
+  local::deform_points(binding, out, Blend::biased, options_.localization, skip_,
+                       [&](const Vec3& p, const Influence& inf) {
+                         const std::size_t j = inf.source;
+                         const Vec3 tw = tangents ? options_.deformed_tangents[j] : Vec3::Zero();
+                         return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw,
+                                                    inf.falloff, scale(j), options_.rotation);
+                       });
 }
 
 }  // namespace warpkit

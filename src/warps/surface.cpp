@@ -3,13 +3,12 @@
 #include <cmath>
 #include <string>
 
-#include "warps/local_math.h"
 #include "core/number_text.h"
+#include "warps/local_math.h"
 
 namespace warpkit {
 
 namespace {
-
 
 [[noreturn]] void fail(const std::string& path, const std::string& message) {
   throw InputError::at_path("<surface>", path, message);
@@ -38,32 +37,36 @@ void SurfaceDeformer::set_deformed(Surface deformed) {
 }
 
 SurfaceBinding SurfaceDeformer::bind(ConstPointsView points) const {
-  return local::bind_points(points, [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
-    const std::optional<SurfacePoint> sp = tree_->closest_point(p, options_.radius);
-    if (!sp) return;
-    const double f = falloff(options_.falloff, sp->distance / options_.radius);
-    if (!(f > 0)) return;
-    Influence inf;
-    inf.point = i;
-    inf.span = static_cast<std::uint32_t>(sp->patch);
-    inf.u = sp->local_u;
-    inf.v = sp->local_v;
-    inf.falloff = f;
-    inf.closest = sp->point;
-    inf.direction = patch_normal(tree_->surface().patches()[sp->patch], sp->local_u, sp->local_v, tree_->surface().scale());
-    out.push_back(inf);
-  });
+  return local::bind_points(
+      points, [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
+        const std::optional<SurfacePoint> sp = tree_->closest_point(p, options_.radius);
+        if (!sp) return;
+        const double f = falloff(options_.falloff, sp->distance / options_.radius);
+        if (!(f > 0)) return;
+        Influence inf;
+        inf.point = i;
+        inf.span = static_cast<std::uint32_t>(sp->patch);
+        inf.u = sp->local_u;
+        inf.v = sp->local_v;
+        inf.falloff = f;
+        inf.closest = sp->point;
+        inf.direction = patch_normal(tree_->surface().patches()[sp->patch], sp->local_u,
+                                     sp->local_v, tree_->surface().scale());
+        out.push_back(inf);
+      });
 }
 
 void SurfaceDeformer::deform(const SurfaceBinding& binding, PointsView out) const {
   local::check_binding(binding, out, 1);
   // One influence per point: the sum blend returns it unchanged.
-  local::deform_points(binding, out, Blend::sum, 1.0, 0.0, [this](const Vec3& p, const Influence& inf) {
-    const BezierPatch& patch = deformed_.patches()[inf.span];
-    const Vec3 wp = patch_point(patch, inf.u, inf.v);
-    const Vec3 nw = patch_normal(patch, inf.u, inf.v, deformed_.scale());
-    return local::displacement(p, inf.closest, wp, inf.direction, nw, inf.falloff, options_.scale, options_.rotation);
-  });
+  local::deform_points(binding, out, Blend::sum, 1.0, 0.0,
+                       [this](const Vec3& p, const Influence& inf) {
+                         const BezierPatch& patch = deformed_.patches()[inf.span];
+                         const Vec3 wp = patch_point(patch, inf.u, inf.v);
+                         const Vec3 nw = patch_normal(patch, inf.u, inf.v, deformed_.scale());
+                         return local::displacement(p, inf.closest, wp, inf.direction, nw,
+                                                    inf.falloff, options_.scale, options_.rotation);
+                       });
 }
 
 }  // namespace warpkit

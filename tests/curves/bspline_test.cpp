@@ -2,10 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "error_of.h"
-
 #include <random>
 
+#include "error_of.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/curves/curve.h"
 
@@ -26,9 +25,11 @@ BSpline random_spline(std::mt19937& rng, int degree, std::size_t n, bool rationa
     for (std::size_t i = 0; i < n; ++i) s.weights.push_back(weight(rng));
   // Non-uniform clamped knots, one interior double knot when there is room.
   s.knots = clamped_uniform_knots(n, degree);
-  for (std::size_t i = static_cast<std::size_t>(degree) + 1; i < n; ++i) s.knots[i] += 0.3 / static_cast<double>(n) * (i % 2);
+  for (std::size_t i = static_cast<std::size_t>(degree) + 1; i < n; ++i)
+    s.knots[i] += 0.3 / static_cast<double>(n) * (i % 2);
   std::sort(s.knots.begin(), s.knots.end());
-  if (degree >= 2 && n > static_cast<std::size_t>(degree) + 2) s.knots[static_cast<std::size_t>(degree) + 2] = s.knots[static_cast<std::size_t>(degree) + 1];
+  if (degree >= 2 && n > static_cast<std::size_t>(degree) + 2)
+    s.knots[static_cast<std::size_t>(degree) + 2] = s.knots[static_cast<std::size_t>(degree) + 1];
   validate(s);
   return s;
 }
@@ -53,8 +54,10 @@ TEST(BSplineTest, de_boor_matches_bezier_spans_and_knot_insertion) {
       for (int i = 0; i <= 100; ++i) {
         const double u = i / 100.0;
         const Vec3 a = de_boor(s, u);
-        EXPECT_LT((spans_point(spans, u) - a).norm(), kEvalTol) << "degree " << degree << " u index " << i;
-        EXPECT_LT((de_boor(refined, u) - a).norm(), kEvalTol) << "degree " << degree << " u index " << i;
+        EXPECT_LT((spans_point(spans, u) - a).norm(), kEvalTol)
+            << "degree " << degree << " u index " << i;
+        EXPECT_LT((de_boor(refined, u) - a).norm(), kEvalTol)
+            << "degree " << degree << " u index " << i;
       }
     }
   }
@@ -76,7 +79,8 @@ TEST(BSplineTest, bezier_matches_power_basis) {
     std::vector<Vec3> a(static_cast<std::size_t>(n) + 1, Vec3::Zero());
     for (int k = 0; k <= n; ++k)
       for (int i = 0; i <= k; ++i)
-        a[static_cast<std::size_t>(k)] += binom(n, k) * ((k - i) % 2 ? -1.0 : 1.0) * binom(k, i) * pts[static_cast<std::size_t>(i)];
+        a[static_cast<std::size_t>(k)] += binom(n, k) * ((k - i) % 2 ? -1.0 : 1.0) * binom(k, i) *
+                                          pts[static_cast<std::size_t>(i)];
     for (int j = 0; j <= 20; ++j) {
       const double t = j / 20.0;
       Vec3 power = Vec3::Zero(), dpower = Vec3::Zero();
@@ -101,7 +105,8 @@ TEST(BSplineTest, derivatives_match_central_differences) {
       const Vec3 fd1 = (de_boor(s, u + h) - de_boor(s, u - h)) / (2 * h);
       const Vec3 fd2 = (de_boor(s, u + h) - 2 * de_boor(s, u) + de_boor(s, u - h)) / (h * h);
       EXPECT_LT((d[1] - fd1).norm(), kDiffTol * (1 + d[1].norm())) << "sample " << i;
-      EXPECT_LT((d[2] - fd2).norm(), 1e-3 * (1 + d[2].norm())) << "sample " << i;  // h² rounding ~1e-6
+      EXPECT_LT((d[2] - fd2).norm(), 1e-3 * (1 + d[2].norm()))
+          << "sample " << i;  // h² rounding ~1e-6
     }
   }
 }
@@ -134,7 +139,8 @@ TEST(BSplineTest, polyline_parameter_is_vertex_index_and_corners_marked) {
 }
 
 TEST(BSplineTest, closed_bspline_is_smooth_at_the_seam) {
-  const Curve c = Curve::bspline(3, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)}, {}, {}, true);
+  const Curve c = Curve::bspline(3, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)},
+                                 {}, {}, true);
   EXPECT_LT((c.point(c.begin()) - c.point(c.end())).norm(), kEvalTol);
   EXPECT_LT((c.derivative(c.begin()) - c.derivative(c.end(), Side::below)).norm(), 1e-11);
   EXPECT_FALSE(c.corner_before(0));
@@ -144,21 +150,41 @@ using test::error_of;
 
 TEST(BSplineTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> four = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0), Vec3(3, 0, 0)};
-  EXPECT_EQ(error_of([&] { Curve::bspline(16, four); }), "<curve>: degree must be between 1 and 15, got 16");
-  EXPECT_EQ(error_of([&] { Curve::bspline(0, four); }), "<curve>: degree must be between 1 and 15, got 0");
-  EXPECT_EQ(error_of([&] { Curve::bspline(4, four); }), "<curve>: a degree-4 curve needs at least 5 points, got 4");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 1}); }),
+  EXPECT_EQ(error_of([&] { Curve::bspline(16, four); }),
+            "<curve>: degree must be between 1 and 15, got 16");
+  EXPECT_EQ(error_of([&] { Curve::bspline(0, four); }),
+            "<curve>: degree must be between 1 and 15, got 0");
+  EXPECT_EQ(error_of([&] { Curve::bspline(4, four); }),
+            "<curve>: a degree-4 curve needs at least 5 points, got 4");
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 1});
+            }),
             "<curve>: knots: expected 8 values (points + degree + 1), got 7");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 0.5, 1}); }),
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 0.5, 1});
+            }),
             "<curve>: knots[6]: must be non-decreasing, got 0.5 after 1");
-  EXPECT_EQ(error_of([&] { Curve::bspline(1, four, {0, 0, 0.5, 0.5, 1, 1}); }),
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(1, four, {0, 0, 0.5, 0.5, 1, 1});
+            }),
             "<curve>: knots[2]: interior knot 0.5 repeated 2 times, at most degree (1) allowed");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 1, 1, 1, 1, 1}); }),
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(3, four, {0, 0, 0, 1, 1, 1, 1, 1});
+            }),
             "<curve>: knots: empty domain, knots[3] = knots[4] = 1");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {}, {1, 1, 1}); }), "<curve>: weights: expected 4 values (one per point), got 3");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {}, {1, 0, 1, 1}); }), "<curve>: weights[1]: must be finite and > 0, got 0");
-  EXPECT_EQ(error_of([&] { Curve::polyline({Vec3(0, 0, 0)}); }), "<curve>: a polyline needs at least 2 points, got 1");
-  EXPECT_EQ(error_of([&] { Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 1, 1}, {}, true); }),
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(3, four, {}, {1, 1, 1});
+            }),
+            "<curve>: weights: expected 4 values (one per point), got 3");
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(3, four, {}, {1, 0, 1, 1});
+            }),
+            "<curve>: weights[1]: must be finite and > 0, got 0");
+  EXPECT_EQ(error_of([&] { Curve::polyline({Vec3(0, 0, 0)}); }),
+            "<curve>: a polyline needs at least 2 points, got 1");
+  EXPECT_EQ(error_of([&] {
+              Curve::bspline(3, four, {0, 0, 0, 0, 1, 1, 1, 1}, {}, true);
+            }),
             "<curve>: knots: cannot be given for a closed curve (uniform periodic knots are used)");
   EXPECT_EQ(error_of([&] { Curve::bezier(std::vector<Vec3>(17, Vec3::Zero())); }),
             "<curve>: a bezier curve needs 2 to 16 points (degree 1 to 15), got 17");
@@ -167,13 +193,21 @@ TEST(BSplineTest, invalid_input_gives_clear_errors) {
 TEST(BSplineTest, structure_mismatch_names_what_differs) {
   const std::vector<Vec3> four = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0), Vec3(3, 0, 0)};
   const Curve r = Curve::bspline(3, four);
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::polyline(four)); }), "<curve>: deformed is a polyline but reference is a bspline");
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(2, four)); }), "<curve>: deformed has degree 2 but reference has degree 3");
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(2, {four[0], four[1], four[2]})); }),
+  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::polyline(four)); }),
+            "<curve>: deformed is a polyline but reference is a bspline");
+  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(2, four)); }),
+            "<curve>: deformed has degree 2 but reference has degree 3");
+  EXPECT_EQ(error_of([&] {
+              check_same_structure(r, Curve::bspline(2, {four[0], four[1], four[2]}));
+            }),
             "<curve>: deformed has 3 points but reference has 4");
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(3, four, {0, 0, 0, 0, 2, 2, 2, 2})); }),
+  EXPECT_EQ(error_of([&] {
+              check_same_structure(r, Curve::bspline(3, four, {0, 0, 0, 0, 2, 2, 2, 2}));
+            }),
             "<curve>: deformed knots differ from reference knots at knots[4]: 2 vs 1");
-  EXPECT_EQ(error_of([&] { check_same_structure(r, Curve::bspline(3, four, {}, {1, 2, 1, 1})); }),
+  EXPECT_EQ(error_of([&] {
+              check_same_structure(r, Curve::bspline(3, four, {}, {1, 2, 1, 1}));
+            }),
             "<curve>: deformed has weights but reference has none");
   EXPECT_EQ(error_of([&] { check_same_structure(r, r.with_points(four)); }), "no error");
 }

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <random>
 
@@ -87,13 +86,15 @@ std::vector<Vec3> random_points(std::mt19937& rng, std::size_t n) {
 TEST(CurveClosestPointTest, polyline_matches_brute_force) {
   std::mt19937 rng(1);
   expect_matches_brute_force(Curve::polyline(random_points(rng, 12)), 1000, 2, "polyline");
-  expect_matches_brute_force(Curve::polyline(random_points(rng, 7), true), 600, 3, "closed polyline");
+  expect_matches_brute_force(Curve::polyline(random_points(rng, 7), true), 600, 3,
+                             "closed polyline");
 }
 
 TEST(CurveClosestPointTest, cubic_bspline_matches_brute_force) {
   std::mt19937 rng(4);
   expect_matches_brute_force(Curve::bspline(3, random_points(rng, 20)), 1000, 5, "cubic");
-  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 9), {}, {}, true), 500, 6, "closed cubic");
+  expect_matches_brute_force(Curve::bspline(3, random_points(rng, 9), {}, {}, true), 500, 6,
+                             "closed cubic");
 }
 
 TEST(CurveClosestPointTest, rational_and_high_degree_match_brute_force) {
@@ -101,19 +102,21 @@ TEST(CurveClosestPointTest, rational_and_high_degree_match_brute_force) {
   std::uniform_real_distribution<double> weight(0.2, 5);
   std::vector<double> w;
   for (int i = 0; i < 10; ++i) w.push_back(weight(rng));
-  expect_matches_brute_force(Curve::bspline(4, random_points(rng, 10), {}, w), 500, 9, "rational quartic");
+  expect_matches_brute_force(Curve::bspline(4, random_points(rng, 10), {}, w), 500, 9,
+                             "rational quartic");
   expect_matches_brute_force(Curve::bezier(random_points(rng, 12)), 300, 10, "degree 11 bezier");
   std::vector<double> w16;
   for (int i = 0; i < 16; ++i) w16.push_back(weight(rng));
-  expect_matches_brute_force(Curve::bezier(random_points(rng, 16), w16), 200, 11, "rational degree 15 bezier");
+  expect_matches_brute_force(Curve::bezier(random_points(rng, 16), w16), 200, 11,
+                             "rational degree 15 bezier");
 }
 
 TEST(CurveClosestPointTest, exact_circle_distance) {
   // Quarter circles as rational quadratics, weights 1, √½, 1: distance = |‖p‖ − 1| in-plane.
   const double s = std::sqrt(0.5);
-  const Curve c = Curve::bspline(2,
-                                 {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0)},
-                                 {0, 0, 0, 0.5, 0.5, 1, 1, 1}, {1, s, 1, s, 1});
+  const Curve c = Curve::bspline(
+      2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0)},
+      {0, 0, 0, 0.5, 0.5, 1, 1, 1}, {1, s, 1, s, 1});
   const CurveTree tree(c);
   for (int i = 0; i <= 20; ++i) {
     const double a = M_PI * i / 20.0;
@@ -133,8 +136,9 @@ TEST(CurveClosestPointTest, ties_resolve_to_the_smallest_parameter) {
   // Centre of a closed circle: every point is a minimum; the smallest parameter is the start.
   const double s = std::sqrt(0.5);
   const Curve circle = Curve::bspline(
-      2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0), Vec3(0, -1, 0),
-          Vec3(1, -1, 0), Vec3(1, 0, 0)},
+      2,
+      {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0),
+       Vec3(0, -1, 0), Vec3(1, -1, 0), Vec3(1, 0, 0)},
       {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1}, {1, s, 1, s, 1, s, 1, s, 1});
   const auto c = CurveTree(circle).closest_point(Vec3(0, 0, 0));
   ASSERT_TRUE(c);
@@ -148,9 +152,10 @@ TEST(CurveClosestPointTest, centre_of_a_rotated_circular_arc_terminates) {
   const Vec3 c(0.3, -1.7, 2.9);
   const Vec3 e1 = Vec3(1, 2, 3).normalized(), e2 = Vec3(1, 2, 3).cross(Vec3(0, 0, 1)).normalized();
   const double r = 2.3;
-  const Curve arc = Curve::bezier({c + r * e1, c + r / h * (std::cos(a / 2) * e1 + std::sin(a / 2) * e2),
-                                   c + r * (std::cos(a) * e1 + std::sin(a) * e2)},
-                                  {1, h, 1});
+  const Curve arc =
+      Curve::bezier({c + r * e1, c + r / h * (std::cos(a / 2) * e1 + std::sin(a / 2) * e2),
+                     c + r * (std::cos(a) * e1 + std::sin(a) * e2)},
+                    {1, h, 1});
   const auto hit = CurveTree(arc).closest_point(c);
   ASSERT_TRUE(hit);
   EXPECT_NEAR(hit->distance, r, 1e-12);

@@ -2,12 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include "error_of.h"
-
 #include <Eigen/Geometry>
 #include <functional>
 #include <random>
 
+#include "error_of.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/surfaces/closest_point.h"
 
@@ -20,8 +19,12 @@ constexpr double kEvalTol = 1e-12;  // two evaluation algorithms, unit-size data
 double basis(const std::vector<double>& U, int i, int p, double u) {
   if (p == 0) {
     const double last = U.back();
-    if (u == last) return (U[static_cast<std::size_t>(i)] < u && U[static_cast<std::size_t>(i) + 1] == last) ? 1.0 : 0.0;
-    return (U[static_cast<std::size_t>(i)] <= u && u < U[static_cast<std::size_t>(i) + 1]) ? 1.0 : 0.0;
+    if (u == last)
+      return (U[static_cast<std::size_t>(i)] < u && U[static_cast<std::size_t>(i) + 1] == last)
+                 ? 1.0
+                 : 0.0;
+    return (U[static_cast<std::size_t>(i)] <= u && u < U[static_cast<std::size_t>(i) + 1]) ? 1.0
+                                                                                           : 0.0;
   }
   double r = 0;
   const double a = U[static_cast<std::size_t>(i + p)] - U[static_cast<std::size_t>(i)];
@@ -55,7 +58,8 @@ Surface random_surface(std::mt19937& rng, bool rational) {
       pts.emplace_back(i * 0.5 + c(rng), j * 0.5 + c(rng), 3 * c(rng));
       weights.push_back(w(rng));
     }
-  return Surface::bspline(3, 2, nu, nv, pts, {0, 0, 0, 0, 0.4, 1, 1, 1, 1}, {}, rational ? weights : std::vector<double>{});
+  return Surface::bspline(3, 2, nu, nv, pts, {0, 0, 0, 0, 0.4, 1, 1, 1, 1}, {},
+                          rational ? weights : std::vector<double>{});
 }
 
 TEST(BSplineSurfaceTest, patches_match_the_basis_function_sum) {
@@ -66,7 +70,8 @@ TEST(BSplineSurfaceTest, patches_match_the_basis_function_sum) {
     for (int i = 0; i <= 10; ++i)
       for (int j = 0; j <= 10; ++j) {
         const double u = i / 10.0, v = j / 10.0;
-        EXPECT_LT((s.point(u, v) - by_basis(s, u, v)).norm(), kEvalTol) << "rational " << rational << " at " << i << "," << j;
+        EXPECT_LT((s.point(u, v) - by_basis(s, u, v)).norm(), kEvalTol)
+            << "rational " << rational << " at " << i << "," << j;
       }
   }
 }
@@ -84,10 +89,13 @@ TEST(BSplineSurfaceTest, partials_and_normal_match_central_differences) {
         const Vec3 fu = (s.point(u + h, v) - s.point(u - h, v)) / (2 * h);
         const Vec3 fv = (s.point(u, v + h) - s.point(u, v - h)) / (2 * h);
         const Vec3 fuu = (s.point(u + h, v) - 2 * s.point(u, v) + s.point(u - h, v)) / (h * h);
-        const Vec3 fuv = (s.point(u + h, v + h) - s.point(u + h, v - h) - s.point(u - h, v + h) + s.point(u - h, v - h)) / (4 * h * h);
+        const Vec3 fuv = (s.point(u + h, v + h) - s.point(u + h, v - h) - s.point(u - h, v + h) +
+                          s.point(u - h, v - h)) /
+                         (4 * h * h);
         EXPECT_LT((d[1][0] - fu).norm(), 1e-7 * (1 + fu.norm())) << i << "," << j;
         EXPECT_LT((d[0][1] - fv).norm(), 1e-7 * (1 + fv.norm())) << i << "," << j;
-        EXPECT_LT((d[2][0] - fuu).norm(), 1e-3 * (1 + fuu.norm())) << i << "," << j;  // h² rounding ~1e-6
+        EXPECT_LT((d[2][0] - fuu).norm(), 1e-3 * (1 + fuu.norm()))
+            << i << "," << j;  // h² rounding ~1e-6
         EXPECT_LT((d[1][1] - fuv).norm(), 1e-3 * (1 + fuv.norm())) << i << "," << j;
         EXPECT_LT((s.normal(u, v) - fu.cross(fv).normalized()).norm(), 1e-7) << i << "," << j;
       }
@@ -103,7 +111,8 @@ double brute_force_distance(const Surface& s, const Vec3& p) {
     double bs = 0, bt = 0, bd = INFINITY;
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j <= n; ++j) {
-        const double d = (patch_point(q, static_cast<double>(i) / n, static_cast<double>(j) / n) - p).norm();
+        const double d =
+            (patch_point(q, static_cast<double>(i) / n, static_cast<double>(j) / n) - p).norm();
         if (d < bd) {
           bd = d;
           bs = static_cast<double>(i) / n;
@@ -116,7 +125,8 @@ double brute_force_distance(const Surface& s, const Vec3& p) {
         improved = false;
         for (int a = -1; a <= 1; ++a)
           for (int b = -1; b <= 1; ++b) {
-            const double s2 = std::clamp(bs + a * step, 0.0, 1.0), t2 = std::clamp(bt + b * step, 0.0, 1.0);
+            const double s2 = std::clamp(bs + a * step, 0.0, 1.0),
+                         t2 = std::clamp(bt + b * step, 0.0, 1.0);
             const double d = (patch_point(q, s2, t2) - p).norm();
             if (d < bd - 1e-16) {
               bd = d;
@@ -177,19 +187,29 @@ TEST(BSplineSurfaceTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> four(4, Vec3::Zero());
   EXPECT_EQ(error_of([&] { Surface::bspline(3, 3, 2, 2, four); }),
             "<surface>: size: degree (3, 3) needs at least 4 x 4 points, got 2 x 2");
-  EXPECT_EQ(error_of([&] { Surface::bspline(1, 1, 2, 3, four); }), "<surface>: points: expected 6 points (size 2 x 3), got 4");
-  EXPECT_EQ(error_of([&] { Surface::bspline(1, 1, 2, 2, four, {0, 0, 1}); }),
+  EXPECT_EQ(error_of([&] { Surface::bspline(1, 1, 2, 3, four); }),
+            "<surface>: points: expected 6 points (size 2 x 3), got 4");
+  EXPECT_EQ(error_of([&] {
+              Surface::bspline(1, 1, 2, 2, four, {0, 0, 1});
+            }),
             "<surface>: knots_u: expected 4 values (points + degree + 1), got 3");
-  EXPECT_EQ(error_of([&] { Surface::bspline(1, 1, 2, 2, four, {}, {0, 1, 0, 1}); }),
+  EXPECT_EQ(error_of([&] {
+              Surface::bspline(1, 1, 2, 2, four, {}, {0, 1, 0, 1});
+            }),
             "<surface>: knots_v[2]: must be non-decreasing, got 0 after 1");
-  EXPECT_EQ(error_of([&] { Surface::bspline(1, 1, 2, 2, four, {}, {}, {1, 1, 0, 1}); }),
+  EXPECT_EQ(error_of([&] {
+              Surface::bspline(1, 1, 2, 2, four, {}, {}, {1, 1, 0, 1});
+            }),
             "<surface>: weights[2]: must be finite and > 0, got 0");
   EXPECT_EQ(error_of([&] { Surface::bspline(16, 1, 17, 2, std::vector<Vec3>(34, Vec3::Zero())); }),
             "<surface>: degree: must be between 1 and 15, got 16");
   const Surface a = Surface::bspline(1, 1, 2, 2, four);
   EXPECT_EQ(error_of([&] { check_same_structure(a, Surface::bezier(2, 2, four)); }),
             "<surface>: deformed is a bezier_surface but reference is a bspline_surface");
-  EXPECT_EQ(error_of([&] { check_same_structure(a, Surface::bspline(1, 1, 2, 3, std::vector<Vec3>(6, Vec3::Zero()))); }),
+  EXPECT_EQ(error_of([&] {
+              check_same_structure(
+                  a, Surface::bspline(1, 1, 2, 3, std::vector<Vec3>(6, Vec3::Zero())));
+            }),
             "<surface>: deformed has size 2 x 3 but reference has size 2 x 2");
 }
 

@@ -2,12 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include "error_of.h"
-
 #include <cmath>
 #include <functional>
 #include <random>
 
+#include "error_of.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit {
@@ -24,14 +23,16 @@ PointsOptions with_radius(std::vector<double> r) {
 }
 
 TEST(PointsTest, closest_mode_translates_by_F_times_the_move) {
-  const PointDeformer d({Vec3(0, 0, 0), Vec3(2, 0, 0)}, {Vec3(0, 0, 0.5), Vec3(2, 0, 0)}, with_radius({1.0}));
+  const PointDeformer d({Vec3(0, 0, 0), Vec3(2, 0, 0)}, {Vec3(0, 0, 0.5), Vec3(2, 0, 0)},
+                        with_radius({1.0}));
   const Vec3 p(0.3, 0.2, 0);
   EXPECT_LT((d.apply_point(p) - (p + smooth(p.norm()) * Vec3(0, 0, 0.5))).norm(), kTol);
   EXPECT_EQ(d.apply_point(Vec3(5, 5, 5)), Vec3(5, 5, 5));
 }
 
 TEST(PointsTest, closest_mode_ignores_a_farther_point_with_a_larger_radius) {
-  const PointDeformer d({Vec3(0, 0, 0), Vec3(1, 0, 0)}, {Vec3(0, 0, 1), Vec3(1, 0, 1)}, with_radius({0.1, 10.0}));
+  const PointDeformer d({Vec3(0, 0, 0), Vec3(1, 0, 0)}, {Vec3(0, 0, 1), Vec3(1, 0, 1)},
+                        with_radius({0.1, 10.0}));
   EXPECT_EQ(d.apply_point(Vec3(0.3, 0, 0)), Vec3(0.3, 0, 0));
   PointsOptions blend = with_radius({0.1, 10.0});
   blend.mode = PointsMode::blend;
@@ -107,18 +108,27 @@ using test::error_of;
 
 TEST(PointsTest, invalid_input_gives_clear_errors) {
   const std::vector<Vec3> one = {Vec3(0, 0, 0)}, two = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
-  EXPECT_EQ(error_of([&] { PointDeformer({}, {}); }), "<points>: reference: a points deformer needs at least one point");
-  EXPECT_EQ(error_of([&] { PointDeformer(two, one); }), "<points>: deformed: expected 2 points (as reference), got 1");
-  EXPECT_EQ(error_of([&] { PointDeformer(two, two, with_radius({1, 2, 3})); }),
+  EXPECT_EQ(error_of([&] { PointDeformer({}, {}); }),
+            "<points>: reference: a points deformer needs at least one point");
+  EXPECT_EQ(error_of([&] { PointDeformer(two, one); }),
+            "<points>: deformed: expected 2 points (as reference), got 1");
+  EXPECT_EQ(error_of([&] {
+              PointDeformer(two, two, with_radius({1, 2, 3}));
+            }),
             "<points>: radius: expected one value or 2 (one per point), got 3");
-  EXPECT_EQ(error_of([&] { PointDeformer(two, two, with_radius({1, 0})); }), "<points>: radius[1]: must be > 0, got 0");
+  EXPECT_EQ(error_of([&] {
+              PointDeformer(two, two, with_radius({1, 0}));
+            }),
+            "<points>: radius[1]: must be > 0, got 0");
   PointsOptions o;
   o.rotation = -0.1;
-  EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }), "<points>: rotation: must be in [0, 1], got -0.1");
+  EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }),
+            "<points>: rotation: must be in [0, 1], got -0.1");
   o = {};
   o.reference_tangents = {Vec3(1, 0, 0)};
   EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }),
-            "<points>: deformed_tangents: reference_tangents and deformed_tangents must be given together");
+            "<points>: deformed_tangents: reference_tangents and deformed_tangents must be given "
+            "together");
   o.deformed_tangents = {Vec3(0, 0, 0)};
   EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }),
             "<points>: deformed_tangents[0]: a tangent must be finite and non-zero");

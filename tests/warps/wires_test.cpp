@@ -1,15 +1,14 @@
 #include "warpkit/warps/wires.h"
-#include "warpkit/core/errors.h"
 
 #include <gtest/gtest.h>
 
-#include "error_of.h"
-
 #include <Eigen/LU>
-
 #include <cmath>
 #include <functional>
 #include <random>
+
+#include "error_of.h"
+#include "warpkit/core/errors.h"
 
 namespace warpkit {
 namespace {
@@ -26,7 +25,8 @@ Wire straight_wire(const Vec3& a, const Vec3& b, const Vec3& wa, const Vec3& wb,
 }
 
 TEST(WiresTest, far_points_do_not_move_bit_for_bit) {
-  const WireDeformer d({straight_wire(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), 0.5)});
+  const WireDeformer d(
+      {straight_wire(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), 0.5)});
   const Vec3 p(0.5, 0.5 + 1e-9, 0.1);  // just beyond r (distance > 0.5)
   const Vec3 far(10, -3, 2);
   EXPECT_EQ(apply1(d, far), far);
@@ -64,7 +64,8 @@ TEST(WiresTest, points_on_the_reference_map_to_the_deformed_curve) {
 TEST(WiresTest, translating_the_wire_translates_the_region_by_F_t) {
   const Vec3 t(0.1, -0.2, 0.05);
   const double r = 0.8;
-  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0) + t, Vec3(1, 0, 0) + t, r)});
+  const WireDeformer d(
+      {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0) + t, Vec3(1, 0, 0) + t, r)});
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> c(-0.9, 0.9);
   for (int i = 0; i < 100; ++i) {
@@ -97,26 +98,30 @@ TEST(WiresTest, reference_tangent_is_rotated_onto_the_deformed_tangent) {
     const double x = (p - rp).norm(), f = (1 - x * x) * (1 - x * x);
     const double phi = rho * f * M_PI / 2;
     const Vec3 v = p - rp;
-    const Vec3 turned(v.x() * std::cos(phi) - v.y() * std::sin(phi), v.x() * std::sin(phi) + v.y() * std::cos(phi), v.z());
+    const Vec3 turned(v.x() * std::cos(phi) - v.y() * std::sin(phi),
+                      v.x() * std::sin(phi) + v.y() * std::cos(phi), v.z());
     EXPECT_LT((apply1(d, p) - (rp + f * (wp - rp) + turned)).norm(), kTol) << "rho " << rho;
   }
 }
 
 TEST(WiresTest, anti_parallel_tangents_turn_by_pi_about_the_documented_axis) {
   // t̂_R = x: smallest |component| is y (tie with z, y first), axis = unit(x × y) = z.
-  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0), 1.0)});
+  const WireDeformer d(
+      {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0), 1.0)});
   const Vec3 p(0.2, 0.3, 0.1), rp(0.2, 0, 0), wp(-0.2, 0, 0);
   const double x = (p - rp).norm(), f = (1 - x * x) * (1 - x * x);
   const double phi = M_PI * f;
   const Vec3 v = p - rp;
-  const Vec3 turned(v.x() * std::cos(phi) - v.y() * std::sin(phi), v.x() * std::sin(phi) + v.y() * std::cos(phi), v.z());
+  const Vec3 turned(v.x() * std::cos(phi) - v.y() * std::sin(phi),
+                    v.x() * std::sin(phi) + v.y() * std::cos(phi), v.z());
   EXPECT_LT((apply1(d, p) - (rp + f * (wp - rp) + turned)).norm(), kTol);
 }
 
 // Max jump between neighbours along a path, relative to the step: bounded for a continuous map.
 double max_jump_ratio(const Warp& w, const std::function<Vec3(double)>& path, int samples) {
   PointMatrix pts(samples + 1, 3);
-  for (int i = 0; i <= samples; ++i) pts.row(i) = path(static_cast<double>(i) / samples).transpose();
+  for (int i = 0; i <= samples; ++i)
+    pts.row(i) = path(static_cast<double>(i) / samples).transpose();
   PointMatrix out(samples + 1, 3);
   w.apply(ConstPointsView(pts.data(), pts.rows(), 3), PointsView(out.data(), out.rows(), 3));
   double worst = 0;
@@ -130,15 +135,19 @@ double max_jump_ratio(const Warp& w, const std::function<Vec3(double)>& path, in
 TEST(WiresTest, rotation_is_continuous_across_a_corner_wedge) {
   // L-shaped R; W bends the corner further. A circle around the corner crosses both wedge edges.
   Wire w{Curve::polyline({Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(0, 1, 0)}),
-         Curve::polyline({Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(-0.5, 0.8, 0.3)}), {}};
+         Curve::polyline({Vec3(-1, 0, 0), Vec3(0, 0, 0), Vec3(-0.5, 0.8, 0.3)}),
+         {}};
   w.options.radius = 1.0;
   const WireDeformer d({w});
-  const double ratio = max_jump_ratio(d, [](double s) {
-    // From the first leg's side (angle −π/2 − 0.5) through the wedge x ≥ 0 ≥ y to the second
-    // leg's side (angle 0.5); the inner quadrant holds the medial axis, where Wires jumps.
-    const double a = -M_PI / 2 - 0.5 + (M_PI / 2 + 1.0) * s;
-    return Vec3(0.4 * std::cos(a), 0.4 * std::sin(a), 0.1);
-  }, 4000);
+  const double ratio = max_jump_ratio(
+      d,
+      [](double s) {
+        // From the first leg's side (angle −π/2 − 0.5) through the wedge x ≥ 0 ≥ y to the second
+        // leg's side (angle 0.5); the inner quadrant holds the medial axis, where Wires jumps.
+        const double a = -M_PI / 2 - 0.5 + (M_PI / 2 + 1.0) * s;
+        return Vec3(0.4 * std::cos(a), 0.4 * std::sin(a), 0.1);
+      },
+      4000);
   // A C⁰ map with derivatives of order 1 on this unit-size rig: jumps stay a few steps long.
   EXPECT_LT(ratio, 10.0);
   // Inside the wedge the offset direction is interpolated: at the bisector t = ½.
@@ -152,9 +161,11 @@ TEST(WiresTest, biased_blend_small_m_averages_and_large_m_picks_the_largest) {
   auto make = [](double m) {
     WiresOptions o;
     o.localization = m;
-    return WireDeformer({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0.1, 0), Vec3(1, 0.1, 0), 1.0),
-                         straight_wire(Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(-1, 0.5, 0.3), Vec3(1, 0.5, 0.3), 1.0)},
-                        o);
+    return WireDeformer(
+        {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0.1, 0), Vec3(1, 0.1, 0), 1.0),
+         straight_wire(Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(-1, 0.5, 0.3), Vec3(1, 0.5, 0.3),
+                       1.0)},
+        o);
   };
   const Vec3 p(0, 0.2, 0);
   const double f1 = std::pow(1 - 0.04, 2), f2 = std::pow(1 - 0.09, 2);
@@ -166,10 +177,13 @@ TEST(WiresTest, biased_blend_small_m_averages_and_large_m_picks_the_largest) {
 }
 
 TEST(WiresTest, unmoved_wire_does_not_dilute_a_moved_one) {
-  const Wire moved = straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 1.0);
-  const Wire still = straight_wire(Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), 1.0);
+  const Wire moved =
+      straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 1.0);
+  const Wire still =
+      straight_wire(Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), Vec3(-1, 0.4, 0), Vec3(1, 0.4, 0), 1.0);
   const Vec3 p(0.1, 0.2, 0.05);
-  EXPECT_LT((apply1(WireDeformer({moved, still}), p) - apply1(WireDeformer({moved}), p)).norm(), kTol);
+  EXPECT_LT((apply1(WireDeformer({moved, still}), p) - apply1(WireDeformer({moved}), p)).norm(),
+            kTol);
 }
 
 TEST(WiresTest, sum_and_max_blends) {
@@ -188,11 +202,13 @@ TEST(WiresTest, sum_and_max_blends) {
 TEST(WiresTest, blend_is_continuous_across_influence_boundaries) {
   WiresOptions o;
   o.localization = 3;
-  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 0.6),
-                        straight_wire(Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(-1, 0.7, 0), Vec3(1, 0.7, 0), 0.4)},
-                       o);
+  const WireDeformer d(
+      {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0, 0.2), 0.6),
+       straight_wire(Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0), Vec3(-1, 0.7, 0), Vec3(1, 0.7, 0), 0.4)},
+      o);
   // A path along y crossing both wires' influence boundaries (y = −0.6, 0.1, 0.6, 0.9).
-  const double ratio = max_jump_ratio(d, [](double s) { return Vec3(0.2, -0.8 + 1.9 * s, 0.05); }, 4000);
+  const double ratio = max_jump_ratio(
+      d, [](double s) { return Vec3(0.2, -0.8 + 1.9 * s, 0.05); }, 4000);
   EXPECT_LT(ratio, 10.0);
 }
 
@@ -200,7 +216,7 @@ TEST(WiresTest, holder_stops_the_influence_on_its_side_only) {
   Wire w = straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.3), Vec3(1, 0, 0.3), 2.0);
   w.options.holder = Curve::polyline({Vec3(-1, 0.5, 0), Vec3(1, 0.5, 0)});
   const WireDeformer d({w});
-  EXPECT_EQ(apply1(d, Vec3(0, 0.5, 0)), Vec3(0, 0.5, 0));    // on the holder
+  EXPECT_EQ(apply1(d, Vec3(0, 0.5, 0)), Vec3(0, 0.5, 0));      // on the holder
   EXPECT_EQ(apply1(d, Vec3(0, 0.7, 0.1)), Vec3(0, 0.7, 0.1));  // beyond it
   // Half way to the holder: x = 0.25/0.5 = ½ instead of 0.25/2.
   const double f = std::pow(1 - 0.25, 2);
@@ -239,8 +255,10 @@ TEST(WiresTest, bind_once_deform_many_matches_a_fresh_deformer) {
 }
 
 TEST(WiresTest, jacobian_is_identity_far_away_and_matches_differences_nearby) {
-  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0.1, 0.2), 0.5)});
-  EXPECT_TRUE(d.jacobian_point(Vec3(5, 5, 5)).isIdentity(1e-9));  // central-difference rounding ~1e-16·|p|/h
+  const WireDeformer d(
+      {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0.1, 0.2), 0.5)});
+  EXPECT_TRUE(d.jacobian_point(Vec3(5, 5, 5))
+                  .isIdentity(1e-9));  // central-difference rounding ~1e-16·|p|/h
   const Vec3 p(0.1, 0.2, 0.1);
   const Mat3 j = d.jacobian_point(p);
   const double h = 1e-4;
@@ -286,10 +304,13 @@ TEST(WiresTest, closed_polyline_seam_is_a_corner) {
   EXPECT_NEAR(b.influences[0].corner, 0.5, kTol);
   EXPECT_LT((b.influences[0].direction - Vec3(1, -1, 0).normalized()).norm(), kTol);
   // Continuity around the seam.
-  const double ratio = max_jump_ratio(d, [](double s) {
-    const double a = M_PI / 2 + 1.5 * M_PI * s;  // from the last segment's side to the first's
-    return Vec3(0.2 * std::cos(a), 0.2 * std::sin(a), 0.05);
-  }, 3000);
+  const double ratio = max_jump_ratio(
+      d,
+      [](double s) {
+        const double a = M_PI / 2 + 1.5 * M_PI * s;  // from the last segment's side to the first's
+        return Vec3(0.2 * std::cos(a), 0.2 * std::sin(a), 0.05);
+      },
+      3000);
   EXPECT_LT(ratio, 10.0);
 }
 
@@ -297,13 +318,18 @@ using test::error_of;
 
 TEST(WiresTest, invalid_options_give_clear_errors) {
   const Wire ok = straight_wire(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), 1.0);
-  EXPECT_EQ(error_of([] { WireDeformer({}); }), "<wires>: wires: a wires deformer needs at least one wire");
+  EXPECT_EQ(error_of([] { WireDeformer({}); }),
+            "<wires>: wires: a wires deformer needs at least one wire");
   Wire bad = ok;
   bad.options.radius = -1;
-  EXPECT_EQ(error_of([&] { WireDeformer({ok, bad}); }), "<wires>: wires[1].radius: must be > 0, got -1");
+  EXPECT_EQ(error_of([&] {
+              WireDeformer({ok, bad});
+            }),
+            "<wires>: wires[1].radius: must be > 0, got -1");
   bad = ok;
   bad.options.rotation = 1.5;
-  EXPECT_EQ(error_of([&] { WireDeformer({bad}); }), "<wires>: wires[0].rotation: must be in [0, 1], got 1.5");
+  EXPECT_EQ(error_of([&] { WireDeformer({bad}); }),
+            "<wires>: wires[0].rotation: must be in [0, 1], got 1.5");
   bad = ok;
   bad.deformed = Curve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)});
   EXPECT_EQ(error_of([&] { WireDeformer({bad}); }),
@@ -311,7 +337,8 @@ TEST(WiresTest, invalid_options_give_clear_errors) {
   bad = ok;
   bad.reference = Curve::polyline({Vec3(0, 0, 0), Vec3(0, 0, 0)});
   EXPECT_EQ(error_of([&] { WireDeformer({bad}); }),
-            "<wires>: wires[0].reference: points[1] repeats points[0]: a zero-length segment has no direction");
+            "<wires>: wires[0].reference: points[1] repeats points[0]: a zero-length segment has "
+            "no direction");
   WiresOptions o;
   o.localization = 0;
   EXPECT_EQ(error_of([&] { WireDeformer({ok}, o); }), "<wires>: localization: must be > 0, got 0");
@@ -319,11 +346,14 @@ TEST(WiresTest, invalid_options_give_clear_errors) {
 
 TEST(WiresTest, collapsed_deformed_wire_gives_no_rotation_and_no_nan) {
   // W collapsed to a point: t_W vanishes everywhere, documented as no rotation.
-  const WireDeformer d({straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1), 1.0)});
+  const WireDeformer d(
+      {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 1), 1.0)});
   const Vec3 q = apply1(d, Vec3(0.5, 0.2, 0));
   EXPECT_TRUE(q.allFinite());
   const double f = std::pow(1 - 0.04, 2);
-  EXPECT_LT((q - (Vec3(0.5, 0, 0) + f * (Vec3(0, 0, 1) - Vec3(0.5, 0, 0)) + Vec3(0, 0.2, 0))).norm(), kTol);
+  EXPECT_LT(
+      (q - (Vec3(0.5, 0, 0) + f * (Vec3(0, 0, 1) - Vec3(0.5, 0, 0)) + Vec3(0, 0.2, 0))).norm(),
+      kTol);
 }
 
 }  // namespace

@@ -32,7 +32,9 @@ class BoxTree {
   void search(const Vec3& p, Bound bound2, Leaf leaf) const {
     thread_local std::vector<std::pair<double, int>> heap;
     heap.clear();
-    auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first > b.first; };
+    auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) {
+      return a.first > b.first;
+    };
     const double root = box_distance2(p, nodes_[0].lo, nodes_[0].hi);
     if (root <= bound2()) heap.emplace_back(root, 0);
     while (!heap.empty()) {
@@ -62,7 +64,8 @@ class BoxTree {
     int left = -1, right = -1;
     int item = -1;  ///< ≥ 0 for a leaf: the box index
   };
-  int build(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi, std::vector<int>& order, int first, int last);
+  int build(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi, std::vector<int>& order,
+            int first, int last);
   std::vector<Node> nodes_;
 };
 

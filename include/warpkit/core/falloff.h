@@ -20,9 +20,12 @@ inline double falloff(Falloff kind, double x) {
   if (!(x < 1)) return 0.0;
   const double x2 = x * x;
   switch (kind) {
-    case Falloff::smooth: return (1 - x2) * (1 - x2);
-    case Falloff::smoothstep: return 1 - 3 * x2 + 2 * x2 * x;
-    case Falloff::wyvill: return 1 + x2 * (-22.0 / 9.0 + x2 * (17.0 / 9.0 - x2 * (4.0 / 9.0)));
+    case Falloff::smooth:
+      return (1 - x2) * (1 - x2);
+    case Falloff::smoothstep:
+      return 1 - 3 * x2 + 2 * x2 * x;
+    case Falloff::wyvill:
+      return 1 + x2 * (-22.0 / 9.0 + x2 * (17.0 / 9.0 - x2 * (4.0 / 9.0)));
   }
   return 0.0;
 }
@@ -34,9 +37,12 @@ inline double falloff_derivative(Falloff kind, double x) {
   if (!(x < 1)) return 0.0;
   const double x2 = x * x;
   switch (kind) {
-    case Falloff::smooth: return sign * (-4 * x * (1 - x2));
-    case Falloff::smoothstep: return sign * (-6 * x + 6 * x2);
-    case Falloff::wyvill: return sign * (x * (-44.0 / 9.0 + x2 * (68.0 / 9.0 - x2 * (24.0 / 9.0))));
+    case Falloff::smooth:
+      return sign * (-4 * x * (1 - x2));
+    case Falloff::smoothstep:
+      return sign * (-6 * x + 6 * x2);
+    case Falloff::wyvill:
+      return sign * (x * (-44.0 / 9.0 + x2 * (68.0 / 9.0 - x2 * (24.0 / 9.0))));
   }
   return 0.0;
 }
@@ -44,9 +50,12 @@ inline double falloff_derivative(Falloff kind, double x) {
 /// The rig name of a falloff ("smooth", "smoothstep", "wyvill").
 inline const char* falloff_name(Falloff kind) {
   switch (kind) {
-    case Falloff::smooth: return "smooth";
-    case Falloff::smoothstep: return "smoothstep";
-    case Falloff::wyvill: return "wyvill";
+    case Falloff::smooth:
+      return "smooth";
+    case Falloff::smoothstep:
+      return "smoothstep";
+    case Falloff::wyvill:
+      return "wyvill";
   }
   return "smooth";
 }

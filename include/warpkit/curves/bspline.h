@@ -61,7 +61,9 @@ struct BezierSpan {
   int degree = 0;
   std::array<std::array<double, 4>, max_spline_degree + 1> control{};  ///< degree + 1 used
 
-  Vec3 point(int i) const { return Vec3(control[i][0], control[i][1], control[i][2]) / control[i][3]; }
+  Vec3 point(int i) const {
+    return Vec3(control[i][0], control[i][1], control[i][2]) / control[i][3];
+  }
   double weight(int i) const { return control[static_cast<std::size_t>(i)][3]; }
 };
 
@@ -70,8 +72,8 @@ struct BezierSpan {
 /// is knot insertion to full multiplicity without building the intermediate splines.
 std::vector<BezierSpan> bezier_spans(const BSpline& spline);
 
-/// Derivatives 0..order (order ≤ max_spline_degree) of a Bézier span at local t ∈ [0,1], with respect to the
-/// spline parameter u = begin + t·(end − begin); rational spans by the quotient rule
+/// Derivatives 0..order (order ≤ max_spline_degree) of a Bézier span at local t ∈ [0,1], with
+/// respect to the spline parameter u = begin + t·(end − begin); rational spans by the quotient rule
 /// (The NURBS Book eq. 4.8). out has order + 1 entries.
 void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out);
 

@@ -21,12 +21,12 @@ namespace warpkit {
 
 /// The closest point of a curve to a query point.
 struct CurvePoint {
-  double parameter = 0;    ///< u* (the smallest one among ties, see CurveTree::closest_point)
-  std::size_t span = 0;    ///< index of the Bézier span holding u* (the later one at a span boundary)
-  double local = 0;        ///< u* in the span's local parameter, [0, 1]
+  double parameter = 0;  ///< u* (the smallest one among ties, see CurveTree::closest_point)
+  std::size_t span = 0;  ///< index of the Bézier span holding u* (the later one at a span boundary)
+  double local = 0;      ///< u* in the span's local parameter, [0, 1]
   Vec3 point = Vec3::Zero();  ///< C(u*)
-  double distance = 0;     ///< |P − C(u*)|, model units
-  bool corner = false;     ///< u* is a C⁰ corner (Curve::corner_before(span)); local = 0 then
+  double distance = 0;        ///< |P − C(u*)|, model units
+  bool corner = false;        ///< u* is a C⁰ corner (Curve::corner_before(span)); local = 0 then
   Vec3 incoming = Vec3::Zero();  ///< unit direction arriving at the point (= outgoing off corners)
   Vec3 outgoing = Vec3::Zero();  ///< unit direction leaving the point (Curve::direction)
 };
@@ -42,12 +42,9 @@ class CurveTree {
   /// The global minimum of |P − C(u)| over the domain, if it is ≤ max_distance; otherwise
   /// nothing (and almost no work: spans whose boxes lie farther are never opened).
   /// Ties: minima whose distances agree within 1e-12·curve().scale() resolve to the smallest
-  /// parameter. Parameters are accurate to ~1e-13 of the span width.
-  std::optional<CurvePoint> closest_point(const Vec3& p,
-                                          double max_distance = std::numeric_limits<double>::infinity()) const;
-
-  /// The same search restricted to one span (no tie tolerance across spans), for tests.
-  CurvePoint closest_point_on_span(const Vec3& p, std::size_t span) const;
+  /// parameter. Parameters are accurate to ~1e-12 of the span width.
+  std::optional<CurvePoint> closest_point(
+      const Vec3& p, double max_distance = std::numeric_limits<double>::infinity()) const;
 
  private:
   void solve_span(const Vec3& p, std::size_t span, double& best_distance, double& best_parameter,

@@ -19,7 +19,8 @@ enum class SurfaceType { bspline_surface, bezier_surface };
 struct BezierPatch {
   double u0 = 0, u1 = 1, v0 = 0, v1 = 1;
   int degree_u = 0, degree_v = 0;
-  /// (degree_u + 1)·(degree_v + 1) homogeneous points (w·x, w·y, w·z, w), index a·(degree_v + 1) + b.
+  /// (degree_u + 1)·(degree_v + 1) homogeneous points (w·x, w·y, w·z, w), index a·(degree_v + 1) +
+  /// b.
   std::vector<std::array<double, 4>> control;
 };
 

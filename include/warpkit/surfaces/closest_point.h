@@ -20,11 +20,11 @@
 namespace warpkit {
 
 struct SurfacePoint {
-  double u = 0, v = 0;       ///< surface parameters of the closest point
-  std::size_t patch = 0;     ///< patch holding it
+  double u = 0, v = 0;              ///< surface parameters of the closest point
+  std::size_t patch = 0;            ///< patch holding it
   double local_u = 0, local_v = 0;  ///< its local parameters in the patch, [0, 1]²
-  Vec3 point = Vec3::Zero(); ///< S(u, v)
-  double distance = 0;       ///< |P − S(u, v)|, model units
+  Vec3 point = Vec3::Zero();        ///< S(u, v)
+  double distance = 0;              ///< |P − S(u, v)|, model units
 };
 
 class SurfaceTree {
@@ -34,8 +34,8 @@ class SurfaceTree {
 
   /// The minimum of |P − S(u, v)| if ≤ max_distance. Ties (distances within
   /// 1e-12·surface().scale()): smallest u, then smallest v.
-  std::optional<SurfacePoint> closest_point(const Vec3& p,
-                                            double max_distance = std::numeric_limits<double>::infinity()) const;
+  std::optional<SurfacePoint> closest_point(
+      const Vec3& p, double max_distance = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Best;

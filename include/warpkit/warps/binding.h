@@ -25,20 +25,21 @@ enum class Blend {
 struct Influence {
   std::uint32_t point = 0;   ///< index of the bound point
   std::uint32_t source = 0;  ///< wire index (wires), reference point index (points), 0 (surface)
-  std::uint32_t span = 0;    ///< Bézier span (curves) or patch (surfaces) holding the closest point
-  double u = 0;              ///< local parameter of the closest point in the span/patch, [0, 1]
-  double v = 0;              ///< second local parameter (surfaces), else 0
-  double falloff = 0;        ///< F = f(x) ∈ (0, 1]
-  double corner = -1;        ///< corner interpolation t ∈ [0, 1] (issue 3's corner rule), −1 elsewhere
-  Vec3 closest = Vec3::Zero();    ///< R_p, the closest point on the reference, model units
-  Vec3 direction = Vec3::Zero();  ///< unit t_R (curves, points) or unit normal n_R (surfaces); 0 = none
+  std::uint32_t span = 0;  ///< Bézier span (curves) or patch (surfaces) holding the closest point
+  double u = 0;            ///< local parameter of the closest point in the span/patch, [0, 1]
+  double v = 0;            ///< second local parameter (surfaces), else 0
+  double falloff = 0;      ///< F = f(x) ∈ (0, 1]
+  double corner = -1;  ///< corner interpolation t ∈ [0, 1] (issue 3's corner rule), −1 elsewhere
+  Vec3 closest = Vec3::Zero();  ///< R_p, the closest point on the reference, model units
+  Vec3 direction =
+      Vec3::Zero();  ///< unit t_R (curves, points) or unit normal n_R (surfaces); 0 = none
 };
 
 /// The bound state of a set of points: their rest positions and, per point, the influences
 /// (sorted by point: point i owns influences[offsets[i] .. offsets[i+1])).
 struct Binding {
-  PointMatrix rest;                    ///< N×3 positions the binding was made for
-  std::vector<std::size_t> offsets;    ///< N + 1 entries
+  PointMatrix rest;                  ///< N×3 positions the binding was made for
+  std::vector<std::size_t> offsets;  ///< N + 1 entries
   std::vector<Influence> influences;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }

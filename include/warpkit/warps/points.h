@@ -15,19 +15,22 @@
 namespace warpkit {
 
 enum class PointsMode {
-  closest,  ///< only the Euclidean-closest R_j acts (ties: lowest index), even where another's larger radius would reach
+  closest,  ///< only the Euclidean-closest R_j acts (ties: lowest index), even where another's
+            ///< larger radius would reach
   blend,    ///< every R_j within its radius acts; the displacements blend by Blend::biased
 };
 
 struct PointsOptions {
-  std::vector<double> radius = {1.0};  ///< r_j > 0, model units: one value for all points, or one per point
-  std::vector<double> scale = {1.0};   ///< s_j (finite): one value, or one per point
-  double rotation = 1.0;               ///< ρ ∈ [0, 1]; only with tangents
+  std::vector<double> radius = {
+      1.0};  ///< r_j > 0, model units: one value for all points, or one per point
+  std::vector<double> scale = {1.0};  ///< s_j (finite): one value, or one per point
+  double rotation = 1.0;              ///< ρ ∈ [0, 1]; only with tangents
   Falloff falloff = Falloff::smooth;
   PointsMode mode = PointsMode::closest;
-  double localization = 1.0;           ///< m > 0 of the biased blend (mode blend)
-  std::vector<Vec3> reference_tangents;  ///< empty, or one non-zero tangent per point (with deformed_tangents)
-  std::vector<Vec3> deformed_tangents;   ///< empty, or one non-zero tangent per point
+  double localization = 1.0;  ///< m > 0 of the biased blend (mode blend)
+  std::vector<Vec3>
+      reference_tangents;  ///< empty, or one non-zero tangent per point (with deformed_tangents)
+  std::vector<Vec3> deformed_tangents;  ///< empty, or one non-zero tangent per point
 };
 
 using PointsBinding = Binding;
@@ -38,7 +41,8 @@ class PointDeformer final : public BoundDeformer {
   /// another size, radius/scale arrays of a size other than 1 or N, radius ≤ 0, rotation
   /// outside [0, 1], localization ≤ 0, tangents given for one side only, of the wrong count
   /// or of zero length.
-  PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> deformed, PointsOptions options = {});
+  PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> deformed,
+                PointsOptions options = {});
   ~PointDeformer() override;
 
   std::size_t size() const { return reference_.size(); }
@@ -56,8 +60,12 @@ class PointDeformer final : public BoundDeformer {
 
  private:
   struct Index;
-  double radius(std::size_t j) const { return options_.radius.size() == 1 ? options_.radius[0] : options_.radius[j]; }
-  double scale(std::size_t j) const { return options_.scale.size() == 1 ? options_.scale[0] : options_.scale[j]; }
+  double radius(std::size_t j) const {
+    return options_.radius.size() == 1 ? options_.radius[0] : options_.radius[j];
+  }
+  double scale(std::size_t j) const {
+    return options_.scale.size() == 1 ? options_.scale[0] : options_.scale[j];
+  }
   std::vector<Vec3> reference_, deformed_;
   PointsOptions options_;
   std::shared_ptr<const Index> index_;

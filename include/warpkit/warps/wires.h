@@ -25,9 +25,9 @@ namespace warpkit {
 
 /// The parameters of one wire.
 struct WireOptions {
-  double radius = 1.0;     ///< r > 0, radius of influence, model units (rig: required)
-  double scale = 1.0;      ///< s, scale of the offset p − R_p at F = 1 (finite)
-  double rotation = 1.0;   ///< ρ ∈ [0, 1]: 0 translates only, 1 turns t_R fully onto t_W
+  double radius = 1.0;    ///< r > 0, radius of influence, model units (rig: required)
+  double scale = 1.0;     ///< s, scale of the offset p − R_p at F = 1 (finite)
+  double rotation = 1.0;  ///< ρ ∈ [0, 1]: 0 translates only, 1 turns t_R fully onto t_W
   Falloff falloff = Falloff::smooth;
   /// Optional holder curve H: with h = H(R_p) − R_p (H's point closest to R_p) and v = p − R_p,
   /// x = max(|v| / r, v·h / h·h), so the influence reaches zero on the plane through H(R_p)
