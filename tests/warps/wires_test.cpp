@@ -257,8 +257,7 @@ TEST(WiresTest, bind_once_deform_many_matches_a_fresh_deformer) {
 TEST(WiresTest, jacobian_is_identity_far_away_and_matches_differences_nearby) {
   const WireDeformer d(
       {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0.1, 0.2), 0.5)});
-  EXPECT_TRUE(d.jacobian_point(Vec3(5, 5, 5))
-                  .isIdentity(1e-9));  // central-difference rounding ~1e-16·|p|/h
+  EXPECT_EQ(d.jacobian_point(Vec3(5, 5, 5)), Mat3::Identity());  // unbound: exactly I
   const Vec3 p(0.1, 0.2, 0.1);
   const Mat3 j = d.jacobian_point(p);
   const double h = 1e-4;
@@ -268,6 +267,16 @@ TEST(WiresTest, jacobian_is_identity_far_away_and_matches_differences_nearby) {
     EXPECT_LT((j.col(a) - col).norm(), 1e-6) << "column " << a;
   }
   EXPECT_GT(j.determinant(), 0);
+  // A batch mixing bound and unbound points: each gets its own Jacobian.
+  PointMatrix batch(3, 3);
+  batch.row(0) = Vec3(5, 5, 5).transpose();
+  batch.row(1) = p.transpose();
+  batch.row(2) = Vec3(-3, 0, 0).transpose();
+  Mat3 js[3];
+  d.jacobian(ConstPointsView(batch.data(), 3, 3), js);
+  EXPECT_EQ(js[0], Mat3::Identity());
+  EXPECT_LT((js[1] - j).norm(), 1e-12);
+  EXPECT_EQ(js[2], Mat3::Identity());
 }
 
 TEST(WiresTest, results_scale_with_the_input) {
@@ -342,6 +351,21 @@ TEST(WiresTest, invalid_options_give_clear_errors) {
   WiresOptions o;
   o.localization = 0;
   EXPECT_EQ(error_of([&] { WireDeformer({ok}, o); }), "<wires>: localization: must be > 0, got 0");
+}
+
+TEST(WiresTest, coincident_control_points_use_the_limit_tangent) {
+  // R'(0) = 0 (P0 = P1): the tangent there is the limit direction, so no NaN and p on R → W_p.
+  const Curve R = Curve::bezier({Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(2, 0, 0)});
+  const Curve W = R.with_points({Vec3(0, 0, 0.2), Vec3(0, 0, 0.2), Vec3(1, 1, 0.5), Vec3(2, 0, 0)});
+  Wire w{R, W, {}};
+  w.options.radius = 0.5;
+  const WireDeformer d({w});
+  for (int i = 0; i <= 20; ++i) {
+    const Vec3 p = R.point(i / 20.0);
+    EXPECT_LT((d.apply_point(p) - W.point(i / 20.0)).norm(), 1e-9) << "sample " << i;
+    const Vec3 q = d.apply_point(p + Vec3(-0.1, 0.05, 0.1));
+    EXPECT_TRUE(q.allFinite()) << "sample " << i;
+  }
 }
 
 TEST(WiresTest, collapsed_deformed_wire_gives_no_rotation_and_no_nan) {

@@ -57,7 +57,8 @@ class BoundDeformer : public Warp {
   virtual void deform(const Binding& binding, PointsView out) const = 0;
 
   void apply(ConstPointsView in, PointsView out) const override;
-  /// Central differences of apply (jacobian_by_differences, relative step 1e-6: ~1e-9
+  /// Identity (exactly) at points no reference set influences; elsewhere central differences
+  /// of apply (jacobian_by_differences, relative step 1e-6: ~1e-9
   /// relative accuracy): the bound deformers have no closed-form Jacobian, since u* and the
   /// corner interpolation depend on p.
   void jacobian(ConstPointsView in, Mat3* jacobians) const override;
