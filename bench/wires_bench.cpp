@@ -2,7 +2,8 @@
 // covering about a third of the vertices), beside the brute-force baseline: the closest point
 // by 64 samples per span and a Newton polish, for every point and wire, no pruning.
 //   ./build/bench/warpkit_wires_bench                   run (medians of 5)
-//   ./build/bench/warpkit_wires_bench --write=DIR       also write DIR/sphere_1m.obj, DIR/wires_1m.json
+//   ./build/bench/warpkit_wires_bench --write=DIR       also write DIR/sphere_1m.obj,
+//   DIR/wires_1m.json
 // See docs/performance.md.
 #include <benchmark/benchmark.h>
 
@@ -22,7 +23,8 @@ constexpr int kWires = 8, kSpans = 64;
 constexpr double kRadius = 0.13;
 
 Vec3 on_sphere(double latitude, double longitude) {
-  return Vec3(std::cos(latitude) * std::cos(longitude), std::cos(latitude) * std::sin(longitude), std::sin(latitude));
+  return Vec3(std::cos(latitude) * std::cos(longitude), std::cos(latitude) * std::sin(longitude),
+              std::sin(latitude));
 }
 
 struct Scene {
@@ -46,7 +48,8 @@ Scene make_scene() {
       const double lat = M_PI / 3 * (2 * s01 - 1);
       const double lon = 2 * M_PI * k / kWires + 0.1 * std::sin(3 * lat);
       r.push_back(on_sphere(lat, lon));
-      w.push_back((1 + 0.15 * std::sin(M_PI * s01)) * on_sphere(lat, lon + 0.05 * std::sin(2 * M_PI * s01)));
+      w.push_back((1 + 0.15 * std::sin(M_PI * s01)) *
+                  on_sphere(lat, lon + 0.05 * std::sin(2 * M_PI * s01)));
     }
     const Curve reference = Curve::bspline(3, r);
     Wire wire{reference, reference.with_points(w), {}};
@@ -61,7 +64,9 @@ const Scene& scene() {
   return s;
 }
 
-ConstPointsView sphere_view() { return ConstPointsView(scene().sphere.data(), scene().sphere.rows(), 3); }
+ConstPointsView sphere_view() {
+  return ConstPointsView(scene().sphere.data(), scene().sphere.rows(), 3);
+}
 
 void BM_WiresBind(benchmark::State& state) {
   const WireDeformer d(scene().wires);
@@ -72,7 +77,8 @@ void BM_WiresBind(benchmark::State& state) {
     for (std::size_t i = 0; i < b.point_count(); ++i) bound += b.offsets[i + 1] > b.offsets[i];
     benchmark::DoNotOptimize(b.influences.data());
   }
-  state.counters["influenced_fraction"] = static_cast<double>(bound) / static_cast<double>(sphere_view().rows());
+  state.counters["influenced_fraction"] =
+      static_cast<double>(bound) / static_cast<double>(sphere_view().rows());
 }
 
 void BM_WiresDeform(benchmark::State& state) {
@@ -137,14 +143,16 @@ void BM_BruteForceClosestPoints(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(bound);
   }
-  state.counters["influenced_fraction"] = static_cast<double>(bound) / static_cast<double>(pts.rows());
+  state.counters["influenced_fraction"] =
+      static_cast<double>(bound) / static_cast<double>(pts.rows());
 }
 
 void write_files(const std::string& dir) {
   const Scene& s = scene();
   std::ofstream obj(dir + "/sphere_1m.obj");
   obj.precision(17);
-  obj << "# warpkit wires benchmark: " << kRings << " x " << kSegments << " latitude-longitude sphere\n";
+  obj << "# warpkit wires benchmark: " << kRings << " x " << kSegments
+      << " latitude-longitude sphere\n";
   for (Eigen::Index i = 0; i < s.sphere.rows(); ++i)
     obj << "v " << s.sphere(i, 0) << ' ' << s.sphere(i, 1) << ' ' << s.sphere(i, 2) << '\n';
   for (int i = 0; i + 1 < kRings; ++i)
@@ -157,7 +165,8 @@ void write_files(const std::string& dir) {
   auto curve = [&rig](const Curve& c) {
     rig << "{\"type\": \"bspline\", \"degree\": 3, \"points\": [";
     for (std::size_t i = 0; i < c.points().size(); ++i)
-      rig << (i ? ", " : "") << '[' << c.points()[i].x() << ", " << c.points()[i].y() << ", " << c.points()[i].z() << ']';
+      rig << (i ? ", " : "") << '[' << c.points()[i].x() << ", " << c.points()[i].y() << ", "
+          << c.points()[i].z() << ']';
     rig << "]}";
   };
   rig << "{\"deformers\": [{\"type\": \"wires\", \"wires\": [\n";
@@ -173,9 +182,24 @@ void write_files(const std::string& dir) {
 
 }  // namespace
 
-BENCHMARK(BM_WiresBind)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
-BENCHMARK(BM_WiresDeform)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
-BENCHMARK(BM_BruteForceClosestPoints)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_WiresBind)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_WiresDeform)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_BruteForceClosestPoints)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)

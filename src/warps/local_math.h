@@ -106,7 +106,7 @@ Binding bind_points(ConstPointsView points, F influences_of) {
   const std::size_t chunks = (n + chunk - 1) / chunk;
   std::vector<std::vector<Influence>> parts(chunks);
   std::vector<std::size_t> counts(n, 0);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::size_t end = std::min(n, (c + 1) * chunk);
     for (std::size_t i = c * chunk; i < end; ++i) {
@@ -130,7 +130,7 @@ template <class Delta>
 void deform_points(const Binding& b, PointsView out, Blend mode, double m, double skip,
                    Delta delta) {
   const Eigen::Index n = static_cast<Eigen::Index>(b.point_count());
-#pragma omp parallel
+#pragma omp parallel if (n > 1024)
   {
     std::vector<Vec3> deltas;
 #pragma omp for schedule(dynamic, 1024)
