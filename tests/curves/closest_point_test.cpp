@@ -111,6 +111,22 @@ TEST(CurveClosestPointTest, rational_and_high_degree_match_brute_force) {
                              "rational degree 15 bezier");
 }
 
+TEST(CurveClosestPointTest, degenerate_curves_match_brute_force) {
+  std::mt19937 rng(12);
+  // Coincident control points and a C0 knot (multiplicity 3 in a cubic).
+  std::vector<Vec3> pts = random_points(rng, 9);
+  pts[3] = pts[2];
+  pts[4] = pts[2];
+  const std::vector<double> knots = {0, 0, 0, 0, 0.3, 0.5, 0.5, 0.5, 0.8, 1, 1, 1, 1};
+  expect_matches_brute_force(Curve::bspline(3, pts, knots), 400, 13, "coincident points, C0 knot");
+  // Nearly straight cubic (a flat, badly scaled span) and a curve collapsed to a point.
+  expect_matches_brute_force(
+      Curve::bezier({Vec3(0, 0, 0), Vec3(1, 1e-9, 0), Vec3(2, -1e-9, 0), Vec3(3, 0, 0)}), 200, 14,
+      "flat cubic");
+  expect_matches_brute_force(Curve::bezier({Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3(1, 1, 1)}), 50, 15,
+                             "point");
+}
+
 TEST(CurveClosestPointTest, exact_circle_distance) {
   // Quarter circles as rational quadratics, weights 1, √½, 1: distance = |‖p‖ − 1| in-plane.
   const double s = std::sqrt(0.5);
