@@ -49,7 +49,7 @@ struct WiresOptions {
   double localization = 1.0;  ///< m > 0 of the biased blend
 };
 
-/// A bound binding of points to wires (binding.h).
+/// The binding of points to wires (binding.h).
 using WiresBinding = Binding;
 
 class WireDeformer final : public BoundDeformer {
