@@ -12,7 +12,7 @@ build: deps
 	@cmake --build --preset release -j $(JOBS)
 
 run: build
-	$(BUILD_RELEASE)/apps/warpkit/warpkit demo out
+	@$(BUILD_RELEASE)/apps/warpkit/warpkit demo out
 
 test: build
 	ctest --preset release -j $(JOBS)

@@ -14,6 +14,7 @@ target_include_directories(warpkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${P
 target_link_libraries(warpkit_tests PRIVATE warpkit GTest::gtest nlohmann_json::nlohmann_json)
 if(WARPKIT_RENDER)
   target_link_libraries(warpkit_tests PRIVATE warpkit_render)
+  target_compile_definitions(warpkit_tests PRIVATE WARPKIT_HAS_RENDER=1)
 endif()
 target_compile_definitions(warpkit_tests PRIVATE
   WARPKIT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

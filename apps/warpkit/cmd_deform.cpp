@@ -17,7 +17,8 @@ struct DeformArgs {
   std::string rig, input, output;
 };
 
-/// Errors for points where a stage is undefined, warnings where it folds.
+}  // namespace
+
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global) {
   const ConstPointsView points = points_view(mesh.positions.data(), mesh.vertex_count());
@@ -35,8 +36,6 @@ void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_p
                        std::to_string(s.report.first + 1) + ")");
   }
 }
-
-}  // namespace
 
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs) {
   std::error_code ec;

@@ -8,6 +8,11 @@
 #include <string>
 #include <vector>
 
+namespace warpkit {
+class Rig;
+struct Mesh;
+}  // namespace warpkit
+
 namespace warpkit::cli {
 
 /// Options every subcommand shares.
@@ -20,6 +25,16 @@ void add_info_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit polygonize RIG SCENE OUT` (cmd_polygonize.cpp): implicit surfaces, docs/implicit.md.
 void add_polygonize_command(CLI::App& app, const GlobalOptions& global);
 void add_bench_command(CLI::App& app, const GlobalOptions& global);
+/// `warpkit render RIG IN OUT.png` (cmd_render.cpp): a picture of the deformed object and its
+/// rig, docs/rendering.md. Registered only when built with the renderer.
+void add_render_command(CLI::App& app, const GlobalOptions& global);
+/// `warpkit demo [DIR]` (cmd_demo.cpp): the built-in demo pictures, meshes and rigs (make run).
+void add_demo_command(CLI::App& app, const GlobalOptions& global);
+
+/// What `warpkit deform` checks before deforming (cmd_deform.cpp): InputError naming the rig
+/// file and `deformers[i]` where a stage is undefined on a vertex, a warning where it folds.
+void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
+                      const GlobalOptions& global);
 
 /// \throw InputError if `output` names the same file as one of `inputs` (also via links).
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs);

@@ -10,6 +10,10 @@ void warn(const GlobalOptions& global, const std::string& message) {
 }
 }  // namespace warpkit::cli
 
+// Mesa's OSMesa keeps allocations for the life of the process (docs/rendering.md); under
+// AddressSanitizer, LeakSanitizer would report them at exit. Harmless without ASan.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+
 int main(int argc, char** argv) {
   using namespace warpkit::cli;
   CLI::App app{"warpkit: space warps (Barr, Wires, point and surface warps) for polygon meshes, "
@@ -22,6 +26,10 @@ int main(int argc, char** argv) {
   add_info_command(app, global);
   add_polygonize_command(app, global);
   add_bench_command(app, global);
+#if WARPKIT_HAS_RENDER
+  add_render_command(app, global);
+  add_demo_command(app, global);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

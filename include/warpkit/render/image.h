@@ -20,7 +20,11 @@ struct Image {
   const std::uint8_t* pixel(int x, int y) const { return &rgba[4 * (static_cast<std::size_t>(y) * width + x)]; }
 };
 
-/// Writes `image` as an 8-bit RGBA PNG. \throw warpkit::Error when the file cannot be written.
+/// The bytes of `image` as an 8-bit RGBA PNG file. \throw warpkit::Error when libpng fails.
+std::string encode_png(const Image& image);
+
+/// Writes `image` as an 8-bit RGBA PNG, atomically (io/atomic_file.h: a complete new file or
+/// none; whatever was at `path` stays on failure). \throw warpkit::Error when it cannot be written.
 void write_png(const Image& image, const std::string& path);
 
 /// Reads an 8-bit RGB or RGBA PNG (for tests and comparisons). \throw warpkit::InputError.

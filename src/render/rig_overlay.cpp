@@ -1,0 +1,156 @@
+#include "warpkit/render/rig_overlay.h"
+
+#include <stdexcept>
+
+#include "warpkit/warps/points.h"
+#include "warpkit/warps/surface.h"
+#include "warpkit/warps/wires.h"
+
+namespace warpkit::render {
+
+namespace {
+
+PointMatrix to_matrix(const std::vector<Vec3>& points) {
+  PointMatrix m(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return m;
+}
+
+/// Line width of the thin grey segments joining a reference point to its deformed position.
+constexpr double kDisplacementWidth = 1.5;
+/// Influence tubes are drawn fainter than InfluenceRegion's default: a rig of several wires
+/// overlaps them, and the object must stay the subject of the picture.
+constexpr double kInfluenceOpacity = 0.14;
+
+void add_curve_pair(const Curve& reference, const Curve& deformed, double radius,
+                    const RigOverlayOptions& options, Scene& scene, std::vector<Polyline>& on_top) {
+  PointMatrix rest = sample_curve(reference, options.samples_per_span);
+  if (options.influence) scene.influences.push_back({rest, radius, palette::influence, kInfluenceOpacity});
+  if (options.reference) scene.polylines.push_back(reference_curve(std::move(rest)));
+  if (options.deformed) on_top.push_back(deformed_curve(sample_curve(deformed, options.samples_per_span)));
+}
+
+void add_surface_pair(const SurfaceDeformer& s, const RigOverlayOptions& options, Scene& scene,
+                      std::vector<Polyline>& on_top) {
+  const int samples = 2 + 2 * options.samples_per_span;
+  if (options.reference)
+    for (PointMatrix& line : sample_surface_lines(s.reference(), options.surface_lines, samples)) {
+      Polyline p = reference_curve(std::move(line));
+      p.width = 1.5;
+      scene.polylines.push_back(std::move(p));
+    }
+  if (options.deformed)
+    for (PointMatrix& line : sample_surface_lines(s.deformed(), options.surface_lines, samples)) {
+      Polyline p = deformed_curve(std::move(line));
+      p.width = 2.0;
+      on_top.push_back(std::move(p));
+    }
+}
+
+void add_points_pair(const PointDeformer& d, const RigOverlayOptions& options, Scene& scene,
+                     std::vector<PointMarkers>& on_top) {
+  const std::vector<Vec3>& rest = d.reference();
+  const std::vector<Vec3>& moved = d.deformed();
+  const std::vector<double>& radius = d.options().radius;
+  for (std::size_t j = 0; j < rest.size(); ++j) {
+    if (options.influence)
+      scene.influences.push_back({to_matrix({rest[j]}), radius.size() == 1 ? radius[0] : radius[j],
+                                  palette::influence, kInfluenceOpacity});
+    if (options.reference && options.deformed) {
+      Polyline joint = reference_curve(to_matrix({rest[j], moved[j]}));
+      joint.width = kDisplacementWidth;
+      scene.polylines.push_back(std::move(joint));
+    }
+  }
+  if (options.reference) scene.points.push_back(reference_points(to_matrix(rest)));
+  if (options.deformed) on_top.push_back(deformed_points(to_matrix(moved)));
+}
+
+void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
+             std::vector<Polyline>& curves_on_top, std::vector<PointMarkers>& points_on_top) {
+  for (const std::shared_ptr<const Warp>& warp : rig.warps()) {
+    if (const auto* nested = dynamic_cast<const Rig*>(warp.get())) {
+      collect(*nested, options, scene, curves_on_top, points_on_top);
+    } else if (const auto* wires = dynamic_cast<const WireDeformer*>(warp.get())) {
+      for (std::size_t i = 0; i < wires->wire_count(); ++i) {
+        const Wire& w = wires->wire(i);
+        add_curve_pair(w.reference, w.deformed, w.options.radius, options, scene, curves_on_top);
+      }
+    } else if (const auto* points = dynamic_cast<const PointDeformer*>(warp.get())) {
+      add_points_pair(*points, options, scene, points_on_top);
+    } else if (const auto* surface = dynamic_cast<const SurfaceDeformer*>(warp.get())) {
+      add_surface_pair(*surface, options, scene, curves_on_top);
+    }
+  }
+}
+
+}  // namespace
+
+PointMatrix sample_curve(const Curve& curve, int samples_per_span) {
+  if (samples_per_span < 2) throw std::invalid_argument("sample_curve: samples_per_span must be >= 2");
+  std::vector<Vec3> points;
+  const std::vector<BezierSpan>& spans = curve.spans();
+  for (std::size_t s = 0; s < spans.size(); ++s) {
+    const int n = spans[s].degree <= 1 ? 2 : samples_per_span;
+    // Each span contributes its start and interior samples; the last one also its end.
+    const int last = s + 1 == spans.size() ? n : n - 1;
+    for (int i = 0; i < last; ++i) {
+      const double t = static_cast<double>(i) / (n - 1);
+      const double u = spans[s].begin + t * (spans[s].end - spans[s].begin);
+      points.push_back(curve.point(u));
+    }
+  }
+  return to_matrix(points);
+}
+
+std::vector<PointMatrix> sample_surface_lines(const Surface& surface, int lines, int samples) {
+  if (lines < 0 || samples < 2) throw std::invalid_argument("sample_surface_lines: needs lines >= 0 and samples >= 2");
+  std::vector<PointMatrix> out;
+  for (const BezierPatch& patch : surface.patches()) {
+    for (int k = 0; k <= lines + 1; ++k) {
+      const double c = static_cast<double>(k) / (lines + 1);
+      PointMatrix along_s(samples, 3), along_t(samples, 3);
+      for (int i = 0; i < samples; ++i) {
+        const double t = static_cast<double>(i) / (samples - 1);
+        along_s.row(i) = patch_point(patch, t, c).transpose();
+        along_t.row(i) = patch_point(patch, c, t).transpose();
+      }
+      out.push_back(std::move(along_s));
+      out.push_back(std::move(along_t));
+    }
+  }
+  return out;
+}
+
+void add_rig_overlay(const Rig& rig, const RigOverlayOptions& options, Scene& scene) {
+  if (options.samples_per_span < 2 || options.surface_lines < 0)
+    throw std::invalid_argument("add_rig_overlay: needs samples_per_span >= 2 and surface_lines >= 0");
+  std::vector<Polyline> curves_on_top;
+  std::vector<PointMarkers> points_on_top;
+  collect(rig, options, scene, curves_on_top, points_on_top);
+  for (Polyline& p : curves_on_top) scene.polylines.push_back(std::move(p));
+  for (PointMarkers& p : points_on_top) scene.points.push_back(std::move(p));
+}
+
+Image render_rig(TriangleMesh deformed, const Rig& rig, const RigOverlayOptions& overlay,
+                 const RenderOptions& options, const Progress& progress) {
+  Scene scene;
+  scene.meshes.push_back({std::move(deformed)});
+  add_rig_overlay(rig, overlay, scene);
+  return render(scene, options, progress);
+}
+
+Image render_rig_compare(TriangleMesh undeformed, TriangleMesh deformed, const Rig& rig,
+                         const RigOverlayOptions& overlay, const RenderOptions& options,
+                         const Progress& progress) {
+  Scene left, right;
+  left.meshes.push_back({std::move(undeformed)});
+  right.meshes.push_back({std::move(deformed)});
+  RigOverlayOptions rest = overlay;
+  rest.deformed = false;
+  add_rig_overlay(rig, rest, left);
+  add_rig_overlay(rig, overlay, right);
+  return render_compare(left, right, options, progress);
+}
+
+}  // namespace warpkit::render
