@@ -154,7 +154,8 @@ struct DemoItem {
 
 class Demo {
  public:
-  Demo(const DemoArgs& args, const GlobalOptions& global) : dir_(args.dir), global_(global), progress_(global) {
+  Demo(const DemoArgs& args, const GlobalOptions& global)
+      : dir_(args.dir), global_(global), progress_(global) {
     render::parse_size(args.size, options_.render);
   }
 
@@ -174,9 +175,10 @@ class Demo {
     implicit_item();
     progress_.clear();
     const std::string rig = path("sphere_wire.json");
-    std::printf("Edit a rig and run it on your own mesh: warpkit deform %s my.obj out.obj"
-                " (picture: warpkit render %s my.obj out.png)\n",
-                rig.c_str(), rig.c_str());
+    std::printf(
+        "Edit a rig and run it on your own mesh: warpkit deform %s my.obj out.obj"
+        " (picture: warpkit render %s my.obj out.png)\n",
+        rig.c_str(), rig.c_str());
   }
 
  private:
@@ -235,7 +237,8 @@ class Demo {
       options.render.width = options.render.height;
       object.undeformed = triangulate(read_mesh(path(item.input)));
     }
-    write_picture(std::move(object), rig, options, path(std::string(item.name) + ".png"), progress_);
+    write_picture(std::move(object), rig, options, path(std::string(item.name) + ".png"),
+                  progress_);
     const std::string name = item.name;
     wrote(name, {name + ".png", name + ".obj", name + ".json"});
   }
@@ -244,8 +247,8 @@ class Demo {
     const std::string rig_path = path("implicit_twist.json");
     const auto rig = std::make_shared<const Rig>(parse_rig(kImplicitTwist, rig_path));
     write_file_atomically(rig_path, kImplicitTwist);
-    PictureObject object = load_picture_object(*rig, rig_path, path("implicit_scene.json"), kImplicitResolution,
-                                               false, global_, progress_);
+    PictureObject object = load_picture_object(*rig, rig_path, path("implicit_scene.json"),
+                                               kImplicitResolution, false, global_, progress_);
     write_mesh(mesh_from_triangles(object.deformed), path("implicit_twist.obj"));
     PictureOptions options = options_;
     render::parse_view("iso", options.render);
@@ -263,10 +266,13 @@ class Demo {
 
 void add_demo_command(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<DemoArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "demo", "Write the demo pictures, meshes and rigs (sphere + wire, sphere + point, Barr's warps, ...)");
+  CLI::App* cmd = app.add_subcommand("demo",
+                                     "Write the demo pictures, meshes and rigs (sphere + wire, "
+                                     "sphere + point, Barr's warps, ...)");
   cmd->add_option("DIR", args->dir, "Output directory (created if missing)")->capture_default_str();
-  cmd->add_option("--size", args->size, "Picture size WxH in pixels")->capture_default_str()->check(size_check());
+  cmd->add_option("--size", args->size, "Picture size WxH in pixels")
+      ->capture_default_str()
+      ->check(size_check());
   cmd->callback([args, &global] {
     Demo demo(*args, global);
     demo.run();

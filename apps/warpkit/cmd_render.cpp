@@ -33,8 +33,8 @@ void run_render(const RenderArgs& args, const GlobalOptions& global) {
   render::check_renderer();  // fail before reading and deforming a big object
   const Rig rig = read_rig(args.rig);
   ProgressPrinter progress(global);
-  PictureObject object =
-      load_picture_object(rig, args.rig, args.input, args.resolution, args.compare, global, progress);
+  PictureObject object = load_picture_object(rig, args.rig, args.input, args.resolution,
+                                             args.compare, global, progress);
   write_picture(std::move(object), rig, options, args.output, progress);
 }
 
@@ -42,22 +42,27 @@ void run_render(const RenderArgs& args, const GlobalOptions& global) {
 
 void add_render_command(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "Render IN deformed by RIG to a PNG, the rig drawn over it (reference grey, deformed orange)");
+  CLI::App* cmd = app.add_subcommand("render",
+                                     "Render IN deformed by RIG to a PNG, the rig drawn over it "
+                                     "(reference grey, deformed orange)");
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
-  cmd->add_option("IN", args->input, "Input: mesh (.obj .ply .stl .off) or implicit scene (.json)")->required();
+  cmd->add_option("IN", args->input, "Input: mesh (.obj .ply .stl .off) or implicit scene (.json)")
+      ->required();
   cmd->add_option("OUT", args->output, "Output picture (.png)")->required();
   cmd->add_option("--size", args->size, "Picture size WxH in pixels (--compare: each half)")
       ->capture_default_str()
       ->check(size_check());
-  cmd->add_option("--view", args->view, "Camera direction: iso, front, side, top or AZ,EL in degrees")
+  cmd->add_option("--view", args->view,
+                  "Camera direction: iso, front, side, top or AZ,EL in degrees")
       ->capture_default_str()
       ->check(view_check());
   cmd->add_flag("--wire-frame", args->wire_frame, "Draw the mesh edges");
   cmd->add_flag("--no-rig", args->no_rig, "Draw the object only");
   cmd->add_flag("--compare", args->compare, "Undeformed (left) and deformed (right) side by side");
-  cmd->add_flag("--influence", args->influence, "Draw each radius of influence as a faint tube or sphere");
-  cmd->add_option("--resolution", args->resolution, "Implicit scenes: grid cells along the longest side")
+  cmd->add_flag("--influence", args->influence,
+                "Draw each radius of influence as a faint tube or sphere");
+  cmd->add_option("--resolution", args->resolution,
+                  "Implicit scenes: grid cells along the longest side")
       ->capture_default_str()
       ->check(CLI::Range(2, 512));
   cmd->callback([args, &global] { run_render(*args, global); });

@@ -28,9 +28,9 @@ struct PictureObject {
 /// errors and fold warnings included), or an implicit scene (.json with a top-level "field"),
 /// polygonised in field mode at `resolution` cells along its longest side.
 /// \throw InputError / Error as read_mesh, read_scene, polygonize.
-PictureObject load_picture_object(const Rig& rig, const std::string& rig_path, const std::string& input,
-                                  int resolution, bool with_undeformed, const GlobalOptions& global,
-                                  ProgressPrinter& progress);
+PictureObject load_picture_object(const Rig& rig, const std::string& rig_path,
+                                  const std::string& input, int resolution, bool with_undeformed,
+                                  const GlobalOptions& global, ProgressPrinter& progress);
 
 struct PictureOptions {
   render::RenderOptions render;

@@ -12,7 +12,8 @@ constexpr std::chrono::milliseconds kShowAfter{700};
 }  // namespace
 
 ProgressPrinter::ProgressPrinter(const GlobalOptions& global)
-    : enabled_(!global.quiet && isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {}
+    : enabled_(!global.quiet && isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()) {}
 
 ProgressPrinter::~ProgressPrinter() { clear(); }
 

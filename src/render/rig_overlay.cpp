@@ -12,7 +12,8 @@ namespace {
 
 PointMatrix to_matrix(const std::vector<Vec3>& points) {
   PointMatrix m(static_cast<Eigen::Index>(points.size()), 3);
-  for (std::size_t i = 0; i < points.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    m.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
   return m;
 }
 
@@ -25,9 +26,11 @@ constexpr double kInfluenceOpacity = 0.14;
 void add_curve_pair(const Curve& reference, const Curve& deformed, double radius,
                     const RigOverlayOptions& options, Scene& scene, std::vector<Polyline>& on_top) {
   PointMatrix rest = sample_curve(reference, options.samples_per_span);
-  if (options.influence) scene.influences.push_back({rest, radius, palette::influence, kInfluenceOpacity});
+  if (options.influence)
+    scene.influences.push_back({rest, radius, palette::influence, kInfluenceOpacity});
   if (options.reference) scene.polylines.push_back(reference_curve(std::move(rest)));
-  if (options.deformed) on_top.push_back(deformed_curve(sample_curve(deformed, options.samples_per_span)));
+  if (options.deformed)
+    on_top.push_back(deformed_curve(sample_curve(deformed, options.samples_per_span)));
 }
 
 void add_surface_pair(const SurfaceDeformer& s, const RigOverlayOptions& options, Scene& scene,
@@ -87,7 +90,8 @@ void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
 }  // namespace
 
 PointMatrix sample_curve(const Curve& curve, int samples_per_span) {
-  if (samples_per_span < 2) throw std::invalid_argument("sample_curve: samples_per_span must be >= 2");
+  if (samples_per_span < 2)
+    throw std::invalid_argument("sample_curve: samples_per_span must be >= 2");
   std::vector<Vec3> points;
   const std::vector<BezierSpan>& spans = curve.spans();
   for (std::size_t s = 0; s < spans.size(); ++s) {
@@ -104,7 +108,8 @@ PointMatrix sample_curve(const Curve& curve, int samples_per_span) {
 }
 
 std::vector<PointMatrix> sample_surface_lines(const Surface& surface, int lines, int samples) {
-  if (lines < 0 || samples < 2) throw std::invalid_argument("sample_surface_lines: needs lines >= 0 and samples >= 2");
+  if (lines < 0 || samples < 2)
+    throw std::invalid_argument("sample_surface_lines: needs lines >= 0 and samples >= 2");
   std::vector<PointMatrix> out;
   for (const BezierPatch& patch : surface.patches()) {
     for (int k = 0; k <= lines + 1; ++k) {
@@ -124,7 +129,8 @@ std::vector<PointMatrix> sample_surface_lines(const Surface& surface, int lines,
 
 void add_rig_overlay(const Rig& rig, const RigOverlayOptions& options, Scene& scene) {
   if (options.samples_per_span < 2 || options.surface_lines < 0)
-    throw std::invalid_argument("add_rig_overlay: needs samples_per_span >= 2 and surface_lines >= 0");
+    throw std::invalid_argument(
+        "add_rig_overlay: needs samples_per_span >= 2 and surface_lines >= 0");
   std::vector<Polyline> curves_on_top;
   std::vector<PointMarkers> points_on_top;
   collect(rig, options, scene, curves_on_top, points_on_top);

@@ -82,21 +82,22 @@ TEST(CliDemoTest, writes_every_file_and_the_rigs_reproduce_the_meshes) {
   // The written rig on the written input gives the written mesh, byte for byte.
   for (const MeshItem& item : kMeshItems) {
     const std::string redo = (dir / (std::string(item.name) + "_again.obj")).string();
-    const auto d = run_cli("deform " + q(out / (std::string(item.name) + ".json")) + " " + q(out / item.input) +
-                           " " + q(redo));
+    const auto d = run_cli("deform " + q(out / (std::string(item.name) + ".json")) + " " +
+                           q(out / item.input) + " " + q(redo));
     ASSERT_EQ(d.exit_code, 0) << item.name << ": " << d.err;
     EXPECT_TRUE(read_text(redo) == read_text(out / (std::string(item.name) + ".obj"))) << item.name;
   }
   // `warpkit render` with the README's options draws the demo's picture, pixel for pixel.
   const std::string again = (dir / "sphere_wire_again.png").string();
-  const auto w = run_cli("render " + q(out / "sphere_wire.json") + " " + q(out / "sphere.obj") + " " + q(again) +
-                         " --view 20,15 --size 120x120 --compare");
+  const auto w = run_cli("render " + q(out / "sphere_wire.json") + " " + q(out / "sphere.obj") +
+                         " " + q(again) + " --view 20,15 --size 120x120 --compare");
   ASSERT_EQ(w.exit_code, 0) << w.err;
-  EXPECT_TRUE(render::read_png(again).rgba == render::read_png((out / "sphere_wire.png").string()).rgba);
+  EXPECT_TRUE(render::read_png(again).rgba ==
+              render::read_png((out / "sphere_wire.png").string()).rgba);
 
   const std::string redo = (dir / "implicit_again.obj").string();
-  const auto p = run_cli("polygonize " + q(out / "implicit_twist.json") + " " + q(out / "implicit_scene.json") +
-                         " " + q(redo) + " --resolution 96");
+  const auto p = run_cli("polygonize " + q(out / "implicit_twist.json") + " " +
+                         q(out / "implicit_scene.json") + " " + q(redo) + " --resolution 96");
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_TRUE(read_text(redo) == read_text(out / "implicit_twist.obj"));
 }
@@ -129,7 +130,8 @@ TEST_F(CliRenderTest, writes_a_png_of_the_requested_size) {
 }
 
 TEST_F(CliRenderTest, compare_doubles_the_width) {
-  const auto r = run_cli(args("rig.json", "both.png") + " --size 96x64 --compare --wire-frame --influence");
+  const auto r =
+      run_cli(args("rig.json", "both.png") + " --size 96x64 --compare --wire-frame --influence");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const render::Image image = render::read_png((dir_ / "both.png").string());
   EXPECT_EQ(image.width, 192);
@@ -137,12 +139,15 @@ TEST_F(CliRenderTest, compare_doubles_the_width) {
 }
 
 TEST_F(CliRenderTest, bad_rig_is_one_line_exit_1_and_no_png) {
-  write_text(dir_ / "bad.json", R"({"deformers": [{"type": "twist", "axis": "z", "rate": "fast"}]})");
+  write_text(dir_ / "bad.json",
+             R"({"deformers": [{"type": "twist", "axis": "z", "rate": "fast"}]})");
   const auto r = run_cli(args("bad.json", "bad.png") + " --size 32x24");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, (dir_ / "bad.json").string() + ": deformers[0].rate: expected a number, got \"fast\"\n");
+  EXPECT_EQ(r.err, (dir_ / "bad.json").string() +
+                       ": deformers[0].rate: expected a number, got \"fast\"\n");
   EXPECT_FALSE(std::filesystem::exists(dir_ / "bad.png"));
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir_.path()), {}), 3) << "no temporary left";
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir_.path()), {}), 3)
+      << "no temporary left";
 }
 
 TEST_F(CliRenderTest, bad_size_or_view_is_a_usage_error) {
@@ -153,7 +158,8 @@ TEST_F(CliRenderTest, bad_size_or_view_is_a_usage_error) {
 }
 
 TEST_F(CliRenderTest, missing_input_is_exit_1) {
-  const auto r = run_cli("render " + q(dir_ / "rig.json") + " " + q(dir_ / "none.obj") + " " + q(dir_ / "y.png"));
+  const auto r = run_cli("render " + q(dir_ / "rig.json") + " " + q(dir_ / "none.obj") + " " +
+                         q(dir_ / "y.png"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, (dir_ / "none.obj").string() + ": cannot open: No such file or directory\n");
   EXPECT_FALSE(std::filesystem::exists(dir_ / "y.png"));

@@ -31,10 +31,13 @@ const char* const kRig = R"({"deformers": [
    "radius": [0.6, 0.3]}
 ]})";
 
-bool same_colour(const Colour& a, const Colour& b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+bool same_colour(const Colour& a, const Colour& b) {
+  return a.r == b.r && a.g == b.g && a.b == b.b;
+}
 
 TEST(RigOverlayTest, sample_curve_follows_the_curve_span_by_span) {
-  const Curve curve = Curve::bspline(3, {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(2, -1, 1), Vec3(3, 0, 0), Vec3(4, 1, 2)});
+  const Curve curve = Curve::bspline(
+      3, {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(2, -1, 1), Vec3(3, 0, 0), Vec3(4, 1, 2)});
   const int n = 9;
   const PointMatrix samples = sample_curve(curve, n);
   const std::size_t spans = curve.spans().size();
@@ -45,7 +48,8 @@ TEST(RigOverlayTest, sample_curve_follows_the_curve_span_by_span) {
       const BezierSpan& span = curve.spans()[s];
       const Vec3 expected = curve.point(span.begin + (span.end - span.begin) * i / (n - 1));
       const Eigen::Index row = static_cast<Eigen::Index>(s * (n - 1) + i);
-      EXPECT_LT((samples.row(row).transpose() - expected).norm(), kSampleTolerance) << "sample " << row;
+      EXPECT_LT((samples.row(row).transpose() - expected).norm(), kSampleTolerance)
+          << "sample " << row;
     }
   EXPECT_THROW(sample_curve(curve, 1), std::invalid_argument);
 }
@@ -78,8 +82,10 @@ TEST(RigOverlayTest, every_local_deformer_is_drawn_reference_grey_deformed_orang
     EXPECT_TRUE(same_colour(scene.polylines[i].colour, palette::deformed)) << "polyline " << i;
     const Curve& w = wires->wire(i - 4).deformed;
     const PointMatrix& p = scene.polylines[i].points;
-    EXPECT_LT((p.row(0).transpose() - w.point(w.begin())).norm(), kSampleTolerance) << "polyline " << i;
-    EXPECT_LT((p.row(p.rows() - 1).transpose() - w.point(w.end())).norm(), kSampleTolerance) << "polyline " << i;
+    EXPECT_LT((p.row(0).transpose() - w.point(w.begin())).norm(), kSampleTolerance)
+        << "polyline " << i;
+    EXPECT_LT((p.row(p.rows() - 1).transpose() - w.point(w.end())).norm(), kSampleTolerance)
+        << "polyline " << i;
   }
   EXPECT_TRUE(same_colour(scene.points[0].colour, palette::reference));
   EXPECT_TRUE(same_colour(scene.points[1].colour, palette::deformed));
@@ -96,7 +102,8 @@ TEST(RigOverlayTest, influence_regions_carry_each_radius) {
   add_rig_overlay(rig, options, scene);
   ASSERT_EQ(scene.influences.size(), 4u);  // two wires, two points
   const double radii[] = {0.5, 0.4, 0.6, 0.3};
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(scene.influences[i].radius, radii[i]) << "region " << i;
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(scene.influences[i].radius, radii[i]) << "region " << i;
   EXPECT_EQ(scene.influences[2].centerline.rows(), 1);
   // Without deformed elements nothing orange is drawn and no joining segments.
   EXPECT_EQ(scene.polylines.size(), 2u);
@@ -105,7 +112,8 @@ TEST(RigOverlayTest, influence_regions_carry_each_radius) {
 }
 
 TEST(RigOverlayTest, global_warps_draw_nothing) {
-  const Rig rig = parse_rig(R"({"deformers": [{"type": "bend", "axis": "y", "toward": "x", "rate": 0.5}]})", "r.json");
+  const Rig rig = parse_rig(
+      R"({"deformers": [{"type": "bend", "axis": "y", "toward": "x", "rate": 0.5}]})", "r.json");
   Scene scene;
   add_rig_overlay(rig, {}, scene);
   EXPECT_TRUE(scene.polylines.empty() && scene.points.empty() && scene.influences.empty());
@@ -123,7 +131,8 @@ TEST(RigOverlayTest, surface_lines_lie_on_the_surface) {
   const BezierPatch& patch = surface.patches()[0];
   for (int i = 0; i < samples; ++i) {
     const double u = patch.u0 + (patch.u1 - patch.u0) * i / (samples - 1);
-    EXPECT_LT((out[0].row(i).transpose() - surface.point(u, patch.v0)).norm(), 1e-12) << "sample " << i;
+    EXPECT_LT((out[0].row(i).transpose() - surface.point(u, patch.v0)).norm(), 1e-12)
+        << "sample " << i;
   }
 }
 

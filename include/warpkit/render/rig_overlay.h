@@ -15,11 +15,12 @@
 namespace warpkit::render {
 
 struct RigOverlayOptions {
-  bool reference = true;   ///< draw the reference curves, points and surface lines (grey)
-  bool deformed = true;    ///< draw the deformed ones (orange)
-  bool influence = false;  ///< faint tubes / spheres of each radius of influence around the reference
+  bool reference = true;  ///< draw the reference curves, points and surface lines (grey)
+  bool deformed = true;   ///< draw the deformed ones (orange)
+  bool influence =
+      false;  ///< faint tubes / spheres of each radius of influence around the reference
   int samples_per_span = 32;  ///< polyline points per curved Bézier span, ≥ 2 (straight spans: 2)
-  int surface_lines = 3;      ///< iso-parameter lines per patch and direction between its edges, ≥ 0
+  int surface_lines = 3;  ///< iso-parameter lines per patch and direction between its edges, ≥ 0
 };
 
 /// `samples_per_span` points per Bézier span of `curve` (2 for degree-1 spans), spans joined
