@@ -2,6 +2,7 @@
 #if WARPKIT_HAS_RENDER
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -163,6 +164,27 @@ TEST_F(CliRenderTest, missing_input_is_exit_1) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, (dir_ / "none.obj").string() + ": cannot open: No such file or directory\n");
   EXPECT_FALSE(std::filesystem::exists(dir_ / "y.png"));
+}
+
+TEST_F(CliRenderTest, implicit_scene_is_polygonised_and_drawn) {
+  write_text(dir_ / "twist.json",
+             R"({"deformers": [{"type": "twist", "axis": "y", "rate": 0.8}]})");
+  write_text(dir_ / "scene.json",
+             R"({"field": {"type": "box", "center": [0, 0, 0], "size": [0.6, 2, 0.6]}})");
+  const std::string base = "render " + q(dir_ / "twist.json") + " " + q(dir_ / "scene.json") + " ";
+  const auto r = run_cli(base + q(dir_ / "box.png") + " --size 64x64 --resolution 16 --compare");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const render::Image image = render::read_png((dir_ / "box.png").string());
+  EXPECT_EQ(image.width, 128);
+  EXPECT_GT(object_share(image), kMinObjectShare / 2);  // two thin bars in a wide picture
+  // A scene file without "field" is refused by the scene reader, with its JSON path.
+  write_text(dir_ / "empty.json", R"({"fields": {}})");
+  const auto bad = run_cli("render " + q(dir_ / "twist.json") + " " + q(dir_ / "empty.json") + " " +
+                           q(dir_ / "none.png"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_EQ(bad.err.rfind((dir_ / "empty.json").string() + ": ", 0), 0u) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "none.png"));
 }
 
 }  // namespace
