@@ -40,8 +40,8 @@ TriangleMesh polygonize_scene(const Scene& scene, const std::shared_ptr<const Ri
 }
 
 /// A CLI11 validator from one of render.h's text parsers.
-template <typename Parse>
-CLI::Validator text_check(const char* name, Parse parse) {
+CLI::Validator text_check(const char* name,
+                          void (*parse)(const std::string&, render::RenderOptions&)) {
   return CLI::Validator(
       [parse](std::string& text) {
         render::RenderOptions scratch;
