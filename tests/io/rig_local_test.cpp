@@ -2,6 +2,8 @@
 // text, and the catalogue of malformed fields with the exact message each must produce.
 #include <gtest/gtest.h>
 
+#include "warpkit/io/rig.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -145,14 +147,12 @@ TEST(RigLocalTest, surface_error_catalogue) {
     EXPECT_EQ(error_of(cases[i].first), cases[i].second) << "case " << i;
 }
 
-// The JSON examples of the docs parse and build (docs cannot drift from the parser). The lead
-// merges docs/rig-format-local.md into docs/rig-format.md: either file is read.
+// The deformer examples in docs/rig-format.md parse and build (docs cannot drift from the parser).
 TEST(RigLocalTest, docs_examples_parse) {
   const std::string data = WARPKIT_TEST_DATA;  // <root>/tests/data, which need not exist
   const std::string docs = data.substr(0, data.rfind("/tests/data")) + "/docs/";
-  std::ifstream in(docs + "rig-format-local.md");
-  if (!in) in.open(docs + "rig-format.md");
-  ASSERT_TRUE(in) << "docs/rig-format-local.md or docs/rig-format.md not found";
+  std::ifstream in(docs + "rig-format.md");
+  ASSERT_TRUE(in) << "docs/rig-format.md not found";
   std::stringstream text;
   text << in.rdbuf();
   const std::string all = text.str();
@@ -161,15 +161,14 @@ TEST(RigLocalTest, docs_examples_parse) {
        at = all.find("```json\n", at + 1)) {
     const std::size_t begin = at + 8, end = all.find("```", begin);
     const std::string block = all.substr(begin, end - begin);
-    for (const char* type : {"\"wires\"", "\"points\"", "\"surface\""}) {
+    for (const char* type : {"\"wires\"", "\"points\"", "\"surface\"", "\"twist\"", "\"taper\"", "\"bend\"", "\"shear\""}) {
       if (block.find(std::string("{\"type\": ") + type) != 0) continue;
-      std::shared_ptr<const Warp> w;
-      EXPECT_NO_THROW(w = parse(block)) << block;
-      EXPECT_TRUE(w) << block;
+      EXPECT_NO_THROW(EXPECT_EQ(parse_rig("{\"deformers\": [" + block + "]}", "rig-format.md").warps().size(), 1u))
+          << block;
       ++parsed;
     }
   }
-  EXPECT_EQ(parsed, 3);
+  EXPECT_EQ(parsed, 7);  // one example per deformer type
 }
 
 // The benchmark rig (bench/data/wires_1m.json, written by warpkit_wires_bench --write) parses.
