@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan) and runs each for FUZZ_SECONDS (default 30)
 # on its seed corpus in tests/fuzz/corpus/<target>/. New findings go to build/fuzz/findings/;
-# every crash found must become a regression test (tests/<group>/*_regression_test.cpp).
+# every crash found must become a regression test, and its input goes into the seed corpus.
+# FUZZ_SECONDS=0 only replays the seed corpora (deterministic; what CI runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 WARPKIT_FUZZ=1 ./scripts/install-deps.sh
@@ -17,7 +18,8 @@ for target in build/fuzz/tests/fuzz/fuzz_*; do
   name=$(basename "$target"); corpus_name=${name#fuzz_}
   work=build/fuzz/corpus/$corpus_name; mkdir -p "$work"
   echo "fuzz: $name for ${seconds}s" >&2
-  if ! "$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  if [ "$seconds" = 0 ]; then limit=(-runs=0); else limit=(-max_total_time="$seconds"); fi
+  if ! "$target" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
        -artifact_prefix=build/fuzz/findings/"$name"- "$work" tests/fuzz/corpus/"$corpus_name" \
        >build/fuzz/"$name".log 2>&1; then
     echo "fuzz: $name FOUND A PROBLEM, see build/fuzz/$name.log and build/fuzz/findings/" >&2
