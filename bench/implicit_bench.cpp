@@ -2,6 +2,8 @@
 // mode). Run: build/bench/warpkit_implicit_bench
 #include <benchmark/benchmark.h>
 
+#include "warpkit/warps/barr.h"
+
 #include <cmath>
 #include <optional>
 #include <random>
@@ -13,25 +15,6 @@ namespace {
 
 using namespace warpkit;
 using namespace warpkit::implicit;
-
-// A twist about z with closed-form inverse (bench-local; warps/barr.h's Twist does the same).
-struct BenchTwist {
-  static constexpr const char* type_name = "bench_twist";
-  double rate = 1.0;
-  Vec3 apply(const Vec3& p) const {
-    const double t = rate * p.z(), c = std::cos(t), s = std::sin(t);
-    return {c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z()};
-  }
-  Mat3 jacobian(const Vec3& p) const {
-    const Vec3 q = apply(p);
-    const double t = rate * p.z(), c = std::cos(t), s = std::sin(t);
-    Mat3 j;
-    j << c, -s, -rate * q.y(), s, c, rate * q.x(), 0, 0, 1;
-    return j;
-  }
-  std::optional<Vec3> inverse(const Vec3& p) const { return BenchTwist{-rate}.apply(p); }
-  DomainReport check_domain(ConstPointsView) const { return {}; }
-};
 
 FieldPtr scene() {
   auto box = std::make_shared<Box>(Vec3::Zero(), Vec3(2, 0.6, 2), 0.1);
@@ -67,7 +50,9 @@ BENCHMARK(BM_polygonize_plain)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)
 
 void BM_polygonize_twisted(benchmark::State& state) {
   const FieldPtr f = scene();
-  auto warp = std::make_shared<MapWarp<BenchTwist>>(BenchTwist{1.2});
+  Twist::Options twist;
+  twist.rate = 1.2;  // about z, unbounded
+  auto warp = std::make_shared<MapWarp<Twist>>(Twist(twist));
   PolygonizeOptions o;
   o.resolution = static_cast<int>(state.range(0));
   o.mode = state.range(1) ? PolygonizeMode::mesh : PolygonizeMode::field;

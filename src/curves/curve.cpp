@@ -5,19 +5,15 @@
 #include <string>
 
 #include "core/number_text.h"
+#include "curves/curve_errors.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) {
-  throw InputError::at_path("<curve>", "", message);
-}
-/// An error about one field of the curve: `<curve>: knots[3]: message`.
-[[noreturn]] void fail_at(const std::string& field, const std::string& message) {
-  throw InputError::at_path("<curve>", field, message);
-}
+using curve_detail::fail;
+using curve_detail::fail_at;
 
 }  // namespace
 

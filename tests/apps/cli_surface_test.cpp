@@ -16,7 +16,7 @@ using test::run_cli;
 using test::TempDir;
 using test::write_text;
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 /// A 4×4 bicubic patch in the x-z plane (one Bézier patch as a B-spline) and a rational Bézier.
 const char* kSurfaces = R"({"surfaces": [

@@ -42,7 +42,7 @@ const char* kCube =
     "v 1 1 1\nv -1 1 1\nvt 0 0\nvn 0 0 -1\ng cube\nusemtl red\nf 1/1/1 4/1/1 3/1/1 2/1/1\nf 5 6 7 8\n"
     "f 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 TEST(CliDeformTest, empty_rig_returns_the_file_byte_for_byte) {
   TempDir dir;

@@ -24,7 +24,7 @@ using test::run_cli;
 using test::TempDir;
 using test::write_text;
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 /// Share of pixels that differ from the background by more than a few levels: the object's
 /// footprint. The background is a vertical gradient, so each pixel is compared with the left

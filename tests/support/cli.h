@@ -45,6 +45,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+/// A path in single quotes, for run_cli argument strings.
+inline std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
 /// Runs `warpkit ARGS` (ARGS already shell-quoted as needed) with stdin from /dev/null.
 inline CliResult run_cli(const std::string& args) {
   TempDir dir;
