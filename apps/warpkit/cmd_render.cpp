@@ -46,7 +46,8 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
                                      "Render IN deformed by RIG to a PNG, the rig drawn over it "
                                      "(reference grey, deformed orange)");
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
-  cmd->add_option("IN", args->input, "Input: mesh (.obj .ply .stl .off) or implicit scene (.json)")
+  cmd->add_option("IN", args->input,
+                  "Input: mesh (.obj .ply .stl .off), surface file or implicit scene (.json)")
       ->required();
   cmd->add_option("OUT", args->output, "Output picture (.png)")->required();
   cmd->add_option("--size", args->size, "Picture size WxH in pixels (--compare: each half)")

@@ -23,8 +23,8 @@ SurfaceMode mode_of(const std::string& name) {
   return SurfaceMode::refit;
 }
 
-/// Errors where a stage is undefined on the points the mode warps (control points, or the
-/// surface sampled on the stats grid), warnings where it folds.
+}  // namespace
+
 void check_surface_domain(const Rig& rig, const Surface& surface, std::size_t index,
                           SurfaceMode mode, int intervals, const std::string& rig_path,
                           const std::string& input, const GlobalOptions& global) {
@@ -64,8 +64,6 @@ void append(TriangleMesh& all, const TriangleMesh& part) {
                              t[1] + static_cast<std::uint32_t>(base),
                              t[2] + static_cast<std::uint32_t>(base)});
 }
-
-}  // namespace
 
 void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args) {
   args.mode_option =

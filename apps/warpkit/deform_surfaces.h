@@ -30,6 +30,16 @@ bool is_surface_file(const std::string& path);
 /// \throw CLI::ValidationError (usage, exit 2) if a surface-only option was given.
 void refuse_surface_options(const SurfaceDeformArgs& args);
 
+/// Errors (InputError naming the rig file and deformers[i]) where a stage is undefined on the
+/// points `mode` warps (control points, or the surface sampled on span_grid(…, intervals)),
+/// warnings where it folds; `index` is the surface's place in `input` (surfaces[index]).
+void check_surface_domain(const Rig& rig, const Surface& surface, std::size_t index,
+                          SurfaceMode mode, int intervals, const std::string& rig_path,
+                          const std::string& input, const GlobalOptions& global);
+
+/// Appends `part`'s vertices (positions, normals, uvs) and triangles to `all`.
+void append(TriangleMesh& all, const TriangleMesh& part);
+
 /// Reads the rig and the surfaces, checks the rig's domain, deforms every surface, writes OUT
 /// (surfaces for .json, else the tessellation) atomically and prints --stats on stdout.
 void deform_surface_file(const std::string& rig_path, const std::string& input,

@@ -1,14 +1,17 @@
 #if WARPKIT_HAS_RENDER
 #include "picture.h"
 
-#include <algorithm>
-#include <cctype>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <vector>
 
+#include "deform_surfaces.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/implicit/polygonize.h"
+#include "warpkit/io/atomic_file.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/scene_json.h"
+#include "warpkit/io/surface_file.h"
 #include "warpkit/mesh/mesh.h"
 
 namespace warpkit::cli {
@@ -18,13 +21,44 @@ namespace {
 /// Vertices from which deforming takes about a second or more (wires: closest points per vertex).
 constexpr std::size_t kLongDeform = 200000;
 
-bool has_json_extension(const std::string& path) {
-  const std::size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos) return false;
-  std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext == "json";
+/// Quads per patch side of a parametric surface's tessellation: smooth shading at picture sizes.
+constexpr int kSurfaceTessellation = 24;
+
+/// Finds whether a JSON text's top-level object has a "field" key (an implicit scene) without
+/// building the document: a SAX pass that stops at the first top-level key named "field".
+/// Malformed text answers false; the surface reader then reports the error with its line.
+class TopLevelFieldKey final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  bool found = false;
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return ++depth_ <= json_depth_limit; }
+  bool key(string_t& name) override {
+    if (depth_ == 1 && name == "field") found = true;
+    return !found;  // stop as soon as it is known
+  }
+  bool end_object() override { return --depth_, true; }
+  bool start_array(std::size_t) override { return ++depth_ <= json_depth_limit; }
+  bool end_array() override { return --depth_, true; }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  /// Deeper documents are left to the readers, which refuse them with a message.
+  static constexpr int json_depth_limit = 64;
+  int depth_ = 0;
+};
+
+bool is_implicit_scene(const std::string& text) {
+  TopLevelFieldKey sax;
+  nlohmann::json::sax_parse(text, &sax);
+  return sax.found;
 }
 
 TriangleMesh polygonize_scene(const Scene& scene, const std::shared_ptr<const Rig>& rig,
@@ -64,13 +98,24 @@ PictureObject load_picture_object(const Rig& rig, const std::string& rig_path,
                                   const std::string& input, int resolution, bool with_undeformed,
                                   const GlobalOptions& global, ProgressPrinter& progress) {
   PictureObject object;
-  if (has_json_extension(input)) {
-    // Parametric-surface files are not read yet: every .json input is an implicit scene, and
-    // read_scene names the file and the missing "field" when it is not one.
-    const Scene scene = read_scene(input);
-    const auto shared = std::make_shared<const Rig>(rig);
-    object.deformed = polygonize_scene(scene, shared, resolution, progress);
-    if (with_undeformed) object.undeformed = polygonize_scene(scene, nullptr, resolution, progress);
+  if (is_surface_file(input)) {
+    const std::string text = read_file(input);
+    if (is_implicit_scene(text)) {
+      const Scene scene = parse_scene(text, input);
+      const auto shared = std::make_shared<const Rig>(rig);
+      object.deformed = polygonize_scene(scene, shared, resolution, progress);
+      if (with_undeformed)
+        object.undeformed = polygonize_scene(scene, nullptr, resolution, progress);
+      return object;
+    }
+    // A parametric-surface file: the exactly warped tessellation, as `warpkit deform --mode exact`.
+    const std::vector<Surface> surfaces = parse_surfaces(text, input);
+    for (std::size_t i = 0; i < surfaces.size(); ++i) {
+      check_surface_domain(rig, surfaces[i], i, SurfaceMode::exact, kSurfaceTessellation, rig_path,
+                           input, global);
+      append(object.deformed, tessellate_warped(surfaces[i], rig, kSurfaceTessellation));
+      if (with_undeformed) append(object.undeformed, tessellate(surfaces[i], kSurfaceTessellation));
+    }
     return object;
   }
   Mesh mesh = read_mesh(input);

@@ -24,10 +24,11 @@ struct PictureObject {
   TriangleMesh deformed;
 };
 
-/// Reads `input`: a mesh (.obj .ply .stl .off), deformed by `rig` as `warpkit deform` does (domain
-/// errors and fold warnings included), or an implicit scene (.json with a top-level "field"),
-/// polygonised in field mode at `resolution` cells along its longest side.
-/// \throw InputError / Error as read_mesh, read_scene, polygonize.
+/// Reads `input`: a mesh (.obj .ply .stl .off), deformed by `rig` as `warpkit deform` does
+/// (domain errors and fold warnings included); an implicit scene (.json whose top-level object
+/// has "field"), polygonised in field mode at `resolution` cells along its longest side; or a
+/// parametric-surface file (any other .json), tessellated and exactly warped.
+/// \throw InputError / Error as read_mesh, parse_scene, parse_surfaces, polygonize.
 PictureObject load_picture_object(const Rig& rig, const std::string& rig_path,
                                   const std::string& input, int resolution, bool with_undeformed,
                                   const GlobalOptions& global, ProgressPrinter& progress);

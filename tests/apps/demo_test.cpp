@@ -177,7 +177,7 @@ TEST_F(CliRenderTest, implicit_scene_is_polygonised_and_drawn) {
   const render::Image image = render::read_png((dir_ / "box.png").string());
   EXPECT_EQ(image.width, 128);
   EXPECT_GT(object_share(image), kMinObjectShare / 2);  // two thin bars in a wide picture
-  // A scene file without "field" is refused by the scene reader, with its JSON path.
+  // A .json without "field" is read as a surface file, and refused by that reader.
   write_text(dir_ / "empty.json", R"({"fields": {}})");
   const auto bad = run_cli("render " + q(dir_ / "twist.json") + " " + q(dir_ / "empty.json") + " " +
                            q(dir_ / "none.png"));
@@ -185,6 +185,27 @@ TEST_F(CliRenderTest, implicit_scene_is_polygonised_and_drawn) {
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
   EXPECT_EQ(bad.err.rfind((dir_ / "empty.json").string() + ": ", 0), 0u) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "none.png"));
+}
+
+TEST_F(CliRenderTest, surface_file_is_tessellated_and_drawn) {
+  write_text(dir_ / "lift.json", R"({"deformers": [{"type": "taper", "axis": "x", "rate": 0.2}]})");
+  write_text(dir_ / "patch.json", R"({"surfaces": [{"type": "bezier_surface", "size": [2, 3],
+    "points": [[0, 0, 0], [0, 1, 0], [0, 2, 0], [1, 0, 0], [1, 1, 1], [1, 2, 0]]}]})");
+  const auto r = run_cli("render " + q(dir_ / "lift.json") + " " + q(dir_ / "patch.json") + " " +
+                         q(dir_ / "patch.png") + " --size 64x48 --compare");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const render::Image image = render::read_png((dir_ / "patch.png").string());
+  EXPECT_EQ(image.width, 128);
+  EXPECT_GT(object_share(image), kMinObjectShare / 2);  // two patches in a wide picture
+  // A bad surface is the surface reader's one line, with the JSON path.
+  write_text(dir_ / "flat.json", R"({"surfaces": [{"type": "bezier_surface", "size": [2, 2],
+    "points": [[0, 0, 0]]}]})");
+  const auto bad = run_cli("render " + q(dir_ / "lift.json") + " " + q(dir_ / "flat.json") + " " +
+                           q(dir_ / "flat.png"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_EQ(bad.err.rfind((dir_ / "flat.json").string() + ": surfaces[0]", 0), 0u) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "flat.png"));
 }
 
 }  // namespace
