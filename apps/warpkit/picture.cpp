@@ -98,7 +98,7 @@ PictureObject load_picture_object(const Rig& rig, const std::string& rig_path,
                                   const std::string& input, int resolution, bool with_undeformed,
                                   const GlobalOptions& global, ProgressPrinter& progress) {
   PictureObject object;
-  if (is_surface_file(input)) {
+  if (is_surface_file(input)) {  // any .json: an implicit scene or a parametric-surface file
     const std::string text = read_file(input);
     if (is_implicit_scene(text)) {
       const Scene scene = parse_scene(text, input);
