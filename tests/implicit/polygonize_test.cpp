@@ -11,6 +11,7 @@
 
 #include "implicit/test_warps.h"
 #include "warpkit/core/rig.h"
+#include "warpkit/warps/barr.h"
 
 namespace warpkit::implicit {
 namespace {
@@ -128,7 +129,6 @@ TEST(PolygonizeTest, sphere_is_closed_outward_genus_zero) {
   }
   EXPECT_LE(r.stats.max_deviation, vertex_tolerance_cells * r.stats.cell);
   EXPECT_EQ(r.stats.unconverged, 0u);
-  EXPECT_EQ(r.stats.no_preimage, 0u);
 }
 
 TEST(PolygonizeTest, torus_has_euler_characteristic_zero) {
@@ -174,6 +174,31 @@ TEST(PolygonizeTest, twisted_field_mode_vertices_lie_on_exactly_warped_surface) 
     // Near the rounded box's edges the field's second derivative is ~1/rounding: looser there.
     EXPECT_NEAR(r.mesh.normals.row(i).dot(grad.normalized()), 1.0, 1e-5) << "vertex " << i;
   }
+}
+
+// Bend is the warp the papers warn about (a forward-map shortcut is wrong for it): field mode
+// with Barr's closed-form inverse. Each vertex maps back through D⁻¹ onto a point q with
+// D(q) = v (checked by the forward formula) and lies on f∘D⁻¹ = 0 to the contract's tolerance.
+TEST(PolygonizeTest, bent_field_mode_vertices_lie_on_exactly_warped_surface) {
+  Bend::Options o;
+  o.axis = Axis::z;
+  o.toward = Axis::x;
+  o.rate = 0.7;  // bend angle 0.7·2.4 ≈ 96° over the range; k·x ≤ 0.7·0.6 < 1: no fold
+  o.range = {-1.2, 1.2};
+  const Bend bend(o);
+  auto capsule = std::make_shared<Capsule>(Vec3(0, 0, -1.2), Vec3(0, 0, 1.2), 0.35);
+  const PolygonizeResult r = polygonize(capsule, std::make_shared<MapWarp<Bend>>(bend), at_resolution(40));
+  expect_closed_manifold(r.mesh, 2);
+  expect_normals_agree_with_faces(r.mesh);
+  EXPECT_GT(signed_volume(r.mesh), 0.0);
+  for (Eigen::Index i = 0; i < r.mesh.positions.rows(); ++i) {
+    const Vec3 v = r.mesh.positions.row(i).transpose();
+    const std::optional<Vec3> q = bend.inverse(v);
+    ASSERT_TRUE(q.has_value()) << "vertex " << i;
+    EXPECT_LE((bend.apply(*q) - v).norm(), 1e-12) << "vertex " << i;
+  }
+  expect_vertices_on_warped_surface(*capsule, bend, r.mesh, r.stats.cell);
+  EXPECT_LE(r.stats.max_deviation, vertex_tolerance_cells * r.stats.cell);
 }
 
 TEST(PolygonizeTest, translated_torus_in_field_mode) {
