@@ -23,6 +23,9 @@ add_dependencies(warpkit_tests warpkit_cli)
 gtest_discover_tests(warpkit_tests DISCOVERY_TIMEOUT 60)
 
 # find_package(warpkit) from an installed tree works (issue 2: exported package config).
-add_test(NAME package.find_package_after_install
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)
+# Not in sanitizer builds: the consumer is built without the sanitizer runtime.
+if(NOT WARPKIT_SANITIZE)
+  add_test(NAME package.find_package_after_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)
+endif()
