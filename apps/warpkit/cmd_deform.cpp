@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "refine_options.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
@@ -53,11 +54,14 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
   cmd->add_option("IN", args->input, "Input mesh: .obj .ply .stl .off")->required();
   cmd->add_option("OUT", args->output, "Output mesh: .obj .ply .stl .off")->required();
-  cmd->callback([args, &global]() {
+  auto refine = std::make_shared<RefineArgs>();
+  add_refine_options(cmd, *refine);
+  cmd->callback([args, refine, &global]() {
     refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
     const Rig rig = read_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
     check_rig_domain(rig, mesh, args->rig, global);
+    refine_for_deform(mesh, rig, *refine, global);
     deform_mesh(mesh, rig);
     write_mesh(mesh, args->output);
   });

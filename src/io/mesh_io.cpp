@@ -140,6 +140,18 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
 bool lossless_path(const Mesh& mesh, MeshFormat target) {
   if (!mesh.source || mesh.source->format != target) return false;
   const MeshSource& s = *mesh.source;
+  if (!mesh.face_origin.empty()) {
+    // A refined mesh (refine.h): OBJ puts each face's pieces where it was; the other formats
+    // get a fresh file (with the loss checks).
+    if (target != MeshFormat::obj || mesh.face_origin.size() != mesh.face_count()) return false;
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+      if (mesh.face_origin[f] != (f == 0 ? 0 : mesh.face_origin[f - 1]) &&
+          mesh.face_origin[f] != (f == 0 ? 0 : mesh.face_origin[f - 1] + 1))
+        return false;  // every file face, in order, each with its pieces
+    if (mesh.face_count() > 0 && mesh.face_origin.back() + 1 != s.face_count) return false;
+    return mesh.positions.size() >= s.position_values && mesh.normals.size() >= s.normal_values &&
+           mesh.uv_count() >= s.uv_count;
+  }
   // OBJ may have gained split normals (appended, with the corners re-pointed to them).
   const bool normals_ok = target == MeshFormat::obj
                               ? mesh.normals.size() == s.normal_values ||

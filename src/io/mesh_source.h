@@ -63,6 +63,8 @@ struct MeshSource {
   // OBJ: where split normals are inserted (after the last vn line), the line ending to use,
   // and the faces that name normals by relative (negative) index after that point.
   std::size_t normal_insert_at = 0;
+  std::size_t vertex_insert_at = 0;  ///< OBJ: after the last `v` line (refined meshes' new vertices)
+  std::size_t uv_insert_at = 0;      ///< OBJ: after the last `vt` line (refined meshes' new uvs)
   std::string eol = "\n";
   std::vector<std::uint32_t> relative_normal_faces;
 

@@ -53,8 +53,10 @@ class ObjParser {
       const std::size_t record = reader.offset(line.begin);
       if (key == "v") {
         vertex(ke, line.end, record);
+        source_.vertex_insert_at = reader.offset(reader.position());
       } else if (key == "vt") {
         texture_coordinate(ke, line.end);
+        source_.uv_insert_at = reader.offset(reader.position());
       } else if (key == "vn") {
         normal(ke, line.end, record);
         source_.normal_insert_at = reader.offset(reader.position());
@@ -314,12 +316,33 @@ class ObjParser {
 
 /// A place in the file where the writer changes something, in file order.
 struct Edit {
-  enum Kind : std::uint8_t { insert_normals, vertex, normal, face };
+  enum Kind : std::uint8_t { insert_vertices, insert_uvs, insert_normals, vertex, normal, face, face_replace };
   std::size_t offset;
   Kind kind;
-  std::uint32_t index;
+  std::uint32_t index;  ///< vertex, normal, or file face
   bool operator<(const Edit& o) const { return offset != o.offset ? offset < o.offset : kind < o.kind; }
 };
+
+/// Appends face `f` of `mesh` as an `f` statement with absolute 1-based indices.
+void append_face_line(std::string& out, const Mesh& mesh, std::size_t f) {
+  out += 'f';
+  for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+    const std::uint32_t vt = mesh.corner_uvs.empty() ? kNoIndex : mesh.corner_uvs[c];
+    const std::uint32_t vn = mesh.corner_normals.empty() ? kNoIndex : mesh.corner_normals[c];
+    out += ' ';
+    out += std::to_string(mesh.corner_positions[c] + 1ULL);
+    if (vt != kNoIndex || vn != kNoIndex) out += '/';
+    if (vt != kNoIndex) out += std::to_string(vt + 1ULL);
+    if (vn != kNoIndex) out += '/' + std::to_string(vn + 1ULL);
+  }
+}
+
+/// Whether the statement at `record` names something by a relative (negative) index.
+bool has_relative_index(const std::string& bytes, std::size_t record) {
+  for (std::size_t i = record; i < bytes.size() && bytes[i] != '\n' && bytes[i] != '#'; ++i)
+    if (bytes[i] == '-') return true;
+  return false;
+}
 
 }  // namespace
 
@@ -328,48 +351,101 @@ void parse_obj(Mesh& mesh, MeshSource& source) { ObjParser(mesh, source).run(); 
 std::string write_obj_lossless(const Mesh& mesh) {
   const MeshSource& s = *mesh.source;
   const std::string& bytes = s.bytes;
+  const std::size_t original_vertices = s.position_values / 3;
   const std::size_t original_normals = s.normals.size() / 3;
   const std::size_t added = mesh.normal_count() - original_normals;
+  const std::size_t added_vertices = mesh.vertex_count() - original_vertices;
+  const std::size_t added_uvs = mesh.uv_count() - s.uv_count;
+  const bool refined = !mesh.face_origin.empty();
+
+  // Output faces of file face f: [first[f], first[f + 1]) (one to one unless refined).
+  std::vector<std::uint32_t> first;
+  if (refined) {
+    first.assign(s.face_count + 1, 0);
+    for (std::uint32_t origin : mesh.face_origin) ++first[origin + 1];
+    for (std::size_t f = 0; f < s.face_count; ++f) first[f + 1] += first[f];
+  }
+  const auto output_face = [&](std::size_t f) { return refined ? first[f] : static_cast<std::uint32_t>(f); };
+  const auto pieces = [&](std::size_t f) { return refined ? first[f + 1] - first[f] : 1u; };
 
   std::vector<Edit> vertex_edits, normal_edits, face_edits;
-  for (std::size_t i = 0; i < mesh.vertex_count(); ++i)
+  for (std::size_t i = 0; i < original_vertices; ++i)
     if (!same_point(&mesh.positions[3 * i], &s.positions[3 * i]))
       vertex_edits.push_back({s.vertex_record[i], Edit::vertex, static_cast<std::uint32_t>(i)});
   for (std::size_t i = 0; i < original_normals; ++i)
     if (!same_point(&mesh.normals[3 * i], &s.normals[3 * i]))
       normal_edits.push_back({s.normal_record[i], Edit::normal, static_cast<std::uint32_t>(i)});
-  if (vertex_edits.empty() && normal_edits.empty() && added == 0) return bytes;
+  if (vertex_edits.empty() && normal_edits.empty() && added == 0 && !refined) return bytes;
 
-  // Corners re-pointed to appended normals, and faces after the insertion point that name
-  // normals relatively (-1 would now mean an inserted one): their normal indices are rewritten.
-  std::vector<std::uint8_t> rewrite;
-  if (added > 0) {
-    rewrite.assign(mesh.face_count(), 0);
-    for (std::size_t f = 0; f < mesh.face_count(); ++f)
-      for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
-        if (mesh.corner_normals[c] != kNoIndex && mesh.corner_normals[c] >= original_normals) rewrite[f] = 1;
-    for (std::uint32_t f : s.relative_normal_faces)
-      if (s.face_record[f] >= s.normal_insert_at) rewrite[f] = 1;
-    for (std::size_t f = 0; f < mesh.face_count(); ++f)
-      if (rewrite[f]) face_edits.push_back({s.face_record[f], Edit::face, static_cast<std::uint32_t>(f)});
+  if (refined && (added_vertices > 0 || added_uvs > 0 || added > 0)) {
+    // Inserted v/vt/vn lines would shift what a later `l` or `p` names relatively.
+    std::size_t from = bytes.size();
+    if (added_vertices > 0) from = std::min(from, s.vertex_insert_at);
+    if (added_uvs > 0) from = std::min(from, s.uv_insert_at);
+    if (added > 0) from = std::min(from, s.normal_insert_at);
+    LineReader reader(std::string_view(bytes).substr(from));
+    Line line;
+    while (reader.next(line)) {
+      const char* p = skip_space(line.begin, line.end);
+      const char* ke = token_end(p, line.end);
+      if ((ke - p == 1 && (*p == 'l' || *p == 'p')) &&
+          has_relative_index(bytes, static_cast<std::size_t>(p - bytes.data())))
+        throw Error("cannot write the refined " + (mesh.source_name.empty() ? std::string("mesh") : mesh.source_name) +
+                    ": a polyline or point statement after the new vertices names vertices by relative index");
+    }
   }
+
+  // File faces written anew (refined into pieces, or naming v/vt relatively after inserted
+  // lines); and untouched ones whose corners were re-pointed to appended (split) normals, or
+  // that name normals relatively after the insertion point: their normal indices are rewritten.
+  std::vector<std::uint8_t> replaced(refined ? s.face_count : 0, 0);
+  for (std::size_t f = 0; f < s.face_count; ++f) {
+    const std::size_t record = s.face_record[f];
+    if (pieces(f) != 1 ||
+        (refined && ((added_vertices > 0 && record >= s.vertex_insert_at) || (added_uvs > 0 && record >= s.uv_insert_at)) &&
+         has_relative_index(bytes, record))) {
+      face_edits.push_back({record, Edit::face_replace, static_cast<std::uint32_t>(f)});
+      replaced[f] = 1;
+      continue;
+    }
+    if (added == 0) continue;
+    bool rewrite = false;
+    const std::uint32_t g = output_face(f);
+    for (std::uint32_t c = mesh.face_offsets[g]; c < mesh.face_offsets[g + 1]; ++c)
+      if (mesh.corner_normals[c] != kNoIndex && mesh.corner_normals[c] >= original_normals) rewrite = true;
+    if (rewrite) face_edits.push_back({record, Edit::face, static_cast<std::uint32_t>(f)});
+  }
+  if (added > 0)
+    for (std::uint32_t f : s.relative_normal_faces)
+      if (s.face_record[f] >= s.normal_insert_at && !(refined && replaced[f])) face_edits.push_back({s.face_record[f], Edit::face, f});
+  if (added > 0) face_edits.push_back(Edit{s.normal_insert_at, Edit::insert_normals, 0});
+  if (added_vertices > 0) face_edits.push_back(Edit{s.vertex_insert_at, Edit::insert_vertices, 0});
+  if (added_uvs > 0) face_edits.push_back(Edit{s.uv_insert_at, Edit::insert_uvs, 0});
+  std::sort(face_edits.begin(), face_edits.end());
+  face_edits.erase(std::unique(face_edits.begin(), face_edits.end(),
+                               [](const Edit& a, const Edit& b) { return a.offset == b.offset && a.kind == b.kind; }),
+                   face_edits.end());
   std::vector<Edit> edits(vertex_edits.size() + normal_edits.size());
   std::merge(vertex_edits.begin(), vertex_edits.end(), normal_edits.begin(), normal_edits.end(), edits.begin());
-  if (added > 0) {
-    face_edits.insert(face_edits.begin(), Edit{s.normal_insert_at, Edit::insert_normals, 0});
-    std::inplace_merge(face_edits.begin(), face_edits.begin() + 1, face_edits.end());
+  {
     std::vector<Edit> all(edits.size() + face_edits.size());
     std::merge(edits.begin(), edits.end(), face_edits.begin(), face_edits.end(), all.begin());
     edits.swap(all);
   }
 
   std::string out;
-  out.reserve(bytes.size() + edits.size() * 16 + added * 64);
+  out.reserve(bytes.size() + edits.size() * 16 + (added + added_vertices) * 64);
   std::size_t cursor = 0;
   static const int kXyz[3] = {1, 2, 3};
   std::string numbers[3];
   std::vector<int> token_indices;
   std::vector<std::string> token_text;
+  // Copies up to an insertion point (starting a line there if the file ends without one).
+  const auto reach = [&](std::size_t offset) {
+    out.append(bytes, cursor, offset - cursor);
+    cursor = offset;
+    if (offset == bytes.size() && !bytes.empty() && bytes.back() != '\n') out += s.eol;
+  };
   for (const Edit& edit : edits) {
     switch (edit.kind) {
       case Edit::vertex:
@@ -387,35 +463,69 @@ std::string write_obj_lossless(const Mesh& mesh) {
         cursor = replace_tokens(bytes, cursor, edit.offset, idx, numbers, n, out);
         break;
       }
+      case Edit::insert_vertices:
       case Edit::insert_normals: {
-        out.append(bytes, cursor, edit.offset - cursor);
-        cursor = edit.offset;
-        if (edit.offset == bytes.size() && !bytes.empty() && bytes.back() != '\n') out += s.eol;
-        for (std::size_t i = original_normals; i < mesh.normal_count(); ++i) {
-          out += "vn ";
-          append_number(out, mesh.normals[3 * i]);
+        reach(edit.offset);
+        const bool vertices = edit.kind == Edit::insert_vertices;
+        const std::vector<double>& values = vertices ? mesh.positions : mesh.normals;
+        for (std::size_t i = vertices ? original_vertices : original_normals; i < values.size() / 3; ++i) {
+          out += vertices ? "v " : "vn ";
+          append_number(out, values[3 * i]);
           out += ' ';
-          append_number(out, mesh.normals[3 * i + 1]);
+          append_number(out, values[3 * i + 1]);
           out += ' ';
-          append_number(out, mesh.normals[3 * i + 2]);
+          append_number(out, values[3 * i + 2]);
           out += s.eol;
         }
         break;
       }
+      case Edit::insert_uvs: {
+        reach(edit.offset);
+        for (std::size_t i = s.uv_count; i < mesh.uv_count(); ++i) {
+          out += "vt ";
+          append_number(out, mesh.uvs[2 * i]);
+          out += ' ';
+          append_number(out, mesh.uvs[2 * i + 1]);
+          out += s.eol;
+        }
+        break;
+      }
+      case Edit::face_replace: {
+        // The statement up to its comment or line end becomes the pieces' lines; a trailing
+        // comment stays on the first of them.
+        out.append(bytes, cursor, edit.offset - cursor);
+        std::size_t end = edit.offset, comment = std::string::npos;
+        while (end < bytes.size() && bytes[end] != '\n') {
+          if (bytes[end] == '#' && comment == std::string::npos) comment = end;
+          ++end;
+        }
+        if (end > edit.offset && bytes[end - 1] == '\r') --end;
+        for (std::uint32_t g = output_face(edit.index), k = 0; k < pieces(edit.index); ++g, ++k) {
+          if (k > 0) out += s.eol;
+          append_face_line(out, mesh, g);
+          if (k == 0 && comment != std::string::npos) {
+            out += ' ';
+            out.append(bytes, comment, (comment < end ? end : comment) - comment);
+          }
+        }
+        cursor = end;
+        break;
+      }
       case Edit::face: {
-        // Token k (1-based after "f") is corner face_offsets[f] + k − 1: keep its v/vt text and
+        // Token k (1-based after "f") is corner face_offsets[g] + k − 1: keep its v/vt text and
         // write the normal index absolutely.
         token_indices.clear();
         token_text.clear();
         const char* b = bytes.data();
         const char* e = b + bytes.size();
         const char* p = token_end(skip_space(b + edit.offset, e), e);  // past "f"
-        const std::uint32_t first = mesh.face_offsets[edit.index];
-        const std::uint32_t corners = mesh.face_offsets[edit.index + 1] - first;
+        const std::uint32_t g = output_face(edit.index);
+        const std::uint32_t start = mesh.face_offsets[g];
+        const std::uint32_t corners = mesh.face_offsets[g + 1] - start;
         for (std::uint32_t k = 0; k < corners; ++k) {
           p = skip_space(p, e);
           const char* te = token_end(p, e);
-          const std::uint32_t vn = mesh.corner_normals[first + k];
+          const std::uint32_t vn = mesh.corner_normals[start + k];
           if (vn != kNoIndex) {
             const char* slash = te;
             while (slash > p && slash[-1] != '/') --slash;

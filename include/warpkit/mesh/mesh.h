@@ -78,6 +78,12 @@ struct Mesh {
   /// refuses to drop them (LossError).
   std::vector<std::string> extra_data;
 
+  /// After refine_for_warp (refine.h): for each face, the index of the face it came from,
+  /// non-decreasing; an original face left untouched is the only face with its index. Empty when
+  /// the faces are those read, one to one. The writers use it to put a refined face's pieces
+  /// where the face was in the file.
+  std::vector<std::uint32_t> face_origin;
+
   /// The file as read (nullptr for a mesh built in code). Shared by copies, never modified.
   std::shared_ptr<const MeshSource> source;
 

@@ -1,0 +1,126 @@
+// Writing refined meshes (refine.h): OBJ keeps every statement in place and puts each face's
+// pieces where it was; PLY, OFF and STL get fresh files with the new counts (or refuse).
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "warpkit/core/errors.h"
+#include "warpkit/core/rig.h"
+#include "warpkit/io/mesh_io.h"
+#include "warpkit/io/rig.h"
+#include "warpkit/mesh/refine.h"
+
+namespace warpkit {
+namespace {
+
+// Faces in z = 0 are not moved by a twist about z (θ = 0 there); the tall face is.
+const char* const kGroups =
+    "# two groups\n"
+    "mtllib m.mtl\n"
+    "v 0 0 0\n"
+    "v 1 0 0\n"
+    "v 1 1 0\n"
+    "v 0 1 0\n"
+    "v 0 0 1\n"
+    "vt 0 0\n"
+    "vt 1 0\n"
+    "vt 1 1\n"
+    "vn 0 0 1\n"
+    "g top\n"
+    "usemtl red\n"
+    "s 1\n"
+    "f 1/1/1 2/2/1 3/3/1\n"
+    "# middle comment\n"
+    "g side\n"
+    "usemtl blue\n"
+    "f 1/1/1 3/3/1 4/1/1 # a quad in all but name\n"
+    "f 1/1 2/2 5/3 # tall\n"
+    "s off\n";
+
+Rig twist() { return parse_rig(R"({"deformers": [{"type": "twist", "axis": "z", "rate": 2}]})", "twist.json"); }
+
+/// The lines of `text` without the v/vt/vn/f ones (what must stay as it was, in order).
+std::string skeleton(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("v ", 0) != 0 && line.rfind("vt ", 0) != 0 && line.rfind("vn ", 0) != 0 && line.rfind("f ", 0) != 0)
+      out += line + "\n";
+  return out;
+}
+
+TEST(RefineIoTest, obj_keeps_statements_in_place_and_pieces_where_the_face_was) {
+  Mesh mesh = parse_mesh(kGroups, MeshFormat::obj, "groups.obj");
+  const Rig rig = twist();
+  const RefineStats stats = refine_for_warp(mesh, rig, {0.01});
+  ASSERT_GT(stats.added_vertices, 0u);
+  deform_mesh(mesh, rig);
+  const std::string out = serialize_mesh(mesh, MeshFormat::obj);
+  EXPECT_EQ(skeleton(out), skeleton(kGroups)) << out;
+  // The untouched faces keep their text; the tall one's pieces follow the quad in group side,
+  // its comment on the first of them; new v lines follow the last v, new vt the last vt.
+  EXPECT_NE(out.find("s 1\nf 1/1/1 2/2/1 3/3/1\n# middle comment\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("usemtl blue\nf 1/1/1 3/3/1 4/1/1 # a quad in all but name\nf "), std::string::npos) << out;
+  EXPECT_NE(out.find(" # tall\nf "), std::string::npos) << out;
+  EXPECT_NE(out.find("\nv 0 0 1\nv "), std::string::npos) << out;
+  EXPECT_NE(out.find("\nvt 1 1\nvt "), std::string::npos) << out;
+  EXPECT_NE(out.find("\ns off\n"), std::string::npos) << out;
+  // It reads back as the refined, deformed mesh.
+  const Mesh back = parse_mesh(out, MeshFormat::obj, "back.obj");
+  EXPECT_EQ(back.positions, mesh.positions);
+  EXPECT_EQ(back.uvs, mesh.uvs);
+  EXPECT_EQ(back.normals, mesh.normals);
+  EXPECT_EQ(back.face_offsets, mesh.face_offsets);
+  EXPECT_EQ(back.corner_positions, mesh.corner_positions);
+  EXPECT_EQ(back.corner_uvs, mesh.corner_uvs);
+  EXPECT_EQ(back.corner_normals, mesh.corner_normals);
+}
+
+TEST(RefineIoTest, obj_rewrites_relative_faces_after_the_new_vertices) {
+  // Vertices and faces interleaved, later faces by relative index: inserting v lines after the
+  // last v would change what -1 means, so those faces are written with absolute indices.
+  const char* const text = "v 0 0 0\nv 1 0 0\nv 0 0 1\nf -3 -2 -1\nv 2 0 0\nv 3 0 0\nv 2 0 1\nf -3 -2 -1\n";
+  Mesh mesh = parse_mesh(text, MeshFormat::obj, "rel.obj");
+  const Rig rig = twist();
+  refine_for_warp(mesh, rig, {0.01});
+  deform_mesh(mesh, rig);
+  const Mesh back = parse_mesh(serialize_mesh(mesh, MeshFormat::obj), MeshFormat::obj, "back.obj");
+  EXPECT_EQ(back.positions, mesh.positions);
+  EXPECT_EQ(back.corner_positions, mesh.corner_positions);
+}
+
+TEST(RefineIoTest, ply_off_and_stl_get_fresh_files_with_the_new_counts) {
+  const Rig rig = twist();
+  Mesh ply = parse_mesh("ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty float x\n"
+                        "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                        "end_header\n0 0 0\n1 0 0\n0 0 1\n3 0 1 2\n",
+                        MeshFormat::ply, "t.ply");
+  refine_for_warp(ply, rig, {0.01});
+  deform_mesh(ply, rig);
+  const std::string ply_text = serialize_mesh(ply, MeshFormat::ply);
+  EXPECT_NE(ply_text.find("comment made by hand\n"), std::string::npos);
+  EXPECT_NE(ply_text.find("element vertex " + std::to_string(ply.vertex_count()) + "\n"), std::string::npos);
+  const Mesh ply_back = parse_mesh(ply_text, MeshFormat::ply, "back.ply");
+  EXPECT_EQ(ply_back.positions, ply.positions);
+  EXPECT_EQ(ply_back.corner_positions, ply.corner_positions);
+
+  Mesh stl = parse_mesh("solid t\nfacet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\n"
+                        "endfacet\nendsolid t\n",
+                        MeshFormat::stl, "t.stl");
+  refine_for_warp(stl, rig, {0.01});
+  deform_mesh(stl, rig);
+  const Mesh stl_back = parse_mesh(serialize_mesh(stl, MeshFormat::stl), MeshFormat::stl, "back.stl");
+  EXPECT_EQ(stl_back.face_count(), stl.face_count());
+  EXPECT_GT(stl_back.face_count(), 1u);
+
+  // What the fresh file cannot hold is refused, not dropped.
+  Mesh extra = parse_mesh("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "property float quality\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "0 0 0 1\n1 0 0 2\n0 0 1 3\n3 0 1 2\n",
+                          MeshFormat::ply, "q.ply");
+  refine_for_warp(extra, rig, {0.01});
+  EXPECT_THROW(serialize_mesh(extra, MeshFormat::ply), LossError);
+}
+
+}  // namespace
+}  // namespace warpkit
