@@ -77,5 +77,21 @@ TEST(RefineCliTest, bad_tolerances_are_usage_errors_and_write_nothing) {
   }
 }
 
+TEST(RefineCliTest, input_errors_are_one_line_exit_1) {
+  Fixture f(kTwist);
+  write_text(f.dir / "in.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 0 1 0 0 1\nf 1 2 3\n");
+  auto r = run_cli(f.args("--refine 0.01"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "cannot refine " + (f.dir / "in.obj").string() +
+                       ": it has vertex colours, which warpkit does not hold in memory and so cannot interpolate\n");
+  EXPECT_FALSE(std::filesystem::exists(f.dir / "out.obj"));
+  write_text(f.dir / "in.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n");
+  r = run_cli(f.args("--refine-rel 0.01"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (f.dir / "in.obj").string() +
+                       ": --refine-rel needs a mesh with a bounding box of non-zero size; use --refine TOL\n");
+  EXPECT_FALSE(std::filesystem::exists(f.dir / "out.obj"));
+}
+
 }  // namespace
 }  // namespace warpkit

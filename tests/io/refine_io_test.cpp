@@ -119,7 +119,12 @@ TEST(RefineIoTest, ply_off_and_stl_get_fresh_files_with_the_new_counts) {
                           "0 0 0 1\n1 0 0 2\n0 0 1 3\n3 0 1 2\n",
                           MeshFormat::ply, "q.ply");
   refine_for_warp(extra, rig, {0.01});
-  EXPECT_THROW(serialize_mesh(extra, MeshFormat::ply), LossError);
+  try {
+    serialize_mesh(extra, MeshFormat::ply);
+    ADD_FAILURE() << "expected LossError";
+  } catch (const LossError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("PLY cannot hold PLY property vertex.quality of q.ply", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace
