@@ -141,9 +141,14 @@ bool lossless_path(const Mesh& mesh, MeshFormat target) {
   if (!mesh.source || mesh.source->format != target) return false;
   const MeshSource& s = *mesh.source;
   if (!mesh.face_origin.empty()) {
-    // A refined mesh (refine.h): OBJ puts each face's pieces where it was; the other formats
+    // A refined mesh (refine.h): OBJ and OFF put each face's pieces where it was; PLY and STL
     // get a fresh file (with the loss checks).
-    if (target != MeshFormat::obj || mesh.face_origin.size() != mesh.face_count()) return false;
+    if ((target != MeshFormat::obj && target != MeshFormat::off) || mesh.face_origin.size() != mesh.face_count())
+      return false;
+    if (target == MeshFormat::off &&
+        (mesh.colored_vertices > 0 ||
+         (mesh.normal_binding == Binding::per_vertex ? mesh.normals.size() != mesh.positions.size() : !mesh.normals.empty())))
+      return false;
     for (std::size_t f = 0; f < mesh.face_count(); ++f)
       if (mesh.face_origin[f] != (f == 0 ? 0 : mesh.face_origin[f - 1]) &&
           mesh.face_origin[f] != (f == 0 ? 0 : mesh.face_origin[f - 1] + 1))

@@ -58,7 +58,8 @@ struct MeshSource {
   /// record's offset. Empty for binary STL and fixed-size binary PLY records.
   std::vector<std::size_t> vertex_record;
   std::vector<std::size_t> normal_record;  ///< OBJ: where each `vn` line starts
-  std::vector<std::size_t> face_record;    ///< OBJ: `f` line starts; ascii STL: `facet` line starts
+  std::vector<std::size_t> face_record;    ///< OBJ: `f` line starts; ascii STL: `facet` line starts; OFF: face lines
+  std::size_t counts_at = 0;               ///< OFF: where the vertex count token starts
 
   // OBJ: where split normals are inserted (after the last vn line), the line ending to use,
   // and the faces that name normals by relative (negative) index after that point.

@@ -1,5 +1,6 @@
 // OFF (Object File Format, with the C/N/ST variants) reading and lossless writing.
 #include <cmath>
+#include <cstring>
 
 #include "io/mesh_source.h"
 #include "warpkit/io/mesh_io.h"
@@ -33,6 +34,7 @@ class OffParser {
     if (p == e && !content_line(p, e)) fail_at_end("file ends before the vertex and face counts");
     long long counts[3] = {0, 0, 0};
     int n = 0;
+    source_.counts_at = reader_.offset(p);
     for (; p < e; p = skip_space(p, e)) {
       te = token_end(p, e);
       if (n == 3 || !parse_int(p, te, counts[n]) || counts[n] < 0)
@@ -59,6 +61,7 @@ class OffParser {
       vertex(p, e);
     }
     mesh_.face_offsets.reserve(faces + 1);
+    source_.face_record.reserve(faces);
     mesh_.face_offsets.push_back(0);
     for (std::size_t f = 0; f < faces; ++f) {
       if (!content_line(p, e)) fail_at_end("file ends after " + std::to_string(f) + " of " + std::to_string(faces) + " faces");
@@ -144,6 +147,7 @@ class OffParser {
     }
     if (mesh_.corner_positions.size() >= kNoIndex) fail("more than 4294967294 face corners");
     mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
+    source_.face_record.push_back(record_);
   }
 
   Mesh& mesh_;
@@ -159,7 +163,113 @@ class OffParser {
 
 void parse_off(Mesh& mesh, MeshSource& source) { OffParser(mesh, source).run(); }
 
+namespace {
+
+/// End of the line holding `offset` (before its '\n', and before a '\r' ending it).
+std::size_t line_end(const std::string& bytes, std::size_t offset) {
+  std::size_t end = bytes.find('\n', offset);
+  if (end == std::string::npos) end = bytes.size();
+  if (end > offset && bytes[end - 1] == '\r') --end;
+  return end;
+}
+
+/// A refined mesh (refine.h): the header's counts rewritten, changed vertices rewritten, the new
+/// vertices after the last one, each refined face's line replaced by its pieces' lines (the face
+/// colour copied to each); comments and whatever follows the faces kept.
+std::string write_off_refined(const Mesh& mesh) {
+  const MeshSource& s = *mesh.source;
+  const std::string& bytes = s.bytes;
+  const std::size_t original = s.position_values / 3;
+  const bool normals = mesh.normal_binding == Binding::per_vertex;
+  const bool uvs = mesh.uv_binding == Binding::per_vertex;
+  const std::string eol = bytes.find("\r\n") != std::string::npos ? "\r\n" : "\n";
+  std::vector<std::uint32_t> first(s.face_count + 1, 0);
+  for (std::uint32_t origin : mesh.face_origin) ++first[origin + 1];
+  for (std::size_t f = 0; f < s.face_count; ++f) first[f + 1] += first[f];
+
+  std::string out;
+  out.reserve(bytes.size() + 32 * (mesh.vertex_count() - original) + 16 * mesh.corner_count());
+  const int count_tokens[2] = {0, 1};
+  const std::string counts[2] = {std::to_string(mesh.vertex_count()), std::to_string(mesh.face_count())};
+  std::size_t cursor = replace_tokens(bytes, 0, s.counts_at, count_tokens, counts, 2, out);
+  int idx[6];
+  std::string text[6];
+  for (std::size_t i = 0; i < original; ++i) {
+    int n = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (same_bits(mesh.positions[3 * i + a], s.positions[3 * i + a])) continue;
+      text[n].clear();
+      append_number(text[n], mesh.positions[3 * i + a]);
+      idx[n++] = a;
+    }
+    if (normals)
+      for (int a = 0; a < 3; ++a) {
+        if (same_bits(mesh.normals[3 * i + a], s.normals[3 * i + a])) continue;
+        text[n].clear();
+        append_number(text[n], mesh.normals[3 * i + a]);
+        idx[n++] = 3 + a;
+      }
+    if (n > 0) cursor = replace_tokens(bytes, cursor, s.vertex_record[i], idx, text, n, out);
+  }
+  if (original > 0 && mesh.vertex_count() > original) {
+    std::size_t end = bytes.find('\n', s.vertex_record[original - 1]);
+    end = end == std::string::npos ? bytes.size() : end + 1;
+    out.append(bytes, cursor, end - cursor);
+    cursor = end;
+    if (bytes.back() != '\n' && end == bytes.size()) out += eol;
+    for (std::size_t i = original; i < mesh.vertex_count(); ++i) {
+      const auto three = [&](const double* v) {
+        for (int a = 0; a < 3; ++a) {
+          if (a) out += ' ';
+          append_number(out, v[a]);
+        }
+      };
+      three(&mesh.positions[3 * i]);
+      if (normals) {
+        out += ' ';
+        three(&mesh.normals[3 * i]);
+      }
+      if (uvs) {
+        out += ' ';
+        append_number(out, mesh.uvs[2 * i]);
+        out += ' ';
+        append_number(out, mesh.uvs[2 * i + 1]);
+      }
+      out += eol;
+    }
+  }
+  for (std::size_t f = 0; f < s.face_count; ++f) {
+    if (first[f + 1] - first[f] == 1) continue;
+    // The line: count, indices, then an optional colour and comment, kept after each piece.
+    const std::size_t record = s.face_record[f];
+    const std::size_t end = line_end(bytes, record);
+    const char* b = bytes.data();
+    const char* p = skip_space(b + record, b + end);
+    long long corners = 0;
+    parse_int(p, token_end(p, b + end), corners);  // as read: a valid count
+    for (long long k = 0; k <= corners && p < b + end; ++k) p = skip_space(token_end(p, b + end), b + end);
+    const char* comment = static_cast<const char*>(std::memchr(p, '#', static_cast<std::size_t>(b + end - p)));
+    const char* colour_end = comment ? comment : b + end;
+    while (colour_end > p && is_space(colour_end[-1])) --colour_end;
+    const std::string colour(p, colour_end);
+    out.append(bytes, cursor, record - cursor);
+    for (std::uint32_t g = first[f]; g < first[f + 1]; ++g) {
+      if (g > first[f]) out += eol;
+      out += std::to_string(mesh.face_offsets[g + 1] - mesh.face_offsets[g]);
+      for (std::uint32_t c = mesh.face_offsets[g]; c < mesh.face_offsets[g + 1]; ++c) out += ' ' + std::to_string(mesh.corner_positions[c]);
+      if (!colour.empty()) out += ' ' + colour;
+      if (g == first[f] && comment) out += ' ' + std::string(comment, b + end);
+    }
+    cursor = end;
+  }
+  out.append(bytes, cursor, std::string::npos);
+  return out;
+}
+
+}  // namespace
+
 std::string write_off_lossless(const Mesh& mesh) {
+  if (!mesh.face_origin.empty()) return write_off_refined(mesh);
   const MeshSource& s = *mesh.source;
   const bool normals = mesh.normal_binding == Binding::per_vertex;
   std::string out;

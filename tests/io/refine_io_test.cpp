@@ -1,5 +1,6 @@
 // Writing refined meshes (refine.h): OBJ keeps every statement in place and puts each face's
-// pieces where it was; PLY, OFF and STL get fresh files with the new counts (or refuse).
+// pieces where it was; OFF likewise (counts rewritten); PLY and STL get fresh files with the new
+// counts (or refuse).
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -89,7 +90,31 @@ TEST(RefineIoTest, obj_rewrites_relative_faces_after_the_new_vertices) {
   EXPECT_EQ(back.corner_positions, mesh.corner_positions);
 }
 
-TEST(RefineIoTest, ply_off_and_stl_get_fresh_files_with_the_new_counts) {
+TEST(RefineIoTest, off_keeps_comments_and_untouched_faces_and_copies_face_colours) {
+  const char* const text =
+      "OFF\n# made by hand\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n"
+      "4 0 1 2 3 0.5 0.5 0.5 # flat\n3 0 1 4 1 0 0 # tall\n";
+  Mesh mesh = parse_mesh(text, MeshFormat::off, "t.off");
+  const Rig rig = twist();
+  refine_for_warp(mesh, rig, {0.01});
+  ASSERT_GT(mesh.vertex_count(), 5u);
+  deform_mesh(mesh, rig);
+  const std::string out = serialize_mesh(mesh, MeshFormat::off);
+  const std::string counts = std::to_string(mesh.vertex_count()) + " " + std::to_string(mesh.face_count()) + " 0\n";
+  EXPECT_EQ(out.rfind("OFF\n# made by hand\n" + counts + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n", 0), 0u) << out;
+  EXPECT_NE(out.find("\n4 0 1 2 3 0.5 0.5 0.5 # flat\n3 "), std::string::npos) << out;
+  EXPECT_NE(out.find(" 1 0 0 # tall\n3 "), std::string::npos) << out;
+  const std::size_t pieces = mesh.face_count() - 1;
+  std::size_t coloured = 0;
+  for (std::size_t at = out.find(" 1 0 0"); at != std::string::npos; at = out.find(" 1 0 0", at + 1)) ++coloured;
+  EXPECT_EQ(coloured, pieces) << out;
+  const Mesh back = parse_mesh(out, MeshFormat::off, "back.off");
+  EXPECT_EQ(back.positions, mesh.positions);
+  EXPECT_EQ(back.corner_positions, mesh.corner_positions);
+  EXPECT_EQ(back.colored_faces, mesh.face_count());
+}
+
+TEST(RefineIoTest, ply_and_stl_get_fresh_files_with_the_new_counts) {
   const Rig rig = twist();
   Mesh ply = parse_mesh("ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty float x\n"
                         "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
