@@ -14,9 +14,15 @@ target_include_directories(warpkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${P
 target_link_libraries(warpkit_tests PRIVATE warpkit GTest::gtest nlohmann_json::nlohmann_json)
 if(WARPKIT_RENDER)
   target_link_libraries(warpkit_tests PRIVATE warpkit_render)
+  target_compile_definitions(warpkit_tests PRIVATE WARPKIT_HAS_RENDER=1)
 endif()
 target_compile_definitions(warpkit_tests PRIVATE
   WARPKIT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WARPKIT_CLI="$<TARGET_FILE:warpkit_cli>")
 add_dependencies(warpkit_tests warpkit_cli)
 gtest_discover_tests(warpkit_tests DISCOVERY_TIMEOUT 60)
+
+# find_package(warpkit) from an installed tree works (issue 2: exported package config).
+add_test(NAME package.find_package_after_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)

@@ -1,9 +1,11 @@
 // `warpkit deform RIG IN OUT`: read the rig and the object, check the warp's domain on the
 // object, deform, write OUT atomically (io/atomic_file.h) - nothing is written on any error.
+// IN ending in .json is a surface file, deformed by deform_surfaces.cpp.
 #include <filesystem>
 #include <iostream>
 
 #include "commands.h"
+#include "deform_surfaces.h"
 #include "refine_options.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/mesh_io.h"
@@ -16,9 +18,12 @@ namespace {
 
 struct DeformArgs {
   std::string rig, input, output;
+  bool stats = false;
+  SurfaceDeformArgs surface;
 };
 
-/// Errors for points where a stage is undefined, warnings where it folds.
+}  // namespace
+
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global) {
   const ConstPointsView points = points_view(mesh.positions.data(), mesh.vertex_count());
@@ -37,8 +42,6 @@ void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_p
   }
 }
 
-}  // namespace
-
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs) {
   std::error_code ec;
   for (const std::string& in : inputs) {
@@ -50,14 +53,23 @@ void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std
 
 void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<DeformArgs>();
-  CLI::App* cmd = app.add_subcommand("deform", "Deform a mesh file by a rig; formats by extension");
+  CLI::App* cmd = app.add_subcommand("deform", "Deform a mesh or surface file by a rig; formats by extension");
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
-  cmd->add_option("IN", args->input, "Input mesh: .obj .ply .stl .off")->required();
-  cmd->add_option("OUT", args->output, "Output mesh: .obj .ply .stl .off")->required();
+  cmd->add_option("IN", args->input, "Input mesh (.obj .ply .stl .off) or surface file (.json)")->required();
+  cmd->add_option("OUT", args->output, "Output mesh (.obj .ply .stl .off) or, for surfaces, .json")->required();
+  cmd->add_flag("--stats", args->stats,
+                "Print the deviation from the exactly warped surface (surface files: and time; meshes: and "
+                "vertices added by --refine)");
+  add_surface_deform_options(*cmd, args->surface);
   auto refine = std::make_shared<RefineArgs>();
-  add_refine_options(cmd, *refine);
+  add_refine_options(cmd, *refine);  // after --stats, which it shares
   cmd->callback([args, refine, &global]() {
     refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
+    if (is_surface_file(args->input)) {
+      refuse_refine_options(*refine);
+      return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats, global);
+    }
+    refuse_surface_options(args->surface);
     const Rig rig = read_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
     check_rig_domain(rig, mesh, args->rig, global);

@@ -48,6 +48,12 @@ void add_refine_options(CLI::App* cmd, RefineArgs& args) {
     args.stats_option = cmd->add_flag("--stats", "Print added vertices and the largest measured deviation on stdout");
 }
 
+void refuse_refine_options(const RefineArgs& args) {
+  for (CLI::Option* option : {args.absolute_option, args.relative_option})
+    if (option && option->count() > 0)
+      throw CLI::ValidationError(option->get_name(), "applies only to mesh files (surface files: --tessellate N)");
+}
+
 void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args, const GlobalOptions& global) {
   const bool absolute = args.absolute_option && args.absolute_option->count() > 0;
   const bool relative = args.relative_option && args.relative_option->count() > 0;

@@ -21,6 +21,10 @@ struct RefineArgs {
 /// and --stats (unless the command already has it) to `cmd`.
 void add_refine_options(CLI::App* cmd, RefineArgs& args);
 
+/// \throw CLI::ValidationError (a usage error) if --refine or --refine-rel was given: for
+///        surface files, which are tessellated by --tessellate instead.
+void refuse_refine_options(const RefineArgs& args);
+
 /// Before deforming: refines `mesh` for `warp` when --refine or --refine-rel was given (one line
 /// on stderr unless --quiet, a warning when the depth limit stopped it) and prints the stats on
 /// stdout with --stats (the deviation of the unrefined mesh without --refine).

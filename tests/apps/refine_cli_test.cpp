@@ -77,6 +77,16 @@ TEST(RefineCliTest, bad_tolerances_are_usage_errors_and_write_nothing) {
   }
 }
 
+TEST(RefineCliTest, refine_is_refused_for_surface_files) {
+  Fixture f(kTwist);
+  write_text(f.dir / "surf.json", "{}");
+  const auto r = run_cli("deform " + q(f.dir / "rig.json") + " " + q(f.dir / "surf.json") + " " + q(f.dir / "out.obj") +
+                         " --refine 0.01");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--refine: applies only to mesh files (surface files: --tessellate N)"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(f.dir / "out.obj"));
+}
+
 TEST(RefineCliTest, input_errors_are_one_line_exit_1) {
   Fixture f(kTwist);
   write_text(f.dir / "in.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 0 1 0 0 1\nf 1 2 3\n");

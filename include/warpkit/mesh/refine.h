@@ -15,8 +15,8 @@ class Warp;
 
 struct RefineOptions {
   double tolerance = 0.0;  ///< TOL, model units (of the deformed space), > 0 and finite
-  /// Rounds of splitting; each round halves the edges it splits, so edges end at least
-  /// 2^-max_depth of their length. When reached, refinement stops and the stats say so.
+  /// Rounds of splitting (each halves the edges it splits). When reached, refinement stops with
+  /// the deviations left and the stats say so (depth_limited).
   int max_depth = 16;
   /// Most vertices refinement may add; beyond it refine_for_warp throws (the mesh unchanged).
   std::size_t max_added_vertices = 4'000'000;
