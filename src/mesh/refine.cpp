@@ -145,7 +145,8 @@ class Refiner {
     faces_.resize(mesh_.face_count());
     for (std::size_t f = 0; f < mesh_.face_count(); ++f) {
       Face& face = faces_[f];
-      face.origin = static_cast<std::uint32_t>(f);
+      // A mesh refined before keeps naming the file's faces (so refining twice still writes back).
+      face.origin = mesh_.face_origin.size() == mesh_.face_count() ? mesh_.face_origin[f] : static_cast<std::uint32_t>(f);
       for (std::uint32_t c = mesh_.face_offsets[f]; c < mesh_.face_offsets[f + 1]; ++c)
         face.corners.push_back({mesh_.corner_positions[c], corner_uvs_ ? mesh_.corner_uvs[c] : kNoIndex,
                                 corner_normals_ ? mesh_.corner_normals[c] : kNoIndex});

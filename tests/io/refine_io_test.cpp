@@ -77,6 +77,20 @@ TEST(RefineIoTest, obj_keeps_statements_in_place_and_pieces_where_the_face_was) 
   EXPECT_EQ(back.corner_normals, mesh.corner_normals);
 }
 
+TEST(RefineIoTest, obj_refined_twice_still_writes_in_place) {
+  Mesh mesh = parse_mesh(kGroups, MeshFormat::obj, "groups.obj");
+  const Rig rig = twist();
+  refine_for_warp(mesh, rig, {0.05});
+  const std::size_t once = mesh.vertex_count();
+  refine_for_warp(mesh, rig, {0.005});
+  ASSERT_GT(mesh.vertex_count(), once);
+  const std::string out = serialize_mesh(mesh, MeshFormat::obj);
+  EXPECT_EQ(skeleton(out), skeleton(kGroups)) << out;
+  const Mesh back = parse_mesh(out, MeshFormat::obj, "back.obj");
+  EXPECT_EQ(back.positions, mesh.positions);
+  EXPECT_EQ(back.corner_positions, mesh.corner_positions);
+}
+
 TEST(RefineIoTest, obj_rewrites_relative_faces_after_the_new_vertices) {
   // Vertices and faces interleaved, later faces by relative index: inserting v lines after the
   // last v would change what -1 means, so those faces are written with absolute indices.

@@ -56,7 +56,8 @@ struct RefineStats {
 /// renormalised (deform_mesh transforms them afterwards like the others); per-corner attributes
 /// get new entries only where the corners of a side carry them. The faces are ordered by the
 /// file face they came from, and Mesh::face_origin records it (so the writers put the new faces
-/// where the old one was, keeping its group, material and smoothing group). When nothing needs
+/// where the old one was, keeping its group, material and smoothing group; refining a refined
+/// mesh again keeps naming the file's faces). When nothing needs
 /// refining the mesh is left untouched (face_origin stays empty).
 /// \pre mesh indices valid (as read_mesh leaves them).
 /// \throw std::invalid_argument if options.tolerance is not > 0 and finite or max_depth < 0;
