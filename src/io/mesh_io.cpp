@@ -141,10 +141,11 @@ bool lossless_path(const Mesh& mesh, MeshFormat target) {
   if (!mesh.source || mesh.source->format != target) return false;
   const MeshSource& s = *mesh.source;
   if (!mesh.face_origin.empty()) {
-    // A refined mesh (refine.h): OBJ and OFF put each face's pieces where it was; PLY and STL
-    // get a fresh file (with the loss checks).
-    if ((target != MeshFormat::obj && target != MeshFormat::off) || mesh.face_origin.size() != mesh.face_count())
-      return false;
+    // A refined mesh (refine.h): OBJ, OFF and PLY put each face's pieces where it was; STL (and a
+    // PLY with vertex properties refinement cannot interpolate) gets a fresh file (with the loss
+    // checks).
+    if (target == MeshFormat::stl || mesh.face_origin.size() != mesh.face_count()) return false;
+    if (target == MeshFormat::ply && !ply_refinable(mesh)) return false;
     if (target == MeshFormat::off &&
         (mesh.colored_vertices > 0 ||
          (mesh.normal_binding == Binding::per_vertex ? mesh.normals.size() != mesh.positions.size() : !mesh.normals.empty())))

@@ -225,6 +225,11 @@ std::string write_ply_lossless(const Mesh& mesh);
 std::string write_stl_lossless(const Mesh& mesh);
 std::string write_off_lossless(const Mesh& mesh);
 
+/// Whether write_ply_lossless can write the refined `mesh` (refine.h) in place: every vertex
+/// property is one warpkit holds (x y z, normals, uvs), and the face index type holds the new
+/// vertex indices.
+bool ply_refinable(const Mesh& mesh);
+
 /// Unit normal of triangle (a, b, c) by the right-hand rule; zero for a degenerate triangle.
 void triangle_normal(const double* a, const double* b, const double* c, double* n);
 

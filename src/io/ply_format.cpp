@@ -641,11 +641,225 @@ void walk_ascii_record(const MeshSource& s, std::size_t record, int* slot_token)
   }
 }
 
+/// Where the data after the header starts (as the parser found it).
+std::size_t data_begin(const MeshSource& s) {
+  LineReader reader(s.bytes);
+  Line line;
+  while (reader.next(line)) {
+    const char* p = skip_space(line.begin, line.end);
+    if (std::string_view(p, static_cast<std::size_t>(token_end(p, line.end) - p)) == "end_header")
+      return reader.offset(reader.position());
+  }
+  return s.bytes.size();
+}
+
+/// One record of `el` starting at `at`: its end (binary: past its bytes; ascii: past its last
+/// token) and, per property, where it starts and ends (ascii: its tokens, lists with their items).
+std::size_t walk_record(const MeshSource& s, const PlyElement& el, std::size_t at,
+                        std::vector<std::pair<std::size_t, std::size_t>>* spans) {
+  const auto* base = reinterpret_cast<const unsigned char*>(s.bytes.data());
+  const std::size_t size = s.bytes.size();
+  if (spans) spans->clear();
+  for (const PlyProperty& prop : el.properties) {
+    if (s.binary) {
+      const std::size_t begin = at;
+      if (!prop.is_list) {
+        at += type_size(prop.type);
+      } else {
+        const auto n = static_cast<std::size_t>(load_value(base + at, prop.count_type, s.big_endian));
+        at += type_size(prop.count_type) + n * type_size(prop.type);
+      }
+      if (spans) spans->emplace_back(begin, at);
+      continue;
+    }
+    const auto token = [&]() {
+      while (at < size && is_blank(s.bytes[at])) ++at;
+      const std::size_t begin = at;
+      while (at < size && !is_blank(s.bytes[at])) ++at;
+      return begin;
+    };
+    const std::size_t begin = token();
+    if (prop.is_list) {
+      long long n = 0;
+      parse_int(s.bytes.data() + begin, s.bytes.data() + at, n);
+      for (long long q = 0; q < n; ++q) token();
+    }
+    if (spans) spans->emplace_back(begin, at);
+  }
+  return at;
+}
+
+/// Start of the next record after a record ending at `end` (ascii: past the whitespace).
+std::size_t next_record(const MeshSource& s, std::size_t end) {
+  if (!s.binary)
+    while (end < s.bytes.size() && is_blank(s.bytes[end])) ++end;
+  return end;
+}
+
+/// A refined mesh (refine.h): the header with the new vertex and face counts, the original
+/// vertices (changed values rewritten), the new vertices after them, each refined face's record
+/// replaced by its pieces' records (the face's other properties, e.g. colours, copied to each),
+/// comments and other elements kept. Encoding kept. \pre ply_refinable(mesh).
+std::string write_ply_refined(const Mesh& mesh) {
+  const MeshSource& s = *mesh.source;
+  const std::string& bytes = s.bytes;
+  const std::size_t original = s.position_values / 3;
+  std::size_t face_el = 0;
+  while (s.elements[face_el].name != "face") ++face_el;
+  const PlyElement& faces = s.elements[face_el];
+  std::size_t list = 0;
+  while (!(faces.properties[list].is_list &&
+           (faces.properties[list].name == "vertex_indices" || faces.properties[list].name == "vertex_index")))
+    ++list;
+  std::vector<std::uint32_t> first(s.face_count + 1, 0);
+  for (std::uint32_t origin : mesh.face_origin) ++first[origin + 1];
+  for (std::size_t f = 0; f < s.face_count; ++f) first[f + 1] += first[f];
+  const auto slot_value = [&](std::size_t i, int slot) {
+    return slot <= kZ ? mesh.positions[3 * i + slot] : slot <= kNz ? mesh.normals[3 * i + slot - kNx] : mesh.uvs[2 * i + slot - kU];
+  };
+  int slot_of[64];
+  const PlyElement& vertices = s.elements[s.vertex_element];
+  for (std::size_t pi = 0; pi < vertices.properties.size(); ++pi) {
+    slot_of[pi] = -1;
+    for (int slot = 0; slot < kSlotCount; ++slot)
+      if (s.slot_property[slot] == static_cast<int>(pi)) slot_of[pi] = slot;
+  }
+
+  std::string out;
+  out.reserve(bytes.size() + 48 * (mesh.vertex_count() - original) + 24 * mesh.corner_count());
+  // Header: the counts of `element vertex N` and `element face M` rewritten.
+  const std::size_t header_end = data_begin(s);
+  {
+    LineReader reader(std::string_view(bytes).substr(0, header_end));
+    Line line;
+    std::size_t cursor = 0, element = 0;
+    while (reader.next(line)) {
+      const char* p = skip_space(line.begin, line.end);
+      if (std::string_view(p, static_cast<std::size_t>(token_end(p, line.end) - p)) != "element") continue;
+      const std::size_t k = element++;
+      if (k != s.vertex_element && k != face_el) continue;
+      static const int kCountToken[1] = {2};
+      const std::string count[1] = {std::to_string(k == face_el ? mesh.face_count() : mesh.vertex_count())};
+      cursor = replace_tokens(bytes, cursor, reader.offset(line.begin), kCountToken, count, 1, out);
+    }
+    out.append(bytes, cursor, header_end - cursor);
+  }
+  const std::string eol = bytes.find("\r\n") != std::string::npos ? "\r\n" : "\n";
+  std::vector<std::pair<std::size_t, std::size_t>> spans;
+  std::size_t at = next_record(s, header_end);
+  out.append(bytes, header_end, at - header_end);
+  std::string buffer;
+  for (std::size_t k = 0; k < s.elements.size(); ++k) {
+    const PlyElement& el = s.elements[k];
+    for (std::size_t i = 0; i < el.count; ++i) {
+      const std::size_t end = walk_record(s, el, at, &spans);
+      const std::size_t next = next_record(s, end);
+      if (k == s.vertex_element) {
+        // Changed values rewritten in their place, the rest as read.
+        std::size_t cursor = at;
+        for (std::size_t pi = 0; pi < el.properties.size(); ++pi) {
+          const int slot = slot_of[pi];
+          const double old = s.binary ? load_value(reinterpret_cast<const unsigned char*>(bytes.data()) + spans[pi].first,
+                                                   el.properties[pi].type, s.big_endian)
+                                      : (slot <= kZ ? s.positions[3 * i + slot] : slot <= kNz ? s.normals[3 * i + slot - kNx] : 0.0);
+          if (slot >= kU && !s.binary) continue;  // uvs are never changed by a warp
+          if (same_bits(slot_value(i, slot), old)) continue;
+          out.append(bytes, cursor, spans[pi].first - cursor);
+          if (s.binary) {
+            buffer.assign(spans[pi].second - spans[pi].first, '\0');
+            store_value(mesh, buffer.data(), el.properties[pi], s.big_endian, slot_value(i, slot));
+            out += buffer;
+          } else {
+            out += value_text(mesh, el.properties[pi], slot_value(i, slot));
+          }
+          cursor = spans[pi].second;
+        }
+        out.append(bytes, cursor, next - cursor);
+        if (i + 1 == el.count) {
+          if (!s.binary && (out.empty() || out.back() != '\n')) out += eol;
+          for (std::size_t v = original; v < mesh.vertex_count(); ++v) {
+            for (std::size_t pi = 0; pi < el.properties.size(); ++pi) {
+              if (s.binary) {
+                buffer.assign(type_size(el.properties[pi].type), '\0');
+                store_value(mesh, buffer.data(), el.properties[pi], s.big_endian, slot_value(v, slot_of[pi]));
+                out += buffer;
+              } else {
+                if (pi) out += ' ';
+                out += value_text(mesh, el.properties[pi], slot_value(v, slot_of[pi]));
+              }
+            }
+            if (!s.binary) out += eol;
+          }
+        }
+      } else if (k == face_el && first[i + 1] - first[i] != 1) {
+        for (std::uint32_t g = first[i]; g < first[i + 1]; ++g) {
+          const std::uint32_t corners = mesh.face_offsets[g + 1] - mesh.face_offsets[g];
+          for (std::size_t pi = 0; pi < el.properties.size(); ++pi) {
+            const PlyProperty& prop = el.properties[pi];
+            if (pi != list) {
+              if (!s.binary && pi) out += ' ';
+              out.append(bytes, spans[pi].first, spans[pi].second - spans[pi].first);
+              continue;
+            }
+            PlyProperty count_prop = prop;
+            count_prop.type = prop.count_type;
+            if (s.binary) {
+              buffer.assign(type_size(prop.count_type) + corners * type_size(prop.type), '\0');
+              store_value(mesh, buffer.data(), count_prop, s.big_endian, corners);
+              for (std::uint32_t c = 0; c < corners; ++c)
+                store_value(mesh, buffer.data() + type_size(prop.count_type) + c * type_size(prop.type), prop, s.big_endian,
+                            mesh.corner_positions[mesh.face_offsets[g] + c]);
+              out += buffer;
+            } else {
+              if (pi) out += ' ';
+              out += std::to_string(corners);
+              for (std::uint32_t c = 0; c < corners; ++c) out += ' ' + std::to_string(mesh.corner_positions[mesh.face_offsets[g] + c]);
+            }
+          }
+          if (!s.binary) out += g + 1 < first[i + 1] ? eol : bytes.substr(end, next - end);
+        }
+      } else {
+        out.append(bytes, at, next - at);
+      }
+      at = next;
+    }
+  }
+  out.append(bytes, at, std::string::npos);
+  return out;
+}
+
 }  // namespace
 
 void parse_ply(Mesh& mesh, MeshSource& source) { PlyParser(mesh, source).run(); }
 
+bool ply_refinable(const Mesh& mesh) {
+  const MeshSource& s = *mesh.source;
+  const PlyElement& vertices = s.elements[s.vertex_element];
+  if (vertices.properties.size() > 64 || mesh.colored_vertices > 0) return false;
+  for (std::size_t pi = 0; pi < vertices.properties.size(); ++pi) {
+    bool slot = false;
+    for (int k = 0; k < kSlotCount; ++k) slot |= s.slot_property[k] == static_cast<int>(pi);
+    if (!slot || vertices.properties[pi].is_list) return false;  // a property refinement cannot interpolate
+  }
+  const std::size_t n = mesh.vertex_count();
+  if (mesh.normal_binding == Binding::per_vertex ? mesh.normals.size() != 3 * n : !mesh.normals.empty()) return false;
+  if (mesh.uv_binding == Binding::per_vertex ? mesh.uvs.size() != 2 * n : !mesh.uvs.empty()) return false;
+  for (const PlyElement& el : s.elements) {
+    if (el.name != "face") continue;
+    for (const PlyProperty& prop : el.properties)
+      if (prop.is_list && (prop.name == "vertex_indices" || prop.name == "vertex_index")) {
+        // The index type must hold the new vertex indices.
+        const double largest = prop.type == PlyType::int8 ? 127 : prop.type == PlyType::uint8 ? 255 : prop.type == PlyType::int16 ? 32767
+                               : prop.type == PlyType::uint16 ? 65535 : prop.type == PlyType::int32 ? 2147483647.0 : 4294967295.0;
+        return n == 0 || static_cast<double>(n - 1) <= largest;
+      }
+    return false;
+  }
+  return false;
+}
+
 std::string write_ply_lossless(const Mesh& mesh) {
+  if (!mesh.face_origin.empty()) return write_ply_refined(mesh);
   const MeshSource& s = *mesh.source;
   const PlyElement& el = s.elements[s.vertex_element];
   const bool normals = mesh.normal_binding == Binding::per_vertex;

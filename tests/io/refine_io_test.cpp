@@ -1,6 +1,6 @@
 // Writing refined meshes (refine.h): OBJ keeps every statement in place and puts each face's
-// pieces where it was; OFF likewise (counts rewritten); PLY and STL get fresh files with the new
-// counts (or refuse).
+// pieces where it was; OFF and PLY likewise (counts rewritten, other data kept); STL, and a PLY
+// with vertex properties refinement cannot interpolate, get fresh files (or refuse).
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -128,21 +128,63 @@ TEST(RefineIoTest, off_keeps_comments_and_untouched_faces_and_copies_face_colour
   EXPECT_EQ(back.colored_faces, mesh.face_count());
 }
 
-TEST(RefineIoTest, ply_and_stl_get_fresh_files_with_the_new_counts) {
-  const Rig rig = twist();
-  Mesh ply = parse_mesh("ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty float x\n"
-                        "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                        "end_header\n0 0 0\n1 0 0\n0 0 1\n3 0 1 2\n",
-                        MeshFormat::ply, "t.ply");
-  refine_for_warp(ply, rig, {0.01});
-  deform_mesh(ply, rig);
-  const std::string ply_text = serialize_mesh(ply, MeshFormat::ply);
-  EXPECT_NE(ply_text.find("comment made by hand\n"), std::string::npos);
-  EXPECT_NE(ply_text.find("element vertex " + std::to_string(ply.vertex_count()) + "\n"), std::string::npos);
-  const Mesh ply_back = parse_mesh(ply_text, MeshFormat::ply, "back.ply");
-  EXPECT_EQ(ply_back.positions, ply.positions);
-  EXPECT_EQ(ply_back.corner_positions, ply.corner_positions);
+/// A PLY with a comment, face colours and an extra element, in `format`.
+std::string coloured_ply(const std::string& format) {
+  std::string text = "ply\nformat " + format + " 1.0\ncomment kept\nelement vertex 5\nproperty float x\n"
+                     "property float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                     "property uchar red\nelement camera 1\nproperty float zoom\nend_header\n";
+  const float v[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}};
+  const int faces[2][5] = {{4, 0, 1, 2, 3}, {3, 0, 1, 4, 0}};
+  if (format == "ascii") {
+    text += "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n4 0 1 2 3 7\n3 0 1 4 9\n2.5\n";
+    return text;
+  }
+  const auto raw = [&](const void* p, std::size_t n) { text.append(static_cast<const char*>(p), n); };
+  for (const auto& p : v) raw(p, sizeof p);
+  const unsigned char colour[2] = {7, 9};
+  for (int f = 0; f < 2; ++f) {
+    const unsigned char n = static_cast<unsigned char>(faces[f][0]);
+    raw(&n, 1);
+    raw(&faces[f][1], 4 * n);
+    raw(&colour[f], 1);
+  }
+  const float zoom = 2.5f;
+  raw(&zoom, 4);
+  return text;
+}
 
+TEST(RefineIoTest, ply_keeps_header_comments_colours_and_other_elements) {
+  for (const char* format : {"ascii", "binary_little_endian"}) {
+    const std::string text = coloured_ply(format);
+    Mesh mesh = parse_mesh(text, MeshFormat::ply, "c.ply");
+    const Rig rig = twist();
+    refine_for_warp(mesh, rig, {0.01});
+    ASSERT_GT(mesh.vertex_count(), 5u) << format;
+    deform_mesh(mesh, rig);
+    const std::string out = serialize_mesh(mesh, MeshFormat::ply);
+    EXPECT_EQ(out.rfind("ply\nformat " + std::string(format) + " 1.0\ncomment kept\nelement vertex " +
+                            std::to_string(mesh.vertex_count()) + "\nproperty float x\nproperty float y\nproperty float z\n"
+                            "element face " + std::to_string(mesh.face_count()) + "\n", 0),
+              0u) << format;
+    const Mesh back = parse_mesh(out, MeshFormat::ply, "back.ply");
+    EXPECT_EQ(back.encoding, mesh.encoding) << format;
+    EXPECT_EQ(back.face_offsets, mesh.face_offsets) << format;
+    EXPECT_EQ(back.corner_positions, mesh.corner_positions) << format;
+    EXPECT_EQ(back.colored_faces, mesh.face_count()) << format;
+    EXPECT_EQ(back.extra_data, mesh.extra_data) << format;
+    // Float properties: the positions come back rounded to float.
+    ASSERT_EQ(back.positions.size(), mesh.positions.size()) << format;
+    for (std::size_t k = 0; k < back.positions.size(); ++k)
+      EXPECT_EQ(back.positions[k], static_cast<double>(static_cast<float>(mesh.positions[k]))) << format << " value " << k;
+    if (std::string(format) == "ascii") {
+      EXPECT_NE(out.find("\n4 0 1 2 3 7\n3 "), std::string::npos) << out;  // the quad untouched
+      EXPECT_NE(out.find(" 9\n2.5\n"), std::string::npos) << out;          // colour on the last piece, camera kept
+    }
+  }
+}
+
+TEST(RefineIoTest, stl_gets_a_fresh_file_and_what_ply_cannot_hold_is_refused) {
+  const Rig rig = twist();
   Mesh stl = parse_mesh("solid t\nfacet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\n"
                         "endfacet\nendsolid t\n",
                         MeshFormat::stl, "t.stl");
