@@ -165,6 +165,36 @@ void parse_off(Mesh& mesh, MeshSource& source) { OffParser(mesh, source).run(); 
 
 namespace {
 
+/// Rewrites the changed numbers of vertices [0, count) (positions, and NOFF normals) after
+/// `cursor`; returns the new cursor (unchanged when nothing changed).
+std::size_t rewrite_vertices(const Mesh& mesh, std::size_t count, std::size_t cursor, std::string& out) {
+  const MeshSource& s = *mesh.source;
+  const bool normals = mesh.normal_binding == Binding::per_vertex;
+  int idx[6];
+  std::string text[6];
+  for (std::size_t i = 0; i < count; ++i) {
+    int n = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (same_bits(mesh.positions[3 * i + a], s.positions[3 * i + a])) continue;
+      text[n].clear();
+      append_number(text[n], mesh.positions[3 * i + a]);
+      idx[n++] = a;
+    }
+    if (normals) {
+      for (int a = 0; a < 3; ++a) {
+        if (same_bits(mesh.normals[3 * i + a], s.normals[3 * i + a])) continue;
+        text[n].clear();
+        append_number(text[n], mesh.normals[3 * i + a]);
+        idx[n++] = 3 + a;
+      }
+    }
+    if (n == 0) continue;
+    if (out.empty()) out.reserve(s.bytes.size() + 16 * mesh.vertex_count());
+    cursor = replace_tokens(s.bytes, cursor, s.vertex_record[i], idx, text, n, out);
+  }
+  return cursor;
+}
+
 /// End of the line holding `offset` (before its '\n', and before a '\r' ending it).
 std::size_t line_end(const std::string& bytes, std::size_t offset) {
   std::size_t end = bytes.find('\n', offset);
@@ -192,25 +222,7 @@ std::string write_off_refined(const Mesh& mesh) {
   const int count_tokens[2] = {0, 1};
   const std::string counts[2] = {std::to_string(mesh.vertex_count()), std::to_string(mesh.face_count())};
   std::size_t cursor = replace_tokens(bytes, 0, s.counts_at, count_tokens, counts, 2, out);
-  int idx[6];
-  std::string text[6];
-  for (std::size_t i = 0; i < original; ++i) {
-    int n = 0;
-    for (int a = 0; a < 3; ++a) {
-      if (same_bits(mesh.positions[3 * i + a], s.positions[3 * i + a])) continue;
-      text[n].clear();
-      append_number(text[n], mesh.positions[3 * i + a]);
-      idx[n++] = a;
-    }
-    if (normals)
-      for (int a = 0; a < 3; ++a) {
-        if (same_bits(mesh.normals[3 * i + a], s.normals[3 * i + a])) continue;
-        text[n].clear();
-        append_number(text[n], mesh.normals[3 * i + a]);
-        idx[n++] = 3 + a;
-      }
-    if (n > 0) cursor = replace_tokens(bytes, cursor, s.vertex_record[i], idx, text, n, out);
-  }
+  cursor = rewrite_vertices(mesh, original, cursor, out);
   if (original > 0 && mesh.vertex_count() > original) {
     std::size_t end = bytes.find('\n', s.vertex_record[original - 1]);
     end = end == std::string::npos ? bytes.size() : end + 1;
@@ -271,31 +283,8 @@ std::string write_off_refined(const Mesh& mesh) {
 std::string write_off_lossless(const Mesh& mesh) {
   if (!mesh.face_origin.empty()) return write_off_refined(mesh);
   const MeshSource& s = *mesh.source;
-  const bool normals = mesh.normal_binding == Binding::per_vertex;
   std::string out;
-  std::size_t cursor = 0;
-  int idx[6];
-  std::string text[6];
-  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-    int n = 0;
-    for (int a = 0; a < 3; ++a) {
-      if (same_bits(mesh.positions[3 * i + a], s.positions[3 * i + a])) continue;
-      text[n].clear();
-      append_number(text[n], mesh.positions[3 * i + a]);
-      idx[n++] = a;
-    }
-    if (normals) {
-      for (int a = 0; a < 3; ++a) {
-        if (same_bits(mesh.normals[3 * i + a], s.normals[3 * i + a])) continue;
-        text[n].clear();
-        append_number(text[n], mesh.normals[3 * i + a]);
-        idx[n++] = 3 + a;
-      }
-    }
-    if (n == 0) continue;
-    if (out.empty()) out.reserve(s.bytes.size() + 16 * mesh.vertex_count());
-    cursor = replace_tokens(s.bytes, cursor, s.vertex_record[i], idx, text, n, out);
-  }
+  const std::size_t cursor = rewrite_vertices(mesh, mesh.vertex_count(), 0, out);
   if (cursor == 0) return s.bytes;
   out.append(s.bytes, cursor, std::string::npos);
   return out;

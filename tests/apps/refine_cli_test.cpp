@@ -12,14 +12,13 @@ namespace {
 
 using test::read_text;
 using test::run_cli;
+using test::q;
 using test::TempDir;
 using test::write_text;
 
 const char* const kTall =
     "# fixture\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
     "g flat\nusemtl red\nf 1/1 2/2 3/3\ng tall\nusemtl blue\ns 2\nf 1/1 2/2 4/3\nf 2/2 3/3 4/1\nf 3/3 1/1 4/2\n";
-
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 struct Fixture {
   TempDir dir;
