@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
@@ -73,7 +74,7 @@ class Refiner {
     RefineStats stats;
     stats.faces_before = mesh_.face_count();
     setup();
-    bool changed = false;
+    bool changed = false;  // anything split or triangulated
     for (int round = 0;; ++round) {
       bool round_changed = subdivide_all();
       std::vector<std::uint32_t> unchecked;
@@ -83,26 +84,19 @@ class Refiner {
       const bool can_change = round < options_.max_depth;
       const bool decided = test_and_decide(unchecked, can_change);
       round_changed |= decided;
+      changed |= round_changed;
       if (!can_change) {
         stats.depth_limited = would_change_;
         break;
       }
       if (round_changed) ++stats.rounds;
-      changed |= round_changed;
     }
-    changed |= stats.rounds > 0;
     stats.split_edges = split_edges_;
     stats.added_vertices = positions_.size() / 3 - mesh_.vertex_count();
-    if (!changed && stats.added_vertices == 0) {
-      const RefineStats measured = measure_deviation(mesh_, warp_);
-      stats.max_deviation = measured.max_deviation;
-      stats.max_edge_deviation = measured.max_edge_deviation;
-      stats.max_centroid_deviation = measured.max_centroid_deviation;
-      stats.faces_after = stats.faces_before;
-      return stats;
-    }
-    write(out, stats);
-    const RefineStats measured = measure_deviation(out, warp_);
+    changed |= stats.added_vertices > 0;
+    if (changed) write(out, stats);
+    else stats.faces_after = stats.faces_before;
+    const RefineStats measured = measure_deviation(changed ? out : mesh_, warp_);
     stats.max_deviation = measured.max_deviation;
     stats.max_edge_deviation = measured.max_edge_deviation;
     stats.max_centroid_deviation = measured.max_centroid_deviation;
@@ -140,7 +134,8 @@ class Refiner {
     }
 
     warped_.resize(n);
-    warp_.apply(points_view(static_cast<const double*>(positions_.data()), n), points_view(warped_[0].data(), n));
+    if (n > 0)
+      warp_.apply(points_view(static_cast<const double*>(positions_.data()), n), points_view(warped_[0].data(), n));
 
     faces_.resize(mesh_.face_count());
     for (std::size_t f = 0; f < mesh_.face_count(); ++f) {
@@ -506,8 +501,8 @@ RefineStats refine_for_warp(Mesh& mesh, const Warp& warp, const RefineOptions& o
                 ": it has vertex colours, which warpkit does not hold in memory and so cannot interpolate");
   Mesh refined = mesh;
   RefineStats stats = Refiner(mesh, warp, options).run(refined);
-  if (stats.added_vertices > 0 || stats.faces_after != stats.faces_before || !refined.face_origin.empty())
-    mesh = std::move(refined);
+  // Every change adds a vertex or a face.
+  if (stats.added_vertices > 0 || stats.faces_after != stats.faces_before) mesh = std::move(refined);
   return stats;
 }
 
