@@ -35,7 +35,8 @@ Mesh read_mesh(const std::string& path);
 Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& source_name);
 
 /// The bytes of `mesh` written as `format`: the lossless rewrite of the source when the format
-/// is the one it was read from and its faces are as read, else a fresh file of the shared
+/// is the one it was read from and its faces are as read (or refined by refine_for_warp: OBJ,
+/// OFF and PLY put each face's pieces where it was, docs/refinement.md), else a fresh file of the shared
 /// geometry (OBJ/PLY/OFF as text with shortest round-trip numbers, STL as ascii).
 /// \throw LossError naming what `format` cannot hold, e.g.
 ///        "STL cannot hold texture coordinates (vt) of mesh.obj; write .obj or .ply";
