@@ -23,7 +23,8 @@ CLI::Validator positive_finite(const std::string& what) {
       [what](std::string& text) -> std::string {
         double v = 0.0;
         const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-        if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !(v > 0.0) || !std::isfinite(v))
+        if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !(v > 0.0) ||
+            !std::isfinite(v))
           return what + " must be a number > 0, got \"" + text + "\"";
         return std::string();
       },
@@ -33,11 +34,12 @@ CLI::Validator positive_finite(const std::string& what) {
 }  // namespace
 
 void add_refine_options(CLI::App* cmd, RefineArgs& args) {
-  args.absolute_option = cmd->add_option("--refine", args.tolerance,
-                                         "Refine the input first so the output stays within TOL (model units) "
-                                         "of the exactly warped surface (docs/refinement.md)")
-                             ->type_name("TOL")
-                             ->check(positive_finite("--refine TOL"));
+  args.absolute_option =
+      cmd->add_option("--refine", args.tolerance,
+                      "Refine the input first so the output stays within TOL (model units) "
+                      "of the exactly warped surface (docs/refinement.md)")
+          ->type_name("TOL")
+          ->check(positive_finite("--refine TOL"));
   args.relative_option = cmd->add_option("--refine-rel", args.relative,
                                          "As --refine, TOL = T x the input's bounding-box diagonal")
                              ->type_name("T")
@@ -45,16 +47,19 @@ void add_refine_options(CLI::App* cmd, RefineArgs& args) {
                              ->excludes(args.absolute_option);
   args.stats_option = cmd->get_option_no_throw("--stats");
   if (!args.stats_option)
-    args.stats_option = cmd->add_flag("--stats", "Print added vertices and the largest measured deviation on stdout");
+    args.stats_option = cmd->add_flag(
+        "--stats", "Print added vertices and the largest measured deviation on stdout");
 }
 
 void refuse_refine_options(const RefineArgs& args) {
   for (CLI::Option* option : {args.absolute_option, args.relative_option})
     if (option && option->count() > 0)
-      throw CLI::ValidationError(option->get_name(), "applies only to mesh files (surface files: --tessellate N)");
+      throw CLI::ValidationError(option->get_name(),
+                                 "applies only to mesh files (surface files: --tessellate N)");
 }
 
-void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args, const GlobalOptions& global) {
+void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
+                       const GlobalOptions& global) {
   const bool absolute = args.absolute_option && args.absolute_option->count() > 0;
   const bool relative = args.relative_option && args.relative_option->count() > 0;
   const bool stats = args.stats_option && args.stats_option->count() > 0;
@@ -62,7 +67,8 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args, con
     if (stats) {
       const RefineStats s = measure_deviation(mesh, warp);
       std::cout << "added vertices: 0\nmax deviation: " << number(s.max_deviation) << " (edges "
-                << number(s.max_edge_deviation) << ", triangle centroids " << number(s.max_centroid_deviation) << ")\n";
+                << number(s.max_edge_deviation) << ", triangle centroids "
+                << number(s.max_centroid_deviation) << ")\n";
     }
     return;
   }
@@ -72,22 +78,27 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args, con
     const MeshInfo info = mesh_info(mesh);
     const double diagonal = (info.bbox_max - info.bbox_min).norm();
     if (!(diagonal > 0.0) || !std::isfinite(diagonal))
-      throw InputError::in_file(mesh.source_name, "--refine-rel needs a mesh with a bounding box of non-zero size; use --refine TOL");
+      throw InputError::in_file(
+          mesh.source_name,
+          "--refine-rel needs a mesh with a bounding box of non-zero size; use --refine TOL");
     options.tolerance = args.relative * diagonal;
   }
   const RefineStats s = refine_for_warp(mesh, warp, options);
   if (stats) {
-    std::cout << "tolerance: " << number(options.tolerance) << "\nadded vertices: " << s.added_vertices
-              << "\nsplit edges: " << s.split_edges << "\nrefined faces: " << s.triangulated_faces << " (faces "
-              << s.faces_before << " -> " << s.faces_after << ")\nmax deviation: " << number(s.max_deviation) << " (edges "
-              << number(s.max_edge_deviation) << ", triangle centroids " << number(s.max_centroid_deviation) << ")\n";
+    std::cout << "tolerance: " << number(options.tolerance)
+              << "\nadded vertices: " << s.added_vertices << "\nsplit edges: " << s.split_edges
+              << "\nrefined faces: " << s.triangulated_faces << " (faces " << s.faces_before
+              << " -> " << s.faces_after << ")\nmax deviation: " << number(s.max_deviation)
+              << " (edges " << number(s.max_edge_deviation) << ", triangle centroids "
+              << number(s.max_centroid_deviation) << ")\n";
   }
   if (s.depth_limited)
     warn(global, mesh.source_name + ": refinement stopped at its depth limit; max deviation " +
                      number(s.max_deviation) + " > tolerance " + number(options.tolerance));
   if (!global.quiet)
-    std::cerr << "warpkit: refine " << mesh.source_name << ": " << s.added_vertices << " vertices added, max deviation "
-              << number(s.max_deviation) << " (tolerance " << number(options.tolerance) << ")\n";
+    std::cerr << "warpkit: refine " << mesh.source_name << ": " << s.added_vertices
+              << " vertices added, max deviation " << number(s.max_deviation) << " (tolerance "
+              << number(options.tolerance) << ")\n";
 }
 
 }  // namespace warpkit::cli

@@ -29,6 +29,7 @@ void refuse_refine_options(const RefineArgs& args);
 /// on stderr unless --quiet, a warning when the depth limit stopped it) and prints the stats on
 /// stdout with --stats (the deviation of the unrefined mesh without --refine).
 /// \throw InputError for --refine-rel on a mesh with a zero bounding box; Error as refine_for_warp.
-void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args, const GlobalOptions& global);
+void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
+                       const GlobalOptions& global);
 
 }  // namespace warpkit::cli

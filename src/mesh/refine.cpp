@@ -2,7 +2,6 @@
 #include "warpkit/mesh/refine.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -18,7 +17,9 @@
 namespace warpkit {
 namespace {
 
-Vec3 load(const std::vector<double>& a, std::size_t i) { return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]); }
+Vec3 load(const std::vector<double>& a, std::size_t i) {
+  return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
+}
 void append3(std::vector<double>& a, const Vec3& v) { a.insert(a.end(), v.data(), v.data() + 3); }
 
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
@@ -50,8 +51,8 @@ struct Face {
 struct EdgeState {
   bool tested = false;
   bool split = false;
-  double deviation = 0.0;          ///< |D((a+b)/2) − (D(a)+D(b))/2|, once tested
-  Vec3 warped_mid = Vec3::Zero();  ///< D((a+b)/2), once tested
+  double deviation = 0.0;                  ///< |D((a+b)/2) − (D(a)+D(b))/2|, once tested
+  Vec3 warped_mid = Vec3::Zero();          ///< D((a+b)/2), once tested
   std::uint32_t canonical_mid = kNoIndex;  ///< first vertex made at this midpoint
 };
 
@@ -94,8 +95,10 @@ class Refiner {
     stats.split_edges = split_edges_;
     stats.added_vertices = positions_.size() / 3 - mesh_.vertex_count();
     changed |= stats.added_vertices > 0;
-    if (changed) write(out, stats);
-    else stats.faces_after = stats.faces_before;
+    if (changed)
+      write(out, stats);
+    else
+      stats.faces_after = stats.faces_before;
     const RefineStats measured = measure_deviation(changed ? out : mesh_, warp_);
     stats.max_deviation = measured.max_deviation;
     stats.max_edge_deviation = measured.max_edge_deviation;
@@ -122,7 +125,8 @@ class Refiner {
     };
     struct BitsHash {
       std::size_t operator()(const Bits& b) const {
-        return std::hash<std::uint64_t>()(b.v[0] * 0x9E3779B97F4A7C15ULL ^ (b.v[1] + 0x632BE59BD9B4E019ULL) * 31 ^ b.v[2]);
+        return std::hash<std::uint64_t>()(b.v[0] * 0x9E3779B97F4A7C15ULL ^
+                                          (b.v[1] + 0x632BE59BD9B4E019ULL) * 31 ^ b.v[2]);
       }
     };
     std::unordered_map<Bits, std::uint32_t, BitsHash> first;
@@ -135,29 +139,36 @@ class Refiner {
 
     warped_.resize(n);
     if (n > 0)
-      warp_.apply(points_view(static_cast<const double*>(positions_.data()), n), points_view(warped_[0].data(), n));
+      warp_.apply(points_view(static_cast<const double*>(positions_.data()), n),
+                  points_view(warped_[0].data(), n));
 
     faces_.resize(mesh_.face_count());
     for (std::size_t f = 0; f < mesh_.face_count(); ++f) {
       Face& face = faces_[f];
       // A mesh refined before keeps naming the file's faces (so refining twice still writes back).
-      face.origin = mesh_.face_origin.size() == mesh_.face_count() ? mesh_.face_origin[f] : static_cast<std::uint32_t>(f);
+      face.origin = mesh_.face_origin.size() == mesh_.face_count() ? mesh_.face_origin[f]
+                                                                   : static_cast<std::uint32_t>(f);
       for (std::uint32_t c = mesh_.face_offsets[f]; c < mesh_.face_offsets[f + 1]; ++c)
-        face.corners.push_back({mesh_.corner_positions[c], corner_uvs_ ? mesh_.corner_uvs[c] : kNoIndex,
+        face.corners.push_back({mesh_.corner_positions[c],
+                                corner_uvs_ ? mesh_.corner_uvs[c] : kNoIndex,
                                 corner_normals_ ? mesh_.corner_normals[c] : kNoIndex});
     }
     touched_.assign(mesh_.face_count(), 0);
   }
 
-  std::uint64_t side_key(std::uint32_t a, std::uint32_t b) const { return pair_key(canonical_[a], canonical_[b]); }
+  std::uint64_t side_key(std::uint32_t a, std::uint32_t b) const {
+    return pair_key(canonical_[a], canonical_[b]);
+  }
 
   std::uint32_t new_vertex(const Vec3& p, const Vec3& warped, std::uint32_t canonical) {
     const std::size_t added = positions_.size() / 3 + 1 - mesh_.vertex_count();
     if (added > options_.max_added_vertices)
-      throw Error("refinement of " + (mesh_.source_name.empty() ? std::string("the mesh") : mesh_.source_name) +
+      throw Error("refinement of " +
+                  (mesh_.source_name.empty() ? std::string("the mesh") : mesh_.source_name) +
                   " needs more than " + std::to_string(options_.max_added_vertices) +
                   " new vertices at this tolerance; use a larger tolerance");
-    if (positions_.size() / 3 >= kNoIndex - 1) throw Error("refinement would exceed 4294967294 vertices");
+    if (positions_.size() / 3 >= kNoIndex - 1)
+      throw Error("refinement would exceed 4294967294 vertices");
     const auto index = static_cast<std::uint32_t>(positions_.size() / 3);
     append3(positions_, p);
     warped_.push_back(warped);
@@ -176,7 +187,8 @@ class Refiner {
     if (edge.canonical_mid == kNoIndex) edge.canonical_mid = v;
     if (vertex_uvs_)
       for (int k = 0; k < 2; ++k) uvs_.push_back(0.5 * (uvs_[2 * lo + k] + uvs_[2 * hi + k]));
-    if (vertex_normals_) append3(normals_, renormalised(load(normals_, lo) + load(normals_, hi), load(normals_, lo)));
+    if (vertex_normals_)
+      append3(normals_, renormalised(load(normals_, lo) + load(normals_, hi), load(normals_, lo)));
     midpoints_.emplace(key, v);
     return v;
   }
@@ -184,7 +196,8 @@ class Refiner {
   std::uint32_t midpoint_uv(std::uint32_t a, std::uint32_t b) {
     if (a == kNoIndex || b == kNoIndex) return kNoIndex;
     if (a == b) return a;
-    const auto [it, inserted] = uv_midpoints_.emplace(pair_key(a, b), static_cast<std::uint32_t>(uvs_.size() / 2));
+    const auto [it, inserted] =
+        uv_midpoints_.emplace(pair_key(a, b), static_cast<std::uint32_t>(uvs_.size() / 2));
     if (inserted)
       for (int k = 0; k < 2; ++k) uvs_.push_back(0.5 * (uvs_[2 * a + k] + uvs_[2 * b + k]));
     return it->second;
@@ -193,8 +206,10 @@ class Refiner {
   std::uint32_t midpoint_normal(std::uint32_t a, std::uint32_t b) {
     if (a == kNoIndex || b == kNoIndex) return kNoIndex;
     if (a == b) return a;
-    const auto [it, inserted] = normal_midpoints_.emplace(pair_key(a, b), static_cast<std::uint32_t>(normals_.size() / 3));
-    if (inserted) append3(normals_, renormalised(load(normals_, a) + load(normals_, b), load(normals_, a)));
+    const auto [it, inserted] =
+        normal_midpoints_.emplace(pair_key(a, b), static_cast<std::uint32_t>(normals_.size() / 3));
+    if (inserted)
+      append3(normals_, renormalised(load(normals_, a) + load(normals_, b), load(normals_, a)));
     return it->second;
   }
 
@@ -220,7 +235,8 @@ class Refiner {
       append3(normals_, renormalised(s, load(normals_, corners[0].p)));
     }
     const auto all = [&](std::uint32_t Corner::*member) {
-      return std::all_of(corners.begin(), corners.end(), [&](const Corner& c) { return c.*member != kNoIndex; });
+      return std::all_of(corners.begin(), corners.end(),
+                         [&](const Corner& c) { return c.*member != kNoIndex; });
     };
     if (corner_uvs_ && all(&Corner::uv)) {
       double uv[2] = {0, 0};
@@ -261,7 +277,8 @@ class Refiner {
         const Corner a = faces_[f].corners[i], b = faces_[f].corners[(i + 1) % n];
         const auto it = edges_.find(side_key(a.p, b.p));
         if (it == edges_.end() || !it->second.split) continue;
-        mids[i] = {midpoint_vertex(a.p, b.p, it->second), midpoint_uv(a.uv, b.uv), midpoint_normal(a.n, b.n)};
+        mids[i] = {midpoint_vertex(a.p, b.p, it->second), midpoint_uv(a.uv, b.uv),
+                   midpoint_normal(a.n, b.n)};
         has[i] = 1;
         ++k;
       }
@@ -301,7 +318,8 @@ class Refiner {
       } else {
         const Corner mid = centre(c);
         if (k == static_cast<int>(n)) {
-          for (std::size_t i = 0; i < n; ++i) add_child(origin, {c[i], mids[i], mid, mids[(i + n - 1) % n]});
+          for (std::size_t i = 0; i < n; ++i)
+            add_child(origin, {c[i], mids[i], mid, mids[(i + n - 1) % n]});
         } else {
           std::vector<Corner> boundary;
           for (std::size_t i = 0; i < n; ++i) {
@@ -342,12 +360,14 @@ class Refiner {
       centroid_first[u] = batch.size();
       for (std::size_t k = 1; k + 1 < face.corners.size(); ++k)
         batch.add((load(positions_, face.corners[0].p) + load(positions_, face.corners[k].p) +
-                   load(positions_, face.corners[k + 1].p)) / 3.0);
+                   load(positions_, face.corners[k + 1].p)) /
+                  3.0);
     }
     std::vector<double> result(batch.points.size());
     const std::size_t count = batch.size();
     if (count > 0)
-      warp_.apply(points_view(static_cast<const double*>(batch.points.data()), count), points_view(result.data(), count));
+      warp_.apply(points_view(static_cast<const double*>(batch.points.data()), count),
+                  points_view(result.data(), count));
     const auto at = [&](std::size_t i) { return load(result, i); };
 
     for (std::size_t i = 0; i < pending_count; ++i) warped_[pending_[i]] = at(i);
@@ -357,7 +377,8 @@ class Refiner {
     std::size_t next = pending_count;
     for (auto& [edge, ends] : tested) {
       edge->warped_mid = at(next++);
-      edge->deviation = (edge->warped_mid - 0.5 * (warped_[ends.first] + warped_[ends.second])).norm();
+      edge->deviation =
+          (edge->warped_mid - 0.5 * (warped_[ends.first] + warped_[ends.second])).norm();
       if (edge->deviation > tol) split(*edge, can_change, changed);
     }
     for (std::size_t u = 0; u < unchecked.size(); ++u) {
@@ -365,7 +386,9 @@ class Refiner {
       const std::size_t n = face.corners.size();
       double worst = 0.0;
       for (std::size_t k = 1; k + 1 < n; ++k) {
-        const Vec3 mean = (warped_[face.corners[0].p] + warped_[face.corners[k].p] + warped_[face.corners[k + 1].p]) / 3.0;
+        const Vec3 mean = (warped_[face.corners[0].p] + warped_[face.corners[k].p] +
+                           warped_[face.corners[k + 1].p]) /
+                          3.0;
         worst = std::max(worst, (at(centroid_first[u] + k - 1) - mean).norm());
       }
       face.checked = true;
@@ -418,7 +441,8 @@ class Refiner {
     }
     const bool straight = bend <= 0.25 * options_.tolerance;
     for (std::size_t i = 0; i < n; ++i)
-      if (straight ? length[i] >= 0.5 * longest : sides[i]->deviation >= 0.5 * bend) split(*sides[i], can_change, changed);
+      if (straight ? length[i] >= 0.5 * longest : sides[i]->deviation >= 0.5 * bend)
+        split(*sides[i], can_change, changed);
   }
 
   bool any_side_split(const Face& face) const {
@@ -443,7 +467,8 @@ class Refiner {
     if (!(length > 0.0)) return 0.0;
     normal /= length;
     double worst = 0.0;
-    for (const Corner& c : face.corners) worst = std::max(worst, std::abs((warped_[c.p] - g).dot(normal)));
+    for (const Corner& c : face.corners)
+      worst = std::max(worst, std::abs((warped_[c.p] - g).dot(normal)));
     return worst;
   }
 
@@ -451,7 +476,9 @@ class Refiner {
     std::vector<std::uint32_t> order;
     for (std::uint32_t f = 0; f < faces_.size(); ++f)
       if (faces_[f].alive) order.push_back(f);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return faces_[a].origin < faces_[b].origin; });
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return faces_[a].origin < faces_[b].origin;
+    });
     out.positions = std::move(positions_);
     out.uvs = std::move(uvs_);
     out.normals = std::move(normals_);
@@ -471,7 +498,8 @@ class Refiner {
     }
     if (order.empty()) out.face_offsets.clear();
     stats.faces_after = order.size();
-    stats.triangulated_faces = static_cast<std::size_t>(std::count(touched_.begin(), touched_.end(), 1));
+    stats.triangulated_faces =
+        static_cast<std::size_t>(std::count(touched_.begin(), touched_.end(), 1));
   }
 
   const Mesh& mesh_;
@@ -483,7 +511,8 @@ class Refiner {
   std::vector<Vec3> warped_;
   std::vector<Face> faces_;
   std::vector<std::uint8_t> touched_;
-  std::unordered_map<std::uint64_t, EdgeState> edges_;  // by canonical pair; never rehashed away: node-based
+  std::unordered_map<std::uint64_t, EdgeState>
+      edges_;  // by canonical pair; never rehashed away: node-based
   std::unordered_map<std::uint64_t, std::uint32_t> midpoints_, uv_midpoints_, normal_midpoints_;
   std::vector<std::uint32_t> pending_;
   std::size_t split_edges_ = 0;
@@ -497,12 +526,14 @@ RefineStats refine_for_warp(Mesh& mesh, const Warp& warp, const RefineOptions& o
     throw std::invalid_argument("refinement tolerance must be positive and finite");
   if (options.max_depth < 0) throw std::invalid_argument("refinement max_depth must be >= 0");
   if (mesh.colored_vertices > 0)
-    throw Error("cannot refine " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
-                ": it has vertex colours, which warpkit does not hold in memory and so cannot interpolate");
+    throw Error(
+        "cannot refine " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
+        ": it has vertex colours, which warpkit does not hold in memory and so cannot interpolate");
   Mesh refined = mesh;
   RefineStats stats = Refiner(mesh, warp, options).run(refined);
   // Every change adds a vertex or a face.
-  if (stats.added_vertices > 0 || stats.faces_after != stats.faces_before) mesh = std::move(refined);
+  if (stats.added_vertices > 0 || stats.faces_after != stats.faces_before)
+    mesh = std::move(refined);
   return stats;
 }
 
@@ -515,20 +546,27 @@ RefineStats measure_deviation(const Mesh& mesh, const Warp& warp) {
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const std::uint32_t first = mesh.face_offsets[f], end = mesh.face_offsets[f + 1];
     for (std::uint32_t c = first; c < end; ++c) {
-      const std::uint32_t a = mesh.corner_positions[c], b = mesh.corner_positions[c + 1 < end ? c + 1 : first];
-      if (seen.emplace(pair_key(a, b), 1).second) edges.emplace_back(std::min(a, b), std::max(a, b));
+      const std::uint32_t a = mesh.corner_positions[c],
+                          b = mesh.corner_positions[c + 1 < end ? c + 1 : first];
+      if (seen.emplace(pair_key(a, b), 1).second)
+        edges.emplace_back(std::min(a, b), std::max(a, b));
     }
   }
-  for (const auto& [a, b] : edges) append3(points, 0.5 * (load(mesh.positions, a) + load(mesh.positions, b)));
+  for (const auto& [a, b] : edges)
+    append3(points, 0.5 * (load(mesh.positions, a) + load(mesh.positions, b)));
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const std::uint32_t first = mesh.face_offsets[f];
     for (std::uint32_t c = first + 1; c + 1 < mesh.face_offsets[f + 1]; ++c)
-      append3(points, (load(mesh.positions, mesh.corner_positions[first]) + load(mesh.positions, mesh.corner_positions[c]) +
-                       load(mesh.positions, mesh.corner_positions[c + 1])) / 3.0);
+      append3(points, (load(mesh.positions, mesh.corner_positions[first]) +
+                       load(mesh.positions, mesh.corner_positions[c]) +
+                       load(mesh.positions, mesh.corner_positions[c + 1])) /
+                          3.0);
   }
   const std::size_t count = points.size() / 3;
   std::vector<double> warped(points.size());
-  if (count > 0) warp.apply(points_view(static_cast<const double*>(points.data()), count), points_view(warped.data(), count));
+  if (count > 0)
+    warp.apply(points_view(static_cast<const double*>(points.data()), count),
+               points_view(warped.data(), count));
   std::size_t next = n;
   for (const auto& [a, b] : edges) {
     const double d = (load(warped, next++) - 0.5 * (load(warped, a) + load(warped, b))).norm();
@@ -537,9 +575,12 @@ RefineStats measure_deviation(const Mesh& mesh, const Warp& warp) {
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const std::uint32_t first = mesh.face_offsets[f];
     for (std::uint32_t c = first + 1; c + 1 < mesh.face_offsets[f + 1]; ++c) {
-      const Vec3 mean = (load(warped, mesh.corner_positions[first]) + load(warped, mesh.corner_positions[c]) +
-                         load(warped, mesh.corner_positions[c + 1])) / 3.0;
-      stats.max_centroid_deviation = std::max(stats.max_centroid_deviation, (load(warped, next++) - mean).norm());
+      const Vec3 mean =
+          (load(warped, mesh.corner_positions[first]) + load(warped, mesh.corner_positions[c]) +
+           load(warped, mesh.corner_positions[c + 1])) /
+          3.0;
+      stats.max_centroid_deviation =
+          std::max(stats.max_centroid_deviation, (load(warped, next++) - mean).norm());
     }
   }
   stats.max_deviation = std::max(stats.max_edge_deviation, stats.max_centroid_deviation);

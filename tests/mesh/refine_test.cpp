@@ -38,7 +38,9 @@ struct Saddle {
     j(2, 1) = k * p.x();
     return j;
   }
-  std::optional<Vec3> inverse(const Vec3& p) const { return Vec3(p.x(), p.y(), p.z() - k * p.x() * p.y()); }
+  std::optional<Vec3> inverse(const Vec3& p) const {
+    return Vec3(p.x(), p.y(), p.z() - k * p.x() * p.y());
+  }
   DomainReport check_domain(ConstPointsView) const { return {}; }
 };
 
@@ -50,7 +52,9 @@ struct Identity {
   DomainReport check_domain(ConstPointsView) const { return {}; }
 };
 
-Vec3 position(const Mesh& m, std::size_t v) { return Vec3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]); }
+Vec3 position(const Mesh& m, std::size_t v) {
+  return Vec3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+}
 
 /// A coarse UV sphere as a Mesh (vertex index = uv index = normal index per corner), its UVs
 /// replaced by a linear function of position so interpolation can be checked exactly.
@@ -85,7 +89,8 @@ void expect_closed_and_oriented(const Mesh& m) {
   for (const auto& [edge, count] : directed) {
     EXPECT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second;
     const auto back = directed.find({edge.second, edge.first});
-    EXPECT_TRUE(back != directed.end()) << "edge " << edge.first << "-" << edge.second << " has one face only";
+    EXPECT_TRUE(back != directed.end())
+        << "edge " << edge.first << "-" << edge.second << " has one face only";
   }
 }
 
@@ -94,7 +99,8 @@ TEST(RefineTest, bent_twisted_sphere_is_within_tolerance_at_every_triangle) {
   const Rig rig = bend_and_twist();
   constexpr double kTolerance = 0.01;
   const double before = measure_deviation(original, rig).max_deviation;
-  ASSERT_GT(before, 5 * kTolerance) << "the warp must need refinement for this test to mean anything";
+  ASSERT_GT(before, 5 * kTolerance)
+      << "the warp must need refinement for this test to mean anything";
 
   Mesh mesh = original;
   const RefineStats stats = refine_for_warp(mesh, rig, {kTolerance});
@@ -108,10 +114,14 @@ TEST(RefineTest, bent_twisted_sphere_is_within_tolerance_at_every_triangle) {
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const std::uint32_t first = mesh.face_offsets[f];
     for (std::uint32_t c = first + 1; c + 1 < mesh.face_offsets[f + 1]; ++c) {
-      const std::uint32_t t[3] = {mesh.corner_positions[first], mesh.corner_positions[c], mesh.corner_positions[c + 1]};
-      const Vec3 preimage = (position(mesh, t[0]) + position(mesh, t[1]) + position(mesh, t[2])) / 3.0;
-      const Vec3 warped = (position(deformed, t[0]) + position(deformed, t[1]) + position(deformed, t[2])) / 3.0;
-      EXPECT_LE((rig.apply_point(preimage) - warped).norm(), kTolerance + kRoundoff) << "face " << f;
+      const std::uint32_t t[3] = {mesh.corner_positions[first], mesh.corner_positions[c],
+                                  mesh.corner_positions[c + 1]};
+      const Vec3 preimage =
+          (position(mesh, t[0]) + position(mesh, t[1]) + position(mesh, t[2])) / 3.0;
+      const Vec3 warped =
+          (position(deformed, t[0]) + position(deformed, t[1]) + position(deformed, t[2])) / 3.0;
+      EXPECT_LE((rig.apply_point(preimage) - warped).norm(), kTolerance + kRoundoff)
+          << "face " << f;
     }
   }
   expect_closed_and_oriented(mesh);
@@ -123,7 +133,9 @@ TEST(RefineTest, keeps_original_vertices_and_interpolates_attributes) {
   const Rig rig = bend_and_twist();
   refine_for_warp(mesh, rig, {0.02});
   ASSERT_GT(mesh.vertex_count(), original.vertex_count());
-  EXPECT_EQ(std::memcmp(mesh.positions.data(), original.positions.data(), original.positions.size() * sizeof(double)), 0)
+  EXPECT_EQ(std::memcmp(mesh.positions.data(), original.positions.data(),
+                        original.positions.size() * sizeof(double)),
+            0)
       << "the original vertices stay first, bit for bit";
   ASSERT_EQ(mesh.corner_uvs.size(), mesh.corner_count());
   ASSERT_EQ(mesh.corner_normals.size(), mesh.corner_count());
@@ -143,7 +155,8 @@ TEST(RefineTest, keeps_original_vertices_and_interpolates_attributes) {
 }
 
 TEST(RefineTest, identity_adds_nothing_and_the_file_comes_back_byte_for_byte) {
-  const std::string text = "# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\ng a\nusemtl m\nf 1/1 2/1 3/1 4/1\n";
+  const std::string text =
+      "# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\ng a\nusemtl m\nf 1/1 2/1 3/1 4/1\n";
   Mesh mesh = parse_mesh(text, MeshFormat::obj, "q.obj");
   const MapWarp<Identity> identity{Identity{}};
   const RefineStats stats = refine_for_warp(mesh, identity, {1e-9});
@@ -158,14 +171,17 @@ TEST(RefineTest, quads_the_warp_does_not_bend_stay_quads) {
   // A strip of 1×1 quads along z in the plane y = 0, twisted only for z in [0, 1]: beyond,
   // the twist is a rigid rotation and those quads need nothing.
   std::string text;
-  for (int k = 0; k <= 4; ++k) text += "v -0.5 0 " + std::to_string(k) + "\nv 0.5 0 " + std::to_string(k) + "\n";
+  for (int k = 0; k <= 4; ++k)
+    text += "v -0.5 0 " + std::to_string(k) + "\nv 0.5 0 " + std::to_string(k) + "\n";
   for (int k = 0; k < 4; ++k) {
     const int a = 2 * k + 1;
-    text += "f " + std::to_string(a) + " " + std::to_string(a + 1) + " " + std::to_string(a + 3) + " " + std::to_string(a + 2) + "\n";
+    text += "f " + std::to_string(a) + " " + std::to_string(a + 1) + " " + std::to_string(a + 3) +
+            " " + std::to_string(a + 2) + "\n";
   }
   const Mesh original = parse_mesh(text, MeshFormat::obj, "strip.obj");
   Mesh mesh = original;
-  const Rig rig = parse_rig(R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1.2, "range": [0, 1]}]})", "t.json");
+  const Rig rig = parse_rig(
+      R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1.2, "range": [0, 1]}]})", "t.json");
   const RefineStats stats = refine_for_warp(mesh, rig, {0.005});
   ASSERT_GT(stats.added_vertices, 0u);
   ASSERT_EQ(mesh.face_origin.size(), mesh.face_count());
@@ -179,7 +195,9 @@ TEST(RefineTest, quads_the_warp_does_not_bend_stay_quads) {
     while (mesh.face_origin[g] != static_cast<std::uint32_t>(f)) ++g;
     ASSERT_EQ(mesh.face_offsets[g + 1] - mesh.face_offsets[g], 4u) << "face " << f;
     for (int c = 0; c < 4; ++c)
-      EXPECT_EQ(mesh.corner_positions[mesh.face_offsets[g] + c], original.corner_positions[original.face_offsets[f] + c]) << "face " << f;
+      EXPECT_EQ(mesh.corner_positions[mesh.face_offsets[g] + c],
+                original.corner_positions[original.face_offsets[f] + c])
+          << "face " << f;
   }
   EXPECT_LE(measure_deviation(mesh, rig).max_deviation, 0.005);
 }
@@ -187,7 +205,8 @@ TEST(RefineTest, quads_the_warp_does_not_bend_stay_quads) {
 TEST(RefineTest, quad_bent_into_a_saddle_is_triangulated) {
   // Straight along the axes, so no side needs splitting at first; the corner (1, 1) rises by k:
   // the fan triangle's centroid misses by k/9, the corners leave their plane by about k/4.
-  Mesh mesh = parse_mesh("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", MeshFormat::obj, "saddle.obj");
+  Mesh mesh =
+      parse_mesh("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", MeshFormat::obj, "saddle.obj");
   const MapWarp<Saddle> saddle{Saddle{1.0}};
   constexpr double kTolerance = 0.05;
   const RefineStats stats = refine_for_warp(mesh, saddle, {kTolerance});
@@ -207,7 +226,8 @@ TEST(RefineTest, quad_bent_into_a_saddle_is_triangulated) {
     }
     for (int c = 0; c < 4; ++c) newell += (w[c] - mean).cross(w[(c + 1) % 4] - mean);
     for (int c = 0; c < 4; ++c)
-      EXPECT_LE(std::abs((w[c] - mean).dot(newell.normalized())), kTolerance + kRoundoff) << "face " << f << " corner " << c;
+      EXPECT_LE(std::abs((w[c] - mean).dot(newell.normalized())), kTolerance + kRoundoff)
+          << "face " << f << " corner " << c;
   }
 }
 
@@ -225,12 +245,15 @@ TEST(RefineTest, depth_limit_stops_and_says_so_still_crack_free) {
 
 TEST(RefineTest, per_vertex_attributes_are_appended_with_the_vertices) {
   // OFF with normals: per-vertex binding, normals stay one per vertex.
-  Mesh mesh = parse_mesh("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 0 1 0 0 1\n3 0 1 2\n", MeshFormat::off, "t.off");
-  const Rig rig = parse_rig(R"({"deformers": [{"type": "bend", "axis": "z", "toward": "x", "rate": 2}]})", "b.json");
+  Mesh mesh = parse_mesh("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 0 1 0 0 1\n3 0 1 2\n",
+                         MeshFormat::off, "t.off");
+  const Rig rig = parse_rig(
+      R"({"deformers": [{"type": "bend", "axis": "z", "toward": "x", "rate": 2}]})", "b.json");
   refine_for_warp(mesh, rig, {0.001});
   ASSERT_GT(mesh.vertex_count(), 3u);
   ASSERT_EQ(mesh.normal_count(), mesh.vertex_count());
-  for (std::size_t v = 0; v < mesh.normal_count(); ++v) EXPECT_EQ(mesh.normals[3 * v + 2], 1.0) << "vertex " << v;
+  for (std::size_t v = 0; v < mesh.normal_count(); ++v)
+    EXPECT_EQ(mesh.normals[3 * v + 2], 1.0) << "vertex " << v;
   // Written back as OFF: a fresh file with the new counts that reads back to the same mesh.
   const Mesh back = parse_mesh(serialize_mesh(mesh, MeshFormat::off), MeshFormat::off, "back.off");
   EXPECT_EQ(back.positions, mesh.positions);
@@ -251,17 +274,20 @@ TEST(RefineTest, refuses_bad_tolerances_colours_and_too_many_vertices) {
     refine_for_warp(mesh, rig, capped);
     ADD_FAILURE() << "expected Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("needs more than 10 new vertices"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("needs more than 10 new vertices"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(mesh.positions, before.positions) << "a refused refinement leaves the mesh unchanged";
   EXPECT_EQ(mesh.corner_positions, before.corner_positions);
-  Mesh coloured = parse_mesh("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 0 1 0 0 1\nf 1 2 3\n", MeshFormat::obj, "c.obj");
+  Mesh coloured = parse_mesh("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 0 1 0 0 1\nf 1 2 3\n",
+                             MeshFormat::obj, "c.obj");
   try {
     refine_for_warp(coloured, rig, {0.01});
     ADD_FAILURE() << "expected Error";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "cannot refine c.obj: it has vertex colours, which warpkit does not hold in memory and so cannot interpolate");
+              "cannot refine c.obj: it has vertex colours, which warpkit does not hold in memory "
+              "and so cannot interpolate");
   }
 }
 

@@ -27,8 +27,8 @@ struct RefineStats {
   std::size_t split_edges = 0;         ///< edges split at their midpoint (all rounds)
   std::size_t triangulated_faces = 0;  ///< original faces replaced by several faces
   std::size_t faces_before = 0, faces_after = 0;
-  int rounds = 0;                      ///< rounds of splitting that changed something
-  bool depth_limited = false;          ///< stopped at max_depth with deviations above TOL left
+  int rounds = 0;              ///< rounds of splitting that changed something
+  bool depth_limited = false;  ///< stopped at max_depth with deviations above TOL left
   /// Largest measured deviation of the output, model units: over every output edge,
   /// |D((a+b)/2) − (D(a)+D(b))/2|, and over every fan triangle (0, k, k+1) of every output face,
   /// |D(preimage centroid) − centroid of the warped triangle|.
