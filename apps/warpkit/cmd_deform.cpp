@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "deform_surfaces.h"
+#include "refine_options.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
@@ -56,17 +57,23 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
   cmd->add_option("IN", args->input, "Input mesh (.obj .ply .stl .off) or surface file (.json)")->required();
   cmd->add_option("OUT", args->output, "Output mesh (.obj .ply .stl .off) or, for surfaces, .json")->required();
-  cmd->add_flag("--stats", args->stats, "Surface files: print time and the deviation from the exactly warped surface");
+  cmd->add_flag("--stats", args->stats,
+                "Print the deviation from the exactly warped surface (surface files: and time; meshes: and "
+                "vertices added by --refine)");
   add_surface_deform_options(*cmd, args->surface);
-  cmd->callback([args, &global]() {
+  auto refine = std::make_shared<RefineArgs>();
+  add_refine_options(cmd, *refine);  // after --stats, which it shares
+  cmd->callback([args, refine, &global]() {
     refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
-    if (is_surface_file(args->input))
+    if (is_surface_file(args->input)) {
+      refuse_refine_options(*refine);
       return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats, global);
+    }
     refuse_surface_options(args->surface);
-    if (args->stats) throw CLI::ValidationError("--stats", "applies only to surface files (IN ending in .json)");
     const Rig rig = read_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
     check_rig_domain(rig, mesh, args->rig, global);
+    refine_for_deform(mesh, rig, *refine, global);
     deform_mesh(mesh, rig);
     write_mesh(mesh, args->output);
   });

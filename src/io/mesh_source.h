@@ -58,11 +58,14 @@ struct MeshSource {
   /// record's offset. Empty for binary STL and fixed-size binary PLY records.
   std::vector<std::size_t> vertex_record;
   std::vector<std::size_t> normal_record;  ///< OBJ: where each `vn` line starts
-  std::vector<std::size_t> face_record;    ///< OBJ: `f` line starts; ascii STL: `facet` line starts
+  std::vector<std::size_t> face_record;    ///< OBJ: `f` line starts; ascii STL: `facet` line starts; OFF: face lines
+  std::size_t counts_at = 0;               ///< OFF: where the vertex count token starts
 
   // OBJ: where split normals are inserted (after the last vn line), the line ending to use,
   // and the faces that name normals by relative (negative) index after that point.
   std::size_t normal_insert_at = 0;
+  std::size_t vertex_insert_at = 0;  ///< OBJ: after the last `v` line (refined meshes' new vertices)
+  std::size_t uv_insert_at = 0;      ///< OBJ: after the last `vt` line (refined meshes' new uvs)
   std::string eol = "\n";
   std::vector<std::uint32_t> relative_normal_faces;
 
@@ -221,6 +224,11 @@ std::string write_obj_lossless(const Mesh& mesh);
 std::string write_ply_lossless(const Mesh& mesh);
 std::string write_stl_lossless(const Mesh& mesh);
 std::string write_off_lossless(const Mesh& mesh);
+
+/// Whether write_ply_lossless can write the refined `mesh` (refine.h) in place: every vertex
+/// property is one warpkit holds (x y z, normals, uvs), and the face index type holds the new
+/// vertex indices.
+bool ply_refinable(const Mesh& mesh);
 
 /// Unit normal of triangle (a, b, c) by the right-hand rule; zero for a degenerate triangle.
 void triangle_normal(const double* a, const double* b, const double* c, double* n);

@@ -188,7 +188,7 @@ TEST(CliSurfaceTest, surface_options_are_refused_for_meshes) {
   TempDir dir;
   write_text(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   write_text(dir / "rig.json", R"({"deformers": []})");
-  for (const char* option : {"--mode exact", "--tessellate 4", "--stats"}) {
+  for (const char* option : {"--mode exact", "--tessellate 4"}) {
     const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "tri.obj") + " " +
                            q(dir / "out.obj") + " " + option);
     EXPECT_EQ(r.exit_code, 2) << option;
