@@ -3,7 +3,7 @@
 # Called by `make` before configuring; safe to run again.
 set -euo pipefail
 packages=(
-  build-essential cmake
+  build-essential cmake pkg-config
   libeigen3-dev        # linear algebra (points, Jacobians, least squares)
   libnanoflann-dev     # k-d tree for point-set reference sets
   nlohmann-json3-dev   # rig, surface and scene JSON
