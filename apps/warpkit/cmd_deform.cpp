@@ -24,22 +24,26 @@ struct DeformArgs {
 
 }  // namespace
 
+void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::string& rig_path,
+                      const GlobalOptions& global) {
+  const auto at = [&](std::size_t count, std::size_t first) {
+    std::string text = " at " + std::to_string(count) + " of " + std::to_string(checked.points.rows()) +
+                       " " + checked.plural + " of " + checked.source;
+    if (!checked.singular.empty()) text += " (first: " + checked.singular + " " + std::to_string(first + 1) + ")";
+    return text;
+  };
+  for (const StageReport& s : rig.check_domain_stages(checked.points)) {
+    const std::string where = "deformers[" + std::to_string(s.stage) + "]";
+    if (s.report.invalid) throw InputError::at_path(rig_path, where, s.report.what + at(s.report.invalid, s.report.first));
+    if (s.report.folded) warn(global, rig_path + ": " + where + ": " + s.report.what + at(s.report.folded, s.report.first));
+  }
+}
+
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global) {
-  const ConstPointsView points = points_view(mesh.positions.data(), mesh.vertex_count());
-  for (const StageReport& s : rig.check_domain_stages(points)) {
-    const std::string where = "deformers[" + std::to_string(s.stage) + "]";
-    if (s.report.invalid)
-      throw InputError::at_path(rig_path, where,
-                                s.report.what + " at " + std::to_string(s.report.invalid) + " of " +
-                                    std::to_string(mesh.vertex_count()) + " vertices of " +
-                                    mesh.source_name + " (first: vertex " +
-                                    std::to_string(s.report.first + 1) + ")");
-    if (s.report.folded)
-      warn(global, rig_path + ": " + where + ": " + s.report.what + " at " +
-                       std::to_string(s.report.folded) + " vertices (first: vertex " +
-                       std::to_string(s.report.first + 1) + ")");
-  }
+  check_rig_domain(rig, {points_view(mesh.positions.data(), mesh.vertex_count()),
+                         "vertices", "vertex", mesh.source_name},
+                   rig_path, global);
 }
 
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs) {

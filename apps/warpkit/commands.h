@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "warpkit/core/types.h"
+
 namespace warpkit {
 class Rig;
 struct Mesh;
@@ -31,8 +33,20 @@ void add_render_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit demo [DIR]` (cmd_demo.cpp): the built-in demo pictures, meshes and rigs (make run).
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
 
-/// What `warpkit deform` checks before deforming (cmd_deform.cpp): InputError naming the rig
-/// file and `deformers[i]` where a stage is undefined on a vertex, a warning where it folds.
+/// The points a rig is checked on, as messages name them:
+/// "<count> <plural> of <source>[ (first: <singular> K)]" (K 1-based; omitted when singular is empty).
+struct CheckedPoints {
+  ConstPointsView points;
+  std::string plural;    ///< "vertices", "control points", "surface samples"
+  std::string singular;  ///< "vertex", or "" when indices mean nothing to the user
+  std::string source;    ///< "mesh.obj", "surf.json surfaces[0]"
+};
+
+/// What every command checks before deforming (cmd_deform.cpp): InputError naming the rig file
+/// and `deformers[i]` where a stage is undefined on the points, a warning where it folds.
+void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::string& rig_path,
+                      const GlobalOptions& global);
+/// check_rig_domain on a mesh's vertices.
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global);
 

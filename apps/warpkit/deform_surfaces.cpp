@@ -36,19 +36,11 @@ void check_surface_domain(const Rig& rig, const Surface& surface, std::size_t in
   } else {
     points = sample_grid(surface, intervals);
   }
-  const char* what = mode == SurfaceMode::control ? "control points" : "surface samples";
-  const std::string of = std::to_string(points.rows()) + " " + what + " of " + input +
-                         " surfaces[" + std::to_string(index) + "]";
-  for (const StageReport& s : rig.check_domain_stages(points_view(
-           static_cast<const double*>(points.data()), static_cast<std::size_t>(points.rows())))) {
-    const std::string where = "deformers[" + std::to_string(s.stage) + "]";
-    if (s.report.invalid)
-      throw InputError::at_path(
-          rig_path, where, s.report.what + " at " + std::to_string(s.report.invalid) + " of " + of);
-    if (s.report.folded)
-      warn(global, rig_path + ": " + where + ": " + s.report.what + " at " +
-                       std::to_string(s.report.folded) + " of " + of);
-  }
+  check_rig_domain(rig,
+                   {points_view(static_cast<const double*>(points.data()), static_cast<std::size_t>(points.rows())),
+                    mode == SurfaceMode::control ? "control points" : "surface samples", "",
+                    input + " surfaces[" + std::to_string(index) + "]"},
+                   rig_path, global);
 }
 
 void append(TriangleMesh& all, const TriangleMesh& part) {

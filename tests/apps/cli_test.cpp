@@ -117,7 +117,7 @@ TEST(CliDeformTest, bend_fold_warns_and_still_writes) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.err, "warpkit: warning: " + (dir / "rig.json").string() +
                        ": deformers[0]: bend folds the object where k*z >= 1 (points beyond the centre of "
-                       "curvature) at 4 vertices (first: vertex 2)\n");
+                       "curvature) at 4 of 8 vertices of " + (dir / "cube.obj").string() + " (first: vertex 2)\n");
   EXPECT_TRUE(std::filesystem::exists(dir / "out.obj"));
   const auto quiet = run_cli("--quiet deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out2.obj"));
   EXPECT_EQ(quiet.err, "");
