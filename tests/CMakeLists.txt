@@ -20,7 +20,8 @@ target_compile_definitions(warpkit_tests PRIVATE
   WARPKIT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   WARPKIT_CLI="$<TARGET_FILE:warpkit_cli>")
 add_dependencies(warpkit_tests warpkit_cli)
-gtest_discover_tests(warpkit_tests DISCOVERY_TIMEOUT 60)
+# NO_PRETTY_VALUES: parameterised cases are named by index (their values are raw bytes)
+gtest_discover_tests(warpkit_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # find_package(warpkit) from an installed tree works (issue 2: exported package config).
 # Not in sanitizer builds: the consumer is built without the sanitizer runtime.
