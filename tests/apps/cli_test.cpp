@@ -134,7 +134,7 @@ TEST(CliDeformTest, refuses_to_overwrite_its_input) {
   EXPECT_EQ(read_text(dir / "cube.obj"), kCube);
 }
 
-TEST(CliDeformTest, failed_write_keeps_previous_output) {
+TEST(CliDeformTest, refused_conversion_keeps_previous_output) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
   write_text(dir / "rig.json", R"({"deformers": []})");
