@@ -64,10 +64,10 @@ const char* upper_name(MeshFormat f) {
 
 /// The attribute (normals or uvs, `width` numbers each) of each vertex when every corner at a
 /// vertex carries the same values and every vertex has one; false otherwise.
-bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, Binding binding,
+bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, AttributeBinding binding,
                        const std::vector<std::uint32_t>& corner_index, int width, std::vector<double>& out) {
   const std::size_t n = mesh.vertex_count();
-  if (binding == Binding::per_vertex) {
+  if (binding == AttributeBinding::per_vertex) {
     out = values;
     return values.size() == width * n;
   }
@@ -112,24 +112,24 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
     case MeshFormat::obj:
       break;
     case MeshFormat::stl: {
-      add(mesh.uv_binding != Binding::none, uv_name);
-      add(mesh.normal_binding != Binding::none, normal_name + " (STL has only facet normals)");
+      add(mesh.uv_binding != AttributeBinding::none, uv_name);
+      add(mesh.normal_binding != AttributeBinding::none, normal_name + " (STL has only facet normals)");
       std::vector<std::uint8_t> used(mesh.vertex_count(), 0);
       for (std::uint32_t v : mesh.corner_positions) used[v] = 1;
       add(std::find(used.begin(), used.end(), 0) != used.end(), "vertices used by no face");
       break;
     }
     case MeshFormat::off:
-      add(mesh.uv_binding != Binding::none, uv_name);
-      add(mesh.normal_binding != Binding::none &&
+      add(mesh.uv_binding != AttributeBinding::none, uv_name);
+      add(mesh.normal_binding != AttributeBinding::none &&
               !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3, scratch),
           "per-corner " + normal_name);
       break;
     case MeshFormat::ply:
-      add(mesh.uv_binding != Binding::none &&
+      add(mesh.uv_binding != AttributeBinding::none &&
               !per_vertex_values(mesh, mesh.uvs, mesh.uv_binding, mesh.corner_uvs, 2, scratch),
           "per-corner " + uv_name);
-      add(mesh.normal_binding != Binding::none &&
+      add(mesh.normal_binding != AttributeBinding::none &&
               !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3, scratch),
           "per-corner " + normal_name);
       break;
@@ -148,7 +148,7 @@ bool lossless_path(const Mesh& mesh, MeshFormat target) {
     if (target == MeshFormat::ply && !ply_refinable(mesh)) return false;
     if (target == MeshFormat::off &&
         (mesh.colored_vertices > 0 ||
-         (mesh.normal_binding == Binding::per_vertex ? mesh.normals.size() != mesh.positions.size() : !mesh.normals.empty())))
+         (mesh.normal_binding == AttributeBinding::per_vertex ? mesh.normals.size() != mesh.positions.size() : !mesh.normals.empty())))
       return false;
     for (std::size_t f = 0; f < mesh.face_count(); ++f)
       if (mesh.face_origin[f] != (f == 0 ? 0 : mesh.face_origin[f - 1]) &&
@@ -211,10 +211,10 @@ std::string fresh_obj(const Mesh& m) {
     for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {
       const std::uint32_t v = m.corner_positions[c];
       std::uint32_t vt = kNoIndex, vn = kNoIndex;
-      if (m.uv_binding == Binding::per_corner) vt = m.corner_uvs[c];
-      if (m.uv_binding == Binding::per_vertex) vt = v;
-      if (m.normal_binding == Binding::per_corner) vn = m.corner_normals[c];
-      if (m.normal_binding == Binding::per_vertex) vn = v;
+      if (m.uv_binding == AttributeBinding::per_corner) vt = m.corner_uvs[c];
+      if (m.uv_binding == AttributeBinding::per_vertex) vt = v;
+      if (m.normal_binding == AttributeBinding::per_corner) vn = m.corner_normals[c];
+      if (m.normal_binding == AttributeBinding::per_vertex) vn = v;
       out += ' ';
       out += std::to_string(v + 1ULL);
       if (vt != kNoIndex || vn != kNoIndex) out += '/';
@@ -228,9 +228,9 @@ std::string fresh_obj(const Mesh& m) {
 
 std::string fresh_ply(const Mesh& m) {
   std::vector<double> normals, uvs;
-  const bool has_normals = m.normal_binding != Binding::none &&
+  const bool has_normals = m.normal_binding != AttributeBinding::none &&
                            per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
-  const bool has_uvs = m.uv_binding != Binding::none && per_vertex_values(m, m.uvs, m.uv_binding, m.corner_uvs, 2, uvs);
+  const bool has_uvs = m.uv_binding != AttributeBinding::none && per_vertex_values(m, m.uvs, m.uv_binding, m.corner_uvs, 2, uvs);
   std::uint32_t largest = 0;
   for (std::size_t f = 0; f < m.face_count(); ++f) largest = std::max(largest, m.face_offsets[f + 1] - m.face_offsets[f]);
   std::string out = "ply\nformat ascii 1.0\n";
@@ -262,7 +262,7 @@ std::string fresh_ply(const Mesh& m) {
 
 std::string fresh_off(const Mesh& m) {
   std::vector<double> normals;
-  const bool has_normals = m.normal_binding != Binding::none &&
+  const bool has_normals = m.normal_binding != AttributeBinding::none &&
                            per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
   std::string out = has_normals ? "NOFF\n" : "OFF\n";
   for (const std::string& c : m.comments) out += "# " + c + "\n";

@@ -300,10 +300,10 @@ class ObjParser {
     const auto has_any = [](const std::vector<std::uint32_t>& c) {
       return std::any_of(c.begin(), c.end(), [](std::uint32_t i) { return i != kNoIndex; });
     };
-    mesh_.normal_binding = mesh_.normals.empty() ? Binding::none : Binding::per_corner;
-    if (mesh_.normal_binding == Binding::none && !has_any(mesh_.corner_normals)) mesh_.corner_normals.clear();
-    mesh_.uv_binding = mesh_.uvs.empty() ? Binding::none : Binding::per_corner;
-    if (mesh_.uv_binding == Binding::none && !has_any(mesh_.corner_uvs)) mesh_.corner_uvs.clear();
+    mesh_.normal_binding = mesh_.normals.empty() ? AttributeBinding::none : AttributeBinding::per_corner;
+    if (mesh_.normal_binding == AttributeBinding::none && !has_any(mesh_.corner_normals)) mesh_.corner_normals.clear();
+    mesh_.uv_binding = mesh_.uvs.empty() ? AttributeBinding::none : AttributeBinding::per_corner;
+    if (mesh_.uv_binding == AttributeBinding::none && !has_any(mesh_.corner_uvs)) mesh_.corner_uvs.clear();
   }
 
   Mesh& mesh_;

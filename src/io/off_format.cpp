@@ -68,8 +68,8 @@ class OffParser {
       face(p, e);
     }
     if (mesh_.face_offsets.size() == 1) mesh_.face_offsets.clear();
-    if (normals_) mesh_.normal_binding = Binding::per_vertex;
-    if (uvs_) mesh_.uv_binding = Binding::per_vertex;
+    if (normals_) mesh_.normal_binding = AttributeBinding::per_vertex;
+    if (uvs_) mesh_.uv_binding = AttributeBinding::per_vertex;
     // Whatever follows the faces stays in the file as read.
   }
 
@@ -169,7 +169,7 @@ namespace {
 /// `cursor`; returns the new cursor (unchanged when nothing changed).
 std::size_t rewrite_vertices(const Mesh& mesh, std::size_t count, std::size_t cursor, std::string& out) {
   const MeshSource& s = *mesh.source;
-  const bool normals = mesh.normal_binding == Binding::per_vertex;
+  const bool normals = mesh.normal_binding == AttributeBinding::per_vertex;
   int idx[6];
   std::string text[6];
   for (std::size_t i = 0; i < count; ++i) {
@@ -210,8 +210,8 @@ std::string write_off_refined(const Mesh& mesh) {
   const MeshSource& s = *mesh.source;
   const std::string& bytes = s.bytes;
   const std::size_t original = s.position_values / 3;
-  const bool normals = mesh.normal_binding == Binding::per_vertex;
-  const bool uvs = mesh.uv_binding == Binding::per_vertex;
+  const bool normals = mesh.normal_binding == AttributeBinding::per_vertex;
+  const bool uvs = mesh.uv_binding == AttributeBinding::per_vertex;
   const std::string eol = bytes.find("\r\n") != std::string::npos ? "\r\n" : "\n";
   std::vector<std::uint32_t> first(s.face_count + 1, 0);
   for (std::uint32_t origin : mesh.face_origin) ++first[origin + 1];

@@ -178,8 +178,8 @@ class PlyParser {
     else
       ascii_data();
     if (mesh_.face_offsets.size() == 1) mesh_.face_offsets.clear();
-    if (source_.slot_property[kNx] >= 0) mesh_.normal_binding = Binding::per_vertex;
-    if (source_.slot_property[kU] >= 0) mesh_.uv_binding = Binding::per_vertex;
+    if (source_.slot_property[kNx] >= 0) mesh_.normal_binding = AttributeBinding::per_vertex;
+    if (source_.slot_property[kU] >= 0) mesh_.uv_binding = AttributeBinding::per_vertex;
   }
 
  private:
@@ -842,8 +842,8 @@ bool ply_refinable(const Mesh& mesh) {
     if (!slot || vertices.properties[pi].is_list) return false;  // a property refinement cannot interpolate
   }
   const std::size_t n = mesh.vertex_count();
-  if (mesh.normal_binding == Binding::per_vertex ? mesh.normals.size() != 3 * n : !mesh.normals.empty()) return false;
-  if (mesh.uv_binding == Binding::per_vertex ? mesh.uvs.size() != 2 * n : !mesh.uvs.empty()) return false;
+  if (mesh.normal_binding == AttributeBinding::per_vertex ? mesh.normals.size() != 3 * n : !mesh.normals.empty()) return false;
+  if (mesh.uv_binding == AttributeBinding::per_vertex ? mesh.uvs.size() != 2 * n : !mesh.uvs.empty()) return false;
   for (const PlyElement& el : s.elements) {
     if (el.name != "face") continue;
     for (const PlyProperty& prop : el.properties)
@@ -862,7 +862,7 @@ std::string write_ply_lossless(const Mesh& mesh) {
   if (!mesh.face_origin.empty()) return write_ply_refined(mesh);
   const MeshSource& s = *mesh.source;
   const PlyElement& el = s.elements[s.vertex_element];
-  const bool normals = mesh.normal_binding == Binding::per_vertex;
+  const bool normals = mesh.normal_binding == AttributeBinding::per_vertex;
   const std::size_t n = mesh.vertex_count();
   bool variable = false;
   for (const PlyProperty& p : el.properties) variable |= p.is_list;

@@ -4,7 +4,7 @@
 #include <charconv>
 
 #include "io/json_reader.h"
-#include "io/surface_json.h"
+#include "io/curve_json.h"
 #include "warpkit/io/atomic_file.h"
 
 namespace warpkit {

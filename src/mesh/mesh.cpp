@@ -47,11 +47,11 @@ void append_number(std::string& out, double v) {
 void deform_mesh(Mesh& mesh, const Warp& warp) {
   const std::size_t n = mesh.vertex_count();
   if (n == 0) return;
-  if (mesh.normal_binding != Binding::none && !mesh.normals.empty()) {
+  if (mesh.normal_binding != AttributeBinding::none && !mesh.normals.empty()) {
     // Jacobians at the original positions, in one batch.
     std::vector<Mat3> jacobians(n);
     warp.jacobian(points_view(static_cast<const double*>(mesh.positions.data()), n), jacobians.data());
-    if (mesh.normal_binding == Binding::per_vertex) {
+    if (mesh.normal_binding == AttributeBinding::per_vertex) {
       for (std::size_t i = 0; i < mesh.normal_count() && i < n; ++i)
         store(mesh.normals, i, transform_normal(jacobians[i], load(mesh.normals, i)));
     } else {
@@ -159,17 +159,17 @@ std::string describe(const MeshInfo& info) {
 TriangleMesh triangulate(const Mesh& mesh) {
   TriangleMesh tm;
   const std::size_t corners = mesh.corner_count();
-  const auto every = [&](Binding b, const std::vector<std::uint32_t>& index, std::size_t count_per_vertex) {
-    if (b == Binding::per_vertex) return count_per_vertex == mesh.vertex_count();
-    if (b != Binding::per_corner || index.size() != corners) return false;
+  const auto every = [&](AttributeBinding b, const std::vector<std::uint32_t>& index, std::size_t count_per_vertex) {
+    if (b == AttributeBinding::per_vertex) return count_per_vertex == mesh.vertex_count();
+    if (b != AttributeBinding::per_corner || index.size() != corners) return false;
     for (std::uint32_t i : index)
       if (i == kNoIndex) return false;
     return true;
   };
   const bool file_normals = every(mesh.normal_binding, mesh.corner_normals, mesh.normal_count());
   const bool uvs = every(mesh.uv_binding, mesh.corner_uvs, mesh.uv_count());
-  const bool split = (file_normals && mesh.normal_binding == Binding::per_corner) ||
-                     (uvs && mesh.uv_binding == Binding::per_corner);
+  const bool split = (file_normals && mesh.normal_binding == AttributeBinding::per_corner) ||
+                     (uvs && mesh.uv_binding == AttributeBinding::per_corner);
 
   // Which TriangleMesh vertex each corner becomes, and which Mesh vertex/uv/normal each has.
   std::vector<std::uint32_t> corner_vertex(corners);
@@ -192,8 +192,8 @@ TriangleMesh triangulate(const Mesh& mesh) {
     for (std::size_t c = 0; c < corners; ++c) {
       const std::uint32_t v = mesh.corner_positions[c];
       const std::array<std::uint32_t, 3> key = {
-          v, uvs ? (mesh.uv_binding == Binding::per_corner ? mesh.corner_uvs[c] : v) : 0,
-          file_normals ? (mesh.normal_binding == Binding::per_corner ? mesh.corner_normals[c] : v) : 0};
+          v, uvs ? (mesh.uv_binding == AttributeBinding::per_corner ? mesh.corner_uvs[c] : v) : 0,
+          file_normals ? (mesh.normal_binding == AttributeBinding::per_corner ? mesh.corner_normals[c] : v) : 0};
       const auto [it, inserted] = index.emplace(key, static_cast<std::uint32_t>(sources.size()));
       if (inserted) sources.push_back(key);
       corner_vertex[c] = it->second;
@@ -250,11 +250,11 @@ Mesh mesh_from_triangles(const TriangleMesh& triangles) {
     throw InputError::in_file("triangle mesh", std::to_string(triangles.uvs.rows()) + " texture coordinates for " + std::to_string(n) + " vertices");
   if (normals) {
     mesh.normals.assign(triangles.normals.data(), triangles.normals.data() + 3 * n);
-    mesh.normal_binding = Binding::per_corner;
+    mesh.normal_binding = AttributeBinding::per_corner;
   }
   if (uvs) {
     mesh.uvs.assign(triangles.uvs.data(), triangles.uvs.data() + 2 * n);
-    mesh.uv_binding = Binding::per_corner;
+    mesh.uv_binding = AttributeBinding::per_corner;
   }
   if (!triangles.triangles.empty()) mesh.face_offsets.push_back(0);
   for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {

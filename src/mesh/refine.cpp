@@ -112,8 +112,8 @@ class Refiner {
     uvs_ = mesh_.uvs;
     normals_ = mesh_.normals;
     const std::size_t n = mesh_.vertex_count();
-    vertex_uvs_ = mesh_.uv_binding == Binding::per_vertex && uvs_.size() == 2 * n;
-    vertex_normals_ = mesh_.normal_binding == Binding::per_vertex && normals_.size() == 3 * n;
+    vertex_uvs_ = mesh_.uv_binding == AttributeBinding::per_vertex && uvs_.size() == 2 * n;
+    vertex_normals_ = mesh_.normal_binding == AttributeBinding::per_vertex && normals_.size() == 3 * n;
     corner_uvs_ = !vertex_uvs_ && mesh_.corner_uvs.size() == mesh_.corner_count();
     corner_normals_ = !vertex_normals_ && mesh_.corner_normals.size() == mesh_.corner_count();
 

@@ -2,9 +2,7 @@
 
 #include <stdexcept>
 
-#include "warpkit/warps/points.h"
-#include "warpkit/warps/surface.h"
-#include "warpkit/warps/wires.h"
+#include "warpkit/io/deformer_registry.h"
 
 namespace warpkit::render {
 
@@ -33,28 +31,28 @@ void add_curve_pair(const Curve& reference, const Curve& deformed, double radius
     on_top.push_back(deformed_curve(sample_curve(deformed, options.samples_per_span)));
 }
 
-void add_surface_pair(const SurfaceDeformer& s, const RigOverlayOptions& options, Scene& scene,
-                      std::vector<Polyline>& on_top) {
+void add_surface_pair(const DeformerControls::SurfacePair& s, const RigOverlayOptions& options,
+                      Scene& scene, std::vector<Polyline>& on_top) {
   const int samples = 2 + 2 * options.samples_per_span;
   if (options.reference)
-    for (PointMatrix& line : sample_surface_lines(s.reference(), options.surface_lines, samples)) {
+    for (PointMatrix& line : sample_surface_lines(s.reference, options.surface_lines, samples)) {
       Polyline p = reference_curve(std::move(line));
       p.width = 1.5;
       scene.polylines.push_back(std::move(p));
     }
   if (options.deformed)
-    for (PointMatrix& line : sample_surface_lines(s.deformed(), options.surface_lines, samples)) {
+    for (PointMatrix& line : sample_surface_lines(s.deformed, options.surface_lines, samples)) {
       Polyline p = deformed_curve(std::move(line));
       p.width = 2.0;
       on_top.push_back(std::move(p));
     }
 }
 
-void add_points_pair(const PointDeformer& d, const RigOverlayOptions& options, Scene& scene,
-                     std::vector<PointMarkers>& on_top) {
-  const std::vector<Vec3>& rest = d.reference();
-  const std::vector<Vec3>& moved = d.deformed();
-  const std::vector<double>& radius = d.options().radius;
+void add_points_pair(const DeformerControls::PointSet& d, const RigOverlayOptions& options,
+                     Scene& scene, std::vector<PointMarkers>& on_top) {
+  const std::vector<Vec3>& rest = d.reference;
+  const std::vector<Vec3>& moved = d.deformed;
+  const std::vector<double>& radius = d.radius;
   for (std::size_t j = 0; j < rest.size(); ++j) {
     if (options.influence)
       scene.influences.push_back({to_matrix({rest[j]}), radius.size() == 1 ? radius[0] : radius[j],
@@ -69,21 +67,20 @@ void add_points_pair(const PointDeformer& d, const RigOverlayOptions& options, S
   if (options.deformed) on_top.push_back(deformed_points(to_matrix(moved)));
 }
 
+/// The handles of every enabled stage, from the deformer registry (io/deformer_registry.h), in
+/// rig order.
 void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
              std::vector<Polyline>& curves_on_top, std::vector<PointMarkers>& points_on_top) {
-  for (const std::shared_ptr<const Warp>& warp : rig.warps()) {
-    if (const auto* nested = dynamic_cast<const Rig*>(warp.get())) {
-      collect(*nested, options, scene, curves_on_top, points_on_top);
-    } else if (const auto* wires = dynamic_cast<const WireDeformer*>(warp.get())) {
-      for (std::size_t i = 0; i < wires->wire_count(); ++i) {
-        const Wire& w = wires->wire(i);
-        add_curve_pair(w.reference, w.deformed, w.options.radius, options, scene, curves_on_top);
-      }
-    } else if (const auto* points = dynamic_cast<const PointDeformer*>(warp.get())) {
-      add_points_pair(*points, options, scene, points_on_top);
-    } else if (const auto* surface = dynamic_cast<const SurfaceDeformer*>(warp.get())) {
-      add_surface_pair(*surface, options, scene, curves_on_top);
-    }
+  for (const Stage& stage : rig.stages()) {
+    if (!stage.enabled) continue;
+    DeformerControls c;
+    add_controls(*stage.warp, c);
+    for (const DeformerControls::CurvePair& w : c.curves)
+      add_curve_pair(w.reference, w.deformed, w.radius, options, scene, curves_on_top);
+    for (const DeformerControls::PointSet& p : c.points)
+      add_points_pair(p, options, scene, points_on_top);
+    for (const DeformerControls::SurfacePair& s : c.surfaces)
+      add_surface_pair(s, options, scene, curves_on_top);
   }
 }
 

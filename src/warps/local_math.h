@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "warpkit/core/errors.h"
-#include "warpkit/warps/binding.h"
+#include "warpkit/core/run_options.h"
+#include "warpkit/core/binding.h"
 
 namespace warpkit::local {
 
@@ -91,36 +92,46 @@ inline Vec3 blend(const Vec3* d, std::size_t n, Blend mode, double m, double ski
 }
 
 /// Runs influences_of(i, p, out) for every point (appending its influences to out) in
-/// parallel chunks and assembles the binding, influences sorted by point.
+/// parallel chunks and assembles the binding, influences sorted by point. Between blocks of
+/// chunks it reports progress ("binding") and checks for cancellation (run_options.h).
 template <class F>
-Binding bind_points(ConstPointsView points, F influences_of) {
+Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t fingerprint,
+                    F influences_of) {
   Binding b;
   b.rest = points;
+  b.fingerprint = fingerprint;
   const std::size_t n = static_cast<std::size_t>(points.rows());
   if (n > 0xffffffffu) throw Error("cannot bind more than 2^32 − 1 points");
   // Checked before the parallel loop, which must not throw.
   for (std::size_t i = 0; i < n; ++i)
     if (!points.row(static_cast<Eigen::Index>(i)).allFinite())
       throw Error("bind: point " + std::to_string(i) + " is not finite");
-  const std::size_t chunk = 1024;
+  const std::size_t chunk = 1024, block = 32;  // a block: ~32k points, a few ms
   const std::size_t chunks = (n + chunk - 1) / chunk;
   std::vector<std::vector<Influence>> parts(chunks);
   std::vector<std::size_t> counts(n, 0);
-#pragma omp parallel for schedule(dynamic, 1) if (chunks > 1)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t end = std::min(n, (c + 1) * chunk);
-    for (std::size_t i = c * chunk; i < end; ++i) {
-      const std::size_t before = parts[c].size();
-      influences_of(static_cast<std::uint32_t>(i),
-                    Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), parts[c]);
-      counts[i] = parts[c].size() - before;
+  for (std::size_t c0 = 0; c0 < chunks; c0 += block) {
+    run.check_cancel();
+    if (chunks > block) run.report(static_cast<double>(c0) / static_cast<double>(chunks), "binding");
+    const std::size_t c1 = std::min(chunks, c0 + block);
+#pragma omp parallel for schedule(dynamic, 1) if (c1 - c0 > 1)
+    for (std::size_t c = c0; c < c1; ++c) {
+      const std::size_t end = std::min(n, (c + 1) * chunk);
+      for (std::size_t i = c * chunk; i < end; ++i) {
+        const std::size_t before = parts[c].size();
+        influences_of(static_cast<std::uint32_t>(i),
+                      Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), parts[c]);
+        counts[i] = parts[c].size() - before;
+      }
     }
   }
+  run.check_cancel();
   b.offsets.resize(n + 1);
   b.offsets[0] = 0;
   for (std::size_t i = 0; i < n; ++i) b.offsets[i + 1] = b.offsets[i] + counts[i];
   b.influences.reserve(b.offsets[n]);
   for (auto& part : parts) b.influences.insert(b.influences.end(), part.begin(), part.end());
+  if (chunks > block) run.report(1.0, "binding");
   return b;
 }
 
@@ -149,14 +160,22 @@ void deform_points(const Binding& b, PointsView out, Blend mode, double m, doubl
   }
 }
 
-/// Checks that a binding can be deformed into out by a deformer with `sources` reference sets.
-inline void check_binding(const Binding& b, const PointsView& out, std::size_t sources) {
+/// Checks that a binding can be deformed into out by the deformer with `fingerprint`
+/// (BoundDeformer::bind_fingerprint): any other binding is refused before a single read.
+inline void check_binding(const Binding& b, const PointsView& out, std::uint64_t fingerprint) {
+  if (b.fingerprint != fingerprint)
+    throw Error(
+        "deform: the binding was made by another deformer, or before a change of this one's "
+        "reference set, radius, falloff or mode: bind again");
   if (static_cast<std::size_t>(out.rows()) != b.point_count())
     throw Error("deform: output has " + std::to_string(out.rows()) +
                 " points but the binding has " + std::to_string(b.point_count()));
   if (b.offsets.size() != b.point_count() + 1) throw Error("deform: malformed binding (offsets)");
-  for (const Influence& inf : b.influences)
-    if (inf.source >= sources) throw Error("deform: the binding was made by another deformer");
 }
+
+/// Jacobians of deform at the bound points by central differences of bind + deform at each
+/// bound point's neighbours (jacobian_by_differences): exact identity at unbound points.
+/// The oracle for the closed forms; used where a deformer has none.
+void jacobians_by_differences(const BoundDeformer& deformer, const Binding& b, Mat3* jacobians);
 
 }  // namespace warpkit::local

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/number_text.h"
+#include "warps/fingerprint.h"
 #include "warps/local_math.h"
 
 namespace warpkit {
@@ -98,8 +99,9 @@ PointDeformer::PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> defo
   if (!options_.reference_tangents.empty()) {
     check_tangents(options_.reference_tangents, n, "reference_tangents");
     check_tangents(options_.deformed_tangents, n, "deformed_tangents");
-    for (Vec3& t : options_.reference_tangents) t.normalize();
-    for (Vec3& t : options_.deformed_tangents) t.normalize();
+    // Unit copies for the formulas; options_ keeps the tangents as given (the rig writer's).
+    for (const Vec3& t : options_.reference_tangents) reference_units_.push_back(t.normalized());
+    for (const Vec3& t : options_.deformed_tangents) deformed_units_.push_back(t.normalized());
   }
   max_radius_ = *std::max_element(options_.radius.begin(), options_.radius.end());
   Vec3 lo = reference_[0], hi = lo;
@@ -112,6 +114,10 @@ PointDeformer::PointDeformer(std::vector<Vec3> reference, std::vector<Vec3> defo
   tie_ = 1e-12 * s;
   skip_ = 1e-12 * s;
   index_ = std::make_shared<const Index>(reference_);
+  local::Fingerprint f(type());
+  f.add(reference_).add(options_.radius).add(static_cast<int>(options_.falloff));
+  f.add(static_cast<int>(options_.mode)).add(reference_units_);
+  fingerprint_ = f.value();
 }
 
 void PointDeformer::set_deformed(std::vector<Vec3> deformed, std::vector<Vec3> deformed_tangents) {
@@ -122,7 +128,8 @@ void PointDeformer::set_deformed(std::vector<Vec3> deformed, std::vector<Vec3> d
   if (!options_.reference_tangents.empty()) {
     if (!deformed_tangents.empty()) {
       check_tangents(deformed_tangents, n, "deformed_tangents");
-      for (Vec3& t : deformed_tangents) t.normalize();
+      deformed_units_.clear();
+      for (const Vec3& t : deformed_tangents) deformed_units_.push_back(t.normalized());
       options_.deformed_tangents = std::move(deformed_tangents);
     }
   } else if (!deformed_tangents.empty()) {
@@ -131,11 +138,11 @@ void PointDeformer::set_deformed(std::vector<Vec3> deformed, std::vector<Vec3> d
   deformed_ = std::move(deformed);
 }
 
-PointsBinding PointDeformer::bind(ConstPointsView points) const {
+PointsBinding PointDeformer::bind(ConstPointsView points, const RunOptions& run) const {
   const bool tangents = !options_.reference_tangents.empty();
   const std::size_t n = reference_.size();
   return local::bind_points(
-      points, [&](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
+      points, run, fingerprint_, [&](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
         auto add = [&](std::size_t j, double distance) {
           const double f = falloff(options_.falloff, distance / radius(j));
           if (!(f > 0)) return;
@@ -144,7 +151,7 @@ PointsBinding PointDeformer::bind(ConstPointsView points) const {
           inf.source = static_cast<std::uint32_t>(j);
           inf.falloff = f;
           inf.closest = reference_[j];
-          if (tangents) inf.direction = options_.reference_tangents[j];
+          if (tangents) inf.direction = reference_units_[j];
           out.push_back(inf);
         };
         if (options_.mode == PointsMode::closest) {
@@ -179,13 +186,14 @@ PointsBinding PointDeformer::bind(ConstPointsView points) const {
       });
 }
 
-void PointDeformer::deform(const PointsBinding& binding, PointsView out) const {
-  local::check_binding(binding, out, reference_.size());
+void PointDeformer::deform(const PointsBinding& binding, PointsView out, Mat3* jacobians) const {
+  local::check_binding(binding, out, fingerprint_);
+  if (jacobians) local::jacobians_by_differences(*this, binding, jacobians);
   const bool tangents = !options_.reference_tangents.empty();
   local::deform_points(binding, out, Blend::biased, options_.localization, skip_,
                        [&](const Vec3& p, const Influence& inf) {
                          const std::size_t j = inf.source;
-                         const Vec3 tw = tangents ? options_.deformed_tangents[j] : Vec3::Zero();
+                         const Vec3 tw = tangents ? deformed_units_[j] : Vec3::Zero();
                          return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw,
                                                     inf.falloff, scale(j), options_.rotation);
                        });

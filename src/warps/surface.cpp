@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/number_text.h"
+#include "warps/fingerprint.h"
 #include "warps/local_math.h"
 
 namespace warpkit {
@@ -29,6 +30,9 @@ SurfaceDeformer::SurfaceDeformer(Surface reference, Surface deformed, SurfaceOpt
     fail("deformed", e.message());
   }
   tree_ = std::make_shared<const SurfaceTree>(std::move(reference));
+  local::Fingerprint f(type());
+  f.add(tree_->surface()).add(options_.radius).add(static_cast<int>(options_.falloff));
+  fingerprint_ = f.value();
 }
 
 void SurfaceDeformer::set_deformed(Surface deformed) {
@@ -36,9 +40,9 @@ void SurfaceDeformer::set_deformed(Surface deformed) {
   deformed_ = std::move(deformed);
 }
 
-SurfaceBinding SurfaceDeformer::bind(ConstPointsView points) const {
+SurfaceBinding SurfaceDeformer::bind(ConstPointsView points, const RunOptions& run) const {
   return local::bind_points(
-      points, [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
+      points, run, fingerprint_, [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
         const std::optional<SurfacePoint> sp = tree_->closest_point(p, options_.radius);
         if (!sp) return;
         const double f = falloff(options_.falloff, sp->distance / options_.radius);
@@ -56,8 +60,10 @@ SurfaceBinding SurfaceDeformer::bind(ConstPointsView points) const {
       });
 }
 
-void SurfaceDeformer::deform(const SurfaceBinding& binding, PointsView out) const {
-  local::check_binding(binding, out, 1);
+void SurfaceDeformer::deform(const SurfaceBinding& binding, PointsView out,
+                             Mat3* jacobians) const {
+  local::check_binding(binding, out, fingerprint_);
+  if (jacobians) local::jacobians_by_differences(*this, binding, jacobians);
   // One influence per point: the sum blend returns it unchanged.
   local::deform_points(binding, out, Blend::sum, 1.0, 0.0,
                        [this](const Vec3& p, const Influence& inf) {

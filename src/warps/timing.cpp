@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "warpkit/warps/binding.h"
-
 namespace warpkit {
 
 namespace {
@@ -27,27 +25,15 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat) {
   if (repeat < 1) throw std::invalid_argument("time_deform: repeat must be >= 1");
   std::vector<double> binds, deforms, totals;
-  PointMatrix a(points.rows(), 3), b(points.rows(), 3);
+  PointMatrix out(points.rows(), 3);
   for (int r = 0; r < repeat; ++r) {
-    a = points;
-    double bind_ms = 0, deform_ms = 0;
-    for (const auto& stage : rig.warps()) {
-      const ConstPointsView in(a.data(), a.rows(), 3);
-      const PointsView out(b.data(), b.rows(), 3);
-      if (const auto* bound = dynamic_cast<const BoundDeformer*>(stage.get())) {
-        auto start = std::chrono::steady_clock::now();
-        const Binding binding = bound->bind(in);
-        bind_ms += ms_since(start);
-        start = std::chrono::steady_clock::now();
-        bound->deform(binding, out);
-        deform_ms += ms_since(start);
-      } else {
-        const auto start = std::chrono::steady_clock::now();
-        stage->apply(in, out);
-        deform_ms += ms_since(start);
-      }
-      a.swap(b);
-    }
+    auto start = std::chrono::steady_clock::now();
+    RigBinding binding = bind(rig, points);
+    const double bind_ms = ms_since(start);
+    start = std::chrono::steady_clock::now();
+    deform(rig, binding, PointsView(out.data(), out.rows(), 3));
+    const double deform_ms = ms_since(start);
+    if (!binding.rebound.empty()) throw Error("time_deform: deform rebound a stage");
     binds.push_back(bind_ms);
     deforms.push_back(deform_ms);
     totals.push_back(bind_ms + deform_ms);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/number_text.h"
+#include "warps/fingerprint.h"
 #include "warps/local_math.h"
 
 namespace warpkit {
@@ -77,6 +78,14 @@ WireDeformer::WireDeformer(std::vector<Wire> wires, WiresOptions options) : opti
   double scale = (hi - lo).norm();
   if (!(scale > 0)) scale = 1;
   skip_ = 1e-12 * scale;
+  local::Fingerprint f(type());
+  for (const WireData& d : wires_) {
+    const WireOptions& o = d.wire.options;
+    f.add(d.wire.reference).add(o.radius).add(static_cast<int>(o.falloff));
+    f.add(static_cast<int>(o.holder.has_value()));
+    if (o.holder) f.add(*o.holder);
+  }
+  fingerprint_ = f.value();
 }
 
 void WireDeformer::set_deformed(std::size_t wire, Curve deformed) {
@@ -86,9 +95,9 @@ void WireDeformer::set_deformed(std::size_t wire, Curve deformed) {
   wires_[wire].wire.deformed = std::move(deformed);
 }
 
-WiresBinding WireDeformer::bind(ConstPointsView points) const {
+WiresBinding WireDeformer::bind(ConstPointsView points, const RunOptions& run) const {
   return local::bind_points(
-      points, [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
+      points, run, fingerprint_, [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
         for (std::size_t w = 0; w < wires_.size(); ++w) {
           const WireData& d = wires_[w];
           const WireOptions& o = d.wire.options;
@@ -127,8 +136,9 @@ WiresBinding WireDeformer::bind(ConstPointsView points) const {
       });
 }
 
-void WireDeformer::deform(const WiresBinding& binding, PointsView out) const {
-  local::check_binding(binding, out, wires_.size());
+void WireDeformer::deform(const WiresBinding& binding, PointsView out, Mat3* jacobians) const {
+  local::check_binding(binding, out, fingerprint_);
+  if (jacobians) local::jacobians_by_differences(*this, binding, jacobians);
   local::deform_points(binding, out, options_.blend, options_.localization, skip_,
                        [this](const Vec3& p, const Influence& inf) {
                          const WireData& d = wires_[inf.source];

@@ -216,7 +216,7 @@ TEST(PolygonizeTest, rig_of_warps_is_inverted_stage_by_stage) {
   // D = translation ∘ twist: D⁻¹ = twist⁻¹ ∘ translation⁻¹ (Rig::inverse in reverse order).
   const test::TwistZ twist{0.9};
   const test::Translation shift{Vec3(0.5, 0, -0.25)};
-  auto rig = std::make_shared<Rig>(std::vector<std::shared_ptr<const Warp>>{test::make_warp(twist), test::make_warp(shift)});
+  auto rig = std::make_shared<Rig>(std::vector<std::shared_ptr<Warp>>{test::make_warp(twist), test::make_warp(shift)});
   auto capsule = std::make_shared<Capsule>(Vec3(-0.6, 0, -0.8), Vec3(0.6, 0.2, 0.8), 0.3);
   const PolygonizeResult r = polygonize(capsule, rig, at_resolution(24));
   expect_closed_manifold(r.mesh, 2);

@@ -58,7 +58,7 @@ struct ClipX {
 };
 
 template <class T>
-std::shared_ptr<const Warp> make_warp(T map) {
+std::shared_ptr<Warp> make_warp(T map) {
   return std::make_shared<MapWarp<T>>(std::move(map));
 }
 

@@ -88,8 +88,8 @@ TEST(ObjIoTest, reads_every_feature) {
   EXPECT_EQ(m.extra_data, (std::vector<std::string>{"vertex weights (v x y z w)", "3D texture coordinates (vt u v w)",
                                                     "OBJ statement 'vp'", "OBJ statement 'curv'",
                                                     "OBJ statement 'unknown_statement'"}));
-  EXPECT_EQ(m.normal_binding, Binding::per_corner);
-  EXPECT_EQ(m.uv_binding, Binding::per_corner);
+  EXPECT_EQ(m.normal_binding, AttributeBinding::per_corner);
+  EXPECT_EQ(m.uv_binding, AttributeBinding::per_corner);
   // Relative indices (face 2) resolve against what is defined so far.
   const std::vector<std::uint32_t> positions2(m.corner_positions.begin() + 8, m.corner_positions.begin() + 12);
   const std::vector<std::uint32_t> uvs2(m.corner_uvs.begin() + 8, m.corner_uvs.begin() + 12);

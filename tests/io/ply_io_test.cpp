@@ -120,8 +120,8 @@ TEST(PlyIoTest, reads_every_encoding_the_same) {
       EXPECT_EQ(m.normals[3 * i + 1], v.ny) << "vertex " << i;
       EXPECT_EQ(m.uvs[2 * i + 1], v.v) << "vertex " << i;
     }
-    EXPECT_EQ(m.normal_binding, Binding::per_vertex);
-    EXPECT_EQ(m.uv_binding, Binding::per_vertex);
+    EXPECT_EQ(m.normal_binding, AttributeBinding::per_vertex);
+    EXPECT_EQ(m.uv_binding, AttributeBinding::per_vertex);
     EXPECT_EQ(m.face_count(), 2u);
     EXPECT_EQ(m.corner_positions, (std::vector<std::uint32_t>{0, 1, 2, 0, 1, 2, 3}));
     EXPECT_EQ(m.colored_vertices, 4u);

@@ -2,13 +2,12 @@
 // text, and the catalogue of malformed fields with the exact message each must produce.
 #include <gtest/gtest.h>
 
-#include "warpkit/io/rig.h"
-
 #include <fstream>
 #include <sstream>
 
-#include "io/rig_parsers.h"
+#include "io/deformer_registry.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/io/rig.h"
 #include "warpkit/warps/points.h"
 #include "warpkit/warps/surface.h"
 #include "warpkit/warps/wires.h"
@@ -22,7 +21,7 @@ std::shared_ptr<const Warp> parse(const std::string& text) {
   const nlohmann::json j = json::parse(text, kFile);
   json::Object o(j, kFile, "deformers[0]");
   const std::string type = o["type"].string();
-  return rig_detail::parse_local_warp(o, type);
+  return rig_detail::find_entry(type)->parse(o);
 }
 
 std::string error_of(const std::string& text) {
@@ -161,9 +160,11 @@ TEST(RigLocalTest, docs_examples_parse) {
        at = all.find("```json\n", at + 1)) {
     const std::size_t begin = at + 8, end = all.find("```", begin);
     const std::string block = all.substr(begin, end - begin);
-    for (const char* type : {"\"wires\"", "\"points\"", "\"surface\"", "\"twist\"", "\"taper\"", "\"bend\"", "\"shear\""}) {
+    for (const char* type : {"\"wires\"", "\"points\"", "\"surface\"", "\"twist\"", "\"taper\"",
+                             "\"bend\"", "\"shear\""}) {
       if (block.find(std::string("{\"type\": ") + type) != 0) continue;
-      EXPECT_NO_THROW(EXPECT_EQ(parse_rig("{\"deformers\": [" + block + "]}", "rig-format.md").warps().size(), 1u))
+      EXPECT_NO_THROW(
+          EXPECT_EQ(parse_rig("{\"deformers\": [" + block + "]}", "rig-format.md").size(), 1u))
           << block;
       ++parsed;
     }
@@ -178,13 +179,27 @@ TEST(RigLocalTest, benchmark_rig_parses) {
   const nlohmann::json j = json::parse_file(path);
   json::Object o(j.at("deformers").at(0), path, "deformers[0]");
   const std::string type = o["type"].string();
-  const auto w = rig_detail::parse_local_warp(o, type);
+  const auto w = rig_detail::find_entry(type)->parse(o);
   ASSERT_TRUE(w);
   EXPECT_EQ(dynamic_cast<const WireDeformer&>(*w).wire_count(), 8u);
   EXPECT_EQ(dynamic_cast<const WireDeformer&>(*w).wire(0).reference.spans().size(), 64u);
 }
 
-TEST(RigLocalTest, other_types_are_not_local) { EXPECT_EQ(parse(R"({"type": "twist"})"), nullptr); }
+// The registry knows which types bind and which have closed-form inverses.
+TEST(RigLocalTest, registry_says_which_types_bind) {
+  for (const char* t : {"wires", "points", "surface"}) {
+    ASSERT_NE(find_deformer_type(t), nullptr) << t;
+    EXPECT_TRUE(find_deformer_type(t)->bound) << t;
+    EXPECT_FALSE(find_deformer_type(t)->exact_inverse) << t;
+  }
+  for (const char* t : {"twist", "taper", "bend", "shear"}) {
+    ASSERT_NE(find_deformer_type(t), nullptr) << t;
+    EXPECT_FALSE(find_deformer_type(t)->bound) << t;
+    EXPECT_TRUE(find_deformer_type(t)->exact_inverse) << t;
+  }
+  EXPECT_EQ(find_deformer_type("spin"), nullptr);
+  EXPECT_EQ(deformer_type_list(), "twist, taper, bend, shear, wires, points or surface");
+}
 
 TEST(RigLocalTest, error_catalogue) {
   const std::vector<std::pair<std::string, std::string>> cases = {

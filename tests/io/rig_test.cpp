@@ -16,18 +16,18 @@ TEST(RigFileTest, parses_every_global_warp_with_defaults) {
       {"type": "bend", "axis": "y", "toward": "z", "rate": 0.5, "range": [-2, 2]},
       {"type": "shear", "axis": "z", "direction": "x", "rate": 0.25, "origin": [1, 2, 3]}]})",
                             "rig.json");
-  ASSERT_EQ(rig.warps().size(), 4u);
-  const auto& twist = dynamic_cast<const MapWarp<Twist>&>(*rig.warps()[0]).map().options();
+  ASSERT_EQ(rig.size(), 4u);
+  const auto& twist = dynamic_cast<const MapWarp<Twist>&>(rig.warp(0)).map().options();
   EXPECT_EQ(twist.axis, Axis::z);
   EXPECT_EQ(twist.rate, 0.8);
   EXPECT_EQ(twist.range.lo, -1.0);
   EXPECT_EQ(twist.range.hi, 1.0);
-  const auto& taper = dynamic_cast<const MapWarp<Taper>&>(*rig.warps()[1]).map().options();
+  const auto& taper = dynamic_cast<const MapWarp<Taper>&>(rig.warp(1)).map().options();
   EXPECT_EQ(taper.origin, Vec3::Zero());
   EXPECT_TRUE(std::isinf(taper.range.lo) && taper.range.lo < 0);
-  const auto& bend = dynamic_cast<const MapWarp<Bend>&>(*rig.warps()[2]).map().options();
+  const auto& bend = dynamic_cast<const MapWarp<Bend>&>(rig.warp(2)).map().options();
   EXPECT_EQ(bend.toward, Axis::z);
-  const auto& shear = dynamic_cast<const MapWarp<Shear>&>(*rig.warps()[3]).map().options();
+  const auto& shear = dynamic_cast<const MapWarp<Shear>&>(rig.warp(3)).map().options();
   EXPECT_EQ(shear.direction, Axis::x);
   EXPECT_EQ(shear.origin, Vec3(1, 2, 3));
 }

@@ -160,7 +160,7 @@ TEST(OffIoTest, reads_variants) {
   EXPECT_EQ(c.colored_vertices, 3u);
   EXPECT_EQ(c.colored_faces, 1u);
   const Mesh n = parse_mesh(kNoff, MeshFormat::off, "n.off");
-  EXPECT_EQ(n.normal_binding, Binding::per_vertex);
+  EXPECT_EQ(n.normal_binding, AttributeBinding::per_vertex);
   EXPECT_EQ(n.normals[4], 0.6);
 }
 

@@ -73,7 +73,7 @@ TEST(RigOverlayTest, every_local_deformer_is_drawn_reference_grey_deformed_orang
   ASSERT_EQ(scene.polylines.size(), 2u + 2u + 2u);
   ASSERT_EQ(scene.points.size(), 2u);
   EXPECT_TRUE(scene.influences.empty());
-  const auto* wires = dynamic_cast<const WireDeformer*>(rig.warps()[1].get());
+  const auto* wires = dynamic_cast<const WireDeformer*>(&rig.warp(1));
   ASSERT_NE(wires, nullptr);
   // References (and point joints) first, grey; the deformed curves last, orange, on top.
   for (std::size_t i = 0; i < 4; ++i)
@@ -149,7 +149,7 @@ TEST(RigOverlayTest, deformed_wire_is_orange_where_it_projects) {
   add_rig_overlay(rig, {}, scene);
   const Image image = render_rig(uv_sphere(sphere), rig, {}, options);
   // The first wire's deformed apex, S(0.5), lies above the sphere in the front view.
-  const auto* wires = dynamic_cast<const WireDeformer*>(rig.warps()[1].get());
+  const auto* wires = dynamic_cast<const WireDeformer*>(&rig.warp(1));
   const Vec3 apex = wires->wire(0).deformed.point(0.5);
   const Vec3 at = project(fit_camera(scene, options), apex);
   const std::uint8_t* p = image.pixel(static_cast<int>(at.x()), static_cast<int>(at.y()));

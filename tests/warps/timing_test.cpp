@@ -12,7 +12,7 @@ TEST(TimingTest, reports_medians_for_each_repeat) {
   Wire w{Curve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0)}),
          Curve::polyline({Vec3(0, 0, 1), Vec3(1, 0, 1)}),
          {}};
-  const Rig rig({std::make_shared<const WireDeformer>(std::vector<Wire>{w})});
+  const Rig rig({std::make_shared<WireDeformer>(std::vector<Wire>{w})});
   PointMatrix pts(100, 3);
   for (int i = 0; i < 100; ++i) pts.row(i) = Vec3(i / 100.0, 0.1, 0).transpose();
   const DeformTiming t = time_deform(rig, ConstPointsView(pts.data(), 100, 3), 3);

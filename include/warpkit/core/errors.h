@@ -48,6 +48,12 @@ class InputError : public std::invalid_argument {
   std::string file_, location_, message_;
 };
 
+/// The operation was cancelled through RunOptions::cancel (run_options.h); the CLI exits 130.
+class Cancelled : public Error {
+ public:
+  Cancelled() : Error("cancelled") {}
+};
+
 /// A format cannot hold what the input has (e.g. UVs into STL); the message names what would be lost.
 class LossError : public Error {
  public:

@@ -1,42 +1,115 @@
 #pragma once
 /// \file rig.h
-/// A rig: an ordered stack of warps applied one after another, D = D_n ∘ … ∘ D_1.
-/// A Rig is itself a Warp (Jacobians by the chain rule, inverse in reverse order).
+/// A rig: an ordered stack of stages applied one after another, D = D_n ∘ … ∘ D_1. A stage is a
+/// warp with an optional name (unique within the rig) and an enabled flag (a disabled stage is
+/// skipped everywhere). A Rig is itself a Warp (Jacobians by the chain rule, inverse in reverse
+/// order) and is edited in place: a stage's warp can be replaced or changed through the rig.
+///
+/// Bind once, deform many (issue 9): bind(rig, rest) binds every bound stage (wires, points,
+/// surface) on the output of the stages before it; deform(rig, binding, out) re-evaluates after
+/// any edit, rebinding exactly the stages whose bind-time parameters or input changed.
 
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "warpkit/core/binding.h"
+#include "warpkit/core/run_options.h"
 #include "warpkit/core/warp.h"
 
 namespace warpkit {
 
-/// Per-stage findings of Rig::check_domain_stages.
+/// Per-stage findings of check_domain_stages.
 struct StageReport {
-  std::size_t stage = 0;   ///< index into the rig's warps (deformers[stage] in the rig file)
+  std::size_t stage = 0;  ///< index into the rig's stages (deformers[stage] in the rig file)
   DomainReport report;
+};
+
+/// One stage of a rig.
+struct Stage {
+  std::shared_ptr<Warp> warp;
+  std::string name;     ///< rig field `name`: "" = unnamed; unique within the rig otherwise
+  bool enabled = true;  ///< rig field `enabled`: false mutes the stage (skipped everywhere)
 };
 
 class Rig final : public Warp {
  public:
   Rig() = default;
-  explicit Rig(std::vector<std::shared_ptr<const Warp>> warps) : warps_(std::move(warps)) {}
+  /// Unnamed, enabled stages. \throw std::invalid_argument on a null warp.
+  explicit Rig(const std::vector<std::shared_ptr<Warp>>& warps) {
+    for (const auto& w : warps) push_back(w);
+  }
 
-  void push_back(std::shared_ptr<const Warp> warp) { warps_.push_back(std::move(warp)); }
-  const std::vector<std::shared_ptr<const Warp>>& warps() const { return warps_; }
-  bool empty() const { return warps_.empty(); }
+  /// Appends a stage. \throw std::invalid_argument on a null warp or a name already used.
+  void push_back(std::shared_ptr<Warp> warp, std::string name = {}, bool enabled = true);
+
+  std::size_t size() const { return stages_.size(); }
+  bool empty() const { return stages_.empty(); }
+  const std::vector<Stage>& stages() const { return stages_; }
+  /// \throw std::out_of_range for an index ≥ size().
+  const Stage& stage(std::size_t index) const { return stages_.at(index); }
+  /// The stage's warp, to read or to change in place (e.g. WireDeformer::set_deformed).
+  Warp& warp(std::size_t index) const { return *stages_.at(index).warp; }
+  /// Index of the stage named `name`, if any.
+  std::optional<std::size_t> find(const std::string& name) const;
+  /// Index of the stage named `name`. \throw std::out_of_range naming it when there is none.
+  std::size_t index_of(const std::string& name) const;
+
+  /// Replaces stage `index`'s warp (keeping its name and enabled flag).
+  /// \throw std::invalid_argument on null, std::out_of_range on a bad index.
+  void set_warp(std::size_t index, std::shared_ptr<Warp> warp);
+  void set_enabled(std::size_t index, bool enabled) { stages_.at(index).enabled = enabled; }
+  /// \throw std::invalid_argument when another stage already has the name.
+  void set_name(std::size_t index, std::string name);
 
   std::string type() const override { return "rig"; }
   void apply(ConstPointsView in, PointsView out) const override;
+  /// The chain rule over the enabled stages, J = J_n(p_{n−1}) ⋯ J_1(p_0), one bind per bound
+  /// stage.
   void jacobian(ConstPointsView in, Mat3* jacobians) const override;
   void inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage) const override;
   DomainReport check_domain(ConstPointsView in) const override;
 
   /// Applies the stack to `in` stage by stage and reports every stage whose domain check finds
-  /// invalid or folded points (each stage checked on the points it actually receives).
+  /// invalid or folded points (each stage checked on the points it actually receives; the walk
+  /// stops at the first stage with invalid points).
   std::vector<StageReport> check_domain_stages(ConstPointsView in) const;
 
  private:
-  std::vector<std::shared_ptr<const Warp>> warps_;
+  std::vector<Stage> stages_;
 };
+
+/// The bound state of a rig on a set of points (bind once, deform many).
+struct RigBinding {
+  PointMatrix rest;  ///< N×3 points the rig is bound to, model units
+  /// One per rig stage, made by that stage's BoundDeformer::bind on the stage's input; empty
+  /// (no rows) for stages that do not bind, are disabled or have not run yet.
+  std::vector<Binding> stages;
+  /// The stages bound or rebound by the last bind() or deform() call, in increasing order.
+  std::vector<std::size_t> rebound;
+
+  std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
+};
+
+/// Binds every enabled bound stage of `rig` on the output of the stages before it, once.
+/// Reports progress per stage through `run` and stops with Cancelled.
+/// \throw Error from a stage's bind (e.g. a non-finite point).
+RigBinding bind(const Rig& rig, ConstPointsView rest, const RunOptions& run = {});
+
+/// Re-evaluates `rig` on the bound points into `out` (N×3; may not alias binding.rest) and,
+/// when `jacobians` is not null, the Jacobians of the whole rig at the rest points into
+/// jacobians[0 .. N). A stage's binding is reused while its input and its bind fingerprint
+/// (BoundDeformer::bind_fingerprint) are unchanged; otherwise that stage is rebound here, on
+/// its current input (binding.rebound lists it). Stages added or removed since the bind are
+/// handled the same way.
+/// \throw Error when out has another row count; Cancelled (out then unspecified).
+void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians = nullptr,
+            const RunOptions& run = {});
+
+/// As Rig::check_domain_stages, on the bound points, rebinding only what deform() would.
+std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding,
+                                             const RunOptions& run = {});
 
 }  // namespace warpkit

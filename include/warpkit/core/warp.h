@@ -82,6 +82,8 @@ class MapWarp final : public Warp {
  public:
   explicit MapWarp(T map) : map_(std::move(map)) {}
   const T& map() const { return map_; }
+  /// Replaces the map (an edit of a rig stage's parameters: `T` validated them).
+  void set_map(T map) { map_ = std::move(map); }
 
   std::string type() const override { return T::type_name; }
 

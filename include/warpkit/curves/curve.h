@@ -37,6 +37,9 @@ class Curve {
   int degree() const { return spline_.degree; }
   /// The points as given (a closed curve's wrapped copies excluded).
   const std::vector<Vec3>& points() const { return points_; }
+  /// The knots and weights as given to bspline()/bezier() (empty: the defaults).
+  const std::vector<double>& given_knots() const { return given_knots_; }
+  const std::vector<double>& given_weights() const { return given_weights_; }
   /// The B-spline the curve is evaluated as (wrapped control points for closed curves).
   const std::vector<BezierSpan>& spans() const { return spans_; }
   const BSpline& spline() const { return spline_; }

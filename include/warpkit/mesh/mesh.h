@@ -31,7 +31,7 @@ class Warp;
 enum class MeshFormat { obj, ply, stl, off };
 
 /// How an attribute (normals, texture coordinates) is attached to the mesh.
-enum class Binding {
+enum class AttributeBinding {
   none,        ///< the mesh has none
   per_vertex,  ///< attribute i belongs to vertex i (PLY, OFF): same count as positions
   per_corner   ///< each face corner names its own attribute index (OBJ `f v/vt/vn`)
@@ -51,8 +51,8 @@ struct Mesh {
   std::vector<double> positions;  ///< 3·V vertex positions x0 y0 z0 x1…, model units (STL: 3 per facet)
   std::vector<double> normals;    ///< 3·M normals (OBJ vn, PLY nx ny nz, NOFF normals)
   std::vector<double> uvs;        ///< 2·T texture coordinates u v (OBJ vt, PLY u v / s t)
-  Binding normal_binding = Binding::none;
-  Binding uv_binding = Binding::none;
+  AttributeBinding normal_binding = AttributeBinding::none;
+  AttributeBinding uv_binding = AttributeBinding::none;
 
   /// Faces as polygons: face f has corners face_offsets[f] … face_offsets[f+1]−1 (F+1 entries,
   /// or empty when there are no faces).

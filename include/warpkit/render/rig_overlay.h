@@ -32,10 +32,10 @@ PointMatrix sample_curve(const Curve& curve, int samples_per_span);
 /// inside it in each direction, each sampled at `samples` points (≥ 2).
 std::vector<PointMatrix> sample_surface_lines(const Surface& surface, int lines, int samples);
 
-/// Appends the overlay of every wire, point and surface deformer found in `rig` (dynamic_cast on
-/// its warps, nested rigs included) to `scene`: influence regions, reference curves and points,
-/// then deformed ones, so the deformed rig is drawn on top.
-/// \throw std::invalid_argument when samples_per_span < 2 or surface_lines < 0.
+/// Appends the overlay of every enabled stage of `rig` (its handles from the deformer registry,
+/// io/deformer_registry.h add_controls, nested rigs included) to `scene`: influence regions,
+/// reference curves and points, then deformed ones, so the deformed rig is drawn on top. \throw
+/// std::invalid_argument when samples_per_span < 2 or surface_lines < 0.
 void add_rig_overlay(const Rig& rig, const RigOverlayOptions& options, Scene& scene);
 
 /// The picture `warpkit render` makes: `deformed` (the object after the rig) with the rig drawn

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "warpkit/core/falloff.h"
-#include "warpkit/warps/binding.h"
+#include "warpkit/core/binding.h"
 
 namespace warpkit {
 
@@ -54,8 +54,9 @@ class PointDeformer final : public BoundDeformer {
   /// \throw InputError on a size mismatch or zero tangent.
   void set_deformed(std::vector<Vec3> deformed, std::vector<Vec3> deformed_tangents = {});
 
-  PointsBinding bind(ConstPointsView points) const override;
-  void deform(const PointsBinding& binding, PointsView out) const override;
+  PointsBinding bind(ConstPointsView points, const RunOptions& run = {}) const override;
+  void deform(const PointsBinding& binding, PointsView out,
+              Mat3* jacobians = nullptr) const override;
   std::string type() const override { return "points"; }
 
  private:
@@ -67,7 +68,8 @@ class PointDeformer final : public BoundDeformer {
     return options_.scale.size() == 1 ? options_.scale[0] : options_.scale[j];
   }
   std::vector<Vec3> reference_, deformed_;
-  PointsOptions options_;
+  PointsOptions options_;                            ///< as given (tangents not normalised)
+  std::vector<Vec3> reference_units_, deformed_units_;  ///< unit tangents (empty: none)
   std::shared_ptr<const Index> index_;
   double max_radius_ = 0, tie_ = 0, skip_ = 0;
 };

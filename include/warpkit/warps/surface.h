@@ -12,7 +12,7 @@
 
 #include "warpkit/core/falloff.h"
 #include "warpkit/surfaces/closest_point.h"
-#include "warpkit/warps/binding.h"
+#include "warpkit/core/binding.h"
 
 namespace warpkit {
 
@@ -37,8 +37,9 @@ class SurfaceDeformer final : public BoundDeformer {
   /// Replaces W; bindings stay valid. \throw InputError as check_same_structure.
   void set_deformed(Surface deformed);
 
-  SurfaceBinding bind(ConstPointsView points) const override;
-  void deform(const SurfaceBinding& binding, PointsView out) const override;
+  SurfaceBinding bind(ConstPointsView points, const RunOptions& run = {}) const override;
+  void deform(const SurfaceBinding& binding, PointsView out,
+              Mat3* jacobians = nullptr) const override;
   std::string type() const override { return "surface"; }
 
  private:

@@ -11,15 +11,15 @@ namespace warpkit {
 
 /// Medians over the repeats, milliseconds.
 struct DeformTiming {
-  double bind_ms = 0;    ///< Σ over the rig's bound deformers (BoundDeformer::bind)
-  double deform_ms = 0;  ///< Σ of BoundDeformer::deform plus apply of every other stage
+  double bind_ms = 0;    ///< bind(rig, points): every bound stage bound once, on its input
+  double deform_ms = 0;  ///< deform(rig, binding, out): every stage evaluated, nothing rebound
   double total_ms = 0;   ///< median of bind + deform per repeat
   std::size_t vertices = 0;
   int repeat = 0;
 };
 
-/// Runs the rig's stages in order on a copy of `points`, `repeat` times, timing each
-/// bound deformer's bind and deform separately and every other warp's apply as deform.
+/// Binds the rig to `points` and deforms them through the binding (core/rig.h), `repeat`
+/// times, timing the two calls separately. \throw Error if a deform rebinds a stage.
 /// \pre repeat ≥ 1. \throw std::invalid_argument when repeat < 1.
 DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat);
 

@@ -19,7 +19,7 @@
 
 #include "warpkit/core/falloff.h"
 #include "warpkit/curves/closest_point.h"
-#include "warpkit/warps/binding.h"
+#include "warpkit/core/binding.h"
 
 namespace warpkit {
 
@@ -69,9 +69,11 @@ class WireDeformer final : public BoundDeformer {
   void set_deformed(std::size_t wire, Curve deformed);
 
   /// Closest points of every point on every wire's reference within its radius.
-  WiresBinding bind(ConstPointsView points) const override;
-  /// Evaluates W at the bound parameters and blends. \throw Error on a foreign binding.
-  void deform(const WiresBinding& binding, PointsView out) const override;
+  WiresBinding bind(ConstPointsView points, const RunOptions& run = {}) const override;
+  /// Evaluates W at the bound parameters and blends (and, with `jacobians`, ∂p'/∂p).
+  /// \throw Error on a foreign or stale binding.
+  void deform(const WiresBinding& binding, PointsView out,
+              Mat3* jacobians = nullptr) const override;
 
   std::string type() const override { return "wires"; }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "warpkit/core/run_options.h"
 #include "warpkit/core/warp.h"
 
 namespace warpkit {
@@ -41,27 +42,40 @@ struct Binding {
   PointMatrix rest;                  ///< N×3 positions the binding was made for
   std::vector<std::size_t> offsets;  ///< N + 1 entries
   std::vector<Influence> influences;
+  /// BoundDeformer::bind_fingerprint() of the deformer that made it: deform() refuses a binding
+  /// whose fingerprint differs (another deformer, or this one after a bind-time change).
+  std::uint64_t fingerprint = 0;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
 };
 
 /// A deformer with a bind stage (closest points on R, cached) and a deform stage (evaluates
-/// the deformed copy W at the cached parameters). As a Warp, apply = deform(bind(in)).
+/// the deformed copy W at the cached parameters). As a Warp, apply = deform(bind(in)) and
+/// jacobian = the Jacobians of deform(bind(in)), one bind each; a Rig binds once for many
+/// calls (core/rig.h: bind, deform, RigBinding).
 class BoundDeformer : public Warp {
  public:
-  /// Finds every influence on `points` (N×3). Parallel over points (OpenMP).
-  virtual Binding bind(ConstPointsView points) const = 0;
-  /// Writes the deformed positions of the bound points into out.
-  /// \pre out.rows() == binding.point_count(). \throw Error when the sizes differ or the
-  /// binding refers to reference sets this deformer does not have.
-  virtual void deform(const Binding& binding, PointsView out) const = 0;
+  /// Finds every influence on `points` (N×3). Parallel over points (OpenMP); reports progress
+  /// ("binding") and stops with Cancelled between blocks of points.
+  /// \throw Error on a non-finite point.
+  virtual Binding bind(ConstPointsView points, const RunOptions& run = {}) const = 0;
+  /// Writes the deformed positions of the bound points into out and, when `jacobians` is not
+  /// null, ∂p'/∂p at each bound point into jacobians[0 .. N).
+  /// \pre out.rows() == binding.point_count(); out may be any buffer, binding.rest included.
+  /// \throw Error when the sizes differ or the binding was made by a deformer with another
+  /// bind_fingerprint() (a foreign or stale binding: bind again).
+  virtual void deform(const Binding& binding, PointsView out, Mat3* jacobians = nullptr) const = 0;
+
+  /// A hash of everything bind() depends on (the reference set, radii, falloff, holder, mode,
+  /// reference tangents) and of nothing else (not W, scale, rotation or blend): a binding made
+  /// by one deformer is valid for another with the same fingerprint.
+  std::uint64_t bind_fingerprint() const { return fingerprint_; }
 
   void apply(ConstPointsView in, PointsView out) const override;
-  /// Identity (exactly) at points no reference set influences; elsewhere central differences
-  /// of apply (jacobian_by_differences, relative step 1e-6: ~1e-9
-  /// relative accuracy): the bound deformers have no closed-form Jacobian, since u* and the
-  /// corner interpolation depend on p.
   void jacobian(ConstPointsView in, Mat3* jacobians) const override;
+
+ protected:
+  std::uint64_t fingerprint_ = 0;  ///< set by each deformer whenever its bind-time state changes
 };
 
 }  // namespace warpkit

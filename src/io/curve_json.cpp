@@ -1,23 +1,15 @@
-// Rig parsing of the local deformers: "wires", "points", "surface" (docs/rig-format.md).
+// CURVE and SURFACE objects of rig and surface files, read and written (io/curve_json.h).
+#include "io/curve_json.h"
+
 #include <array>
 #include <cmath>
 #include <string>
 
 #include "core/number_text.h"
-#include "io/rig_parsers.h"
-#include "io/surface_json.h"
-#include "warpkit/warps/points.h"
-#include "warpkit/warps/surface.h"
-#include "warpkit/warps/wires.h"
 
 namespace warpkit::rig_detail {
 
-namespace {
-
-/// A library error (file "<curve>", "<wires>", …, location relative to the object it was
-/// given) re-attributed to the rig file under the JSON path `base`.
-[[noreturn]] void rethrow_at(const InputError& e, const std::string& file,
-                             const std::string& base) {
+void rethrow_at(const InputError& e, const std::string& file, const std::string& base) {
   std::string path = base;
   if (!e.location().empty()) path += (path.empty() ? "" : ".") + e.location();
   throw InputError::at_path(file, path, e.message());
@@ -51,8 +43,6 @@ double parse_localization(json::Object& o) {
   return m;
 }
 
-/// CURVE = {"type": "polyline"|"bezier"|"bspline", "points": [...], "degree", "knots", "weights",
-/// "closed"}.
 Curve parse_curve(const json::Value& value) {
   json::Object o = value.object();
   const json::Value type_value = o["type"];
@@ -91,112 +81,17 @@ Curve parse_curve(const json::Value& value) {
   }
 }
 
-std::shared_ptr<const Warp> parse_wires(json::Object& deformer) {
-  WiresOptions options;
-  if (const std::optional<json::Value> b = deformer.get("blend")) {
-    const std::string name = b->string();
-    if (name == "biased")
-      options.blend = Blend::biased;
-    else if (name == "sum")
-      options.blend = Blend::sum;
-    else if (name == "max")
-      options.blend = Blend::max;
-    else
-      b->fail("unknown blend \"" + name + "\" (expected biased, sum or max)");
-  }
-  options.localization = parse_localization(deformer);
-  const json::Value list = deformer["wires"];
-  const std::vector<json::Value> entries = list.array();
-  if (entries.empty()) list.fail("needs at least one wire");
-  std::vector<Wire> wires;
-  for (const json::Value& entry : entries) {
-    json::Object w = entry.object();
-    Curve reference = parse_curve(w["reference"]);
-    const json::Value deformed_value = w["deformed"];
-    Curve deformed = parse_curve(deformed_value);
-    try {
-      check_same_structure(reference, deformed);
-    } catch (const InputError& e) {
-      rethrow_at(e, deformed_value.file(), deformed_value.path());
-    }
-    WireOptions o;
-    o.radius = w["radius"].positive_number();
-    o.scale = w.number("scale", 1.0);
-    o.rotation = parse_rotation(w);
-    o.falloff = parse_falloff(w);
-    if (const std::optional<json::Value> h = w.get("holder")) o.holder = parse_curve(*h);
-    w.finish();
-    wires.push_back(Wire{std::move(reference), std::move(deformed), std::move(o)});
-  }
-  deformer.finish();
-  try {
-    return std::make_shared<const WireDeformer>(std::move(wires), options);
-  } catch (const InputError& e) {
-    rethrow_at(e, deformer.file(), deformer.path());
-  }
+json::Ordered write_curve(const Curve& c) {
+  json::Ordered o;
+  o["type"] = curve_type_name(c.type());
+  o["points"] = json::points(c.points());
+  if (c.type() == CurveType::bspline && c.degree() != 3) o["degree"] = c.degree();
+  if (!c.given_knots().empty()) o["knots"] = json::numbers(c.given_knots());
+  if (!c.given_weights().empty()) o["weights"] = json::numbers(c.given_weights());
+  if (c.closed()) o["closed"] = true;
+  return o;
 }
 
-std::vector<double> number_or_numbers(const json::Value& v) {
-  if (v.is_array()) return v.numbers();
-  return {v.number()};
-}
-
-std::shared_ptr<const Warp> parse_points(json::Object& deformer) {
-  std::vector<Vec3> reference = deformer["reference"].points();
-  std::vector<Vec3> deformed = deformer["deformed"].points();
-  PointsOptions o;
-  o.radius = number_or_numbers(deformer["radius"]);
-  if (const std::optional<json::Value> s = deformer.get("scale")) o.scale = number_or_numbers(*s);
-  o.rotation = parse_rotation(deformer);
-  o.falloff = parse_falloff(deformer);
-  o.localization = parse_localization(deformer);
-  if (const std::optional<json::Value> m = deformer.get("mode")) {
-    const std::string name = m->string();
-    if (name == "closest")
-      o.mode = PointsMode::closest;
-    else if (name == "blend")
-      o.mode = PointsMode::blend;
-    else
-      m->fail("unknown mode \"" + name + "\" (expected closest or blend)");
-  }
-  if (const std::optional<json::Value> t = deformer.get("reference_tangents"))
-    o.reference_tangents = t->points();
-  if (const std::optional<json::Value> t = deformer.get("deformed_tangents"))
-    o.deformed_tangents = t->points();
-  deformer.finish();
-  try {
-    return std::make_shared<const PointDeformer>(std::move(reference), std::move(deformed),
-                                                 std::move(o));
-  } catch (const InputError& e) {
-    rethrow_at(e, deformer.file(), deformer.path());
-  }
-}
-
-std::shared_ptr<const Warp> parse_surface_warp(json::Object& deformer) {
-  Surface reference = parse_surface(deformer["reference"]);
-  const json::Value deformed_value = deformer["deformed"];
-  Surface deformed = parse_surface(deformed_value);
-  try {
-    check_same_structure(reference, deformed);
-  } catch (const InputError& e) {
-    rethrow_at(e, deformed_value.file(), deformed_value.path());
-  }
-  SurfaceOptions o;
-  o.radius = deformer["radius"].positive_number();
-  o.scale = deformer.number("scale", 1.0);
-  o.rotation = parse_rotation(deformer);
-  o.falloff = parse_falloff(deformer);
-  deformer.finish();
-  try {
-    return std::make_shared<const SurfaceDeformer>(std::move(reference), std::move(deformed), o);
-  } catch (const InputError& e) {
-    rethrow_at(e, deformer.file(), deformer.path());
-  }
-}
-
-}  // namespace
-
-// SURFACE (io/surface_json.h).
 Surface parse_surface(const json::Value& value) {
   json::Object o = value.object();
   const json::Value type_value = o["type"];
@@ -243,11 +138,23 @@ Surface parse_surface(const json::Value& value) {
   }
 }
 
-std::shared_ptr<const Warp> parse_local_warp(json::Object& deformer, const std::string& type) {
-  if (type == "wires") return parse_wires(deformer);
-  if (type == "points") return parse_points(deformer);
-  if (type == "surface") return parse_surface_warp(deformer);
-  return nullptr;
+json::Ordered write_surface(const Surface& s) {
+  json::Ordered o;
+  const bool bezier = s.type() == SurfaceType::bezier_surface;
+  o["type"] = bezier ? "bezier_surface" : "bspline_surface";
+  o["size"] = json::Ordered::array({s.count_u(), s.count_v()});
+  if (!bezier && (s.degree_u() != 3 || s.degree_v() != 3))
+    o["degree"] = json::Ordered::array({s.degree_u(), s.degree_v()});
+  o["points"] = json::points(s.points());
+  if (!bezier) {
+    // Knots are written where they differ from the defaults the same sizes would get.
+    const Surface d = Surface::bspline(s.degree_u(), s.degree_v(), s.count_u(), s.count_v(),
+                                       s.points(), {}, {}, s.weights());
+    if (d.knots_u() != s.knots_u()) o["knots_u"] = json::numbers(s.knots_u());
+    if (d.knots_v() != s.knots_v()) o["knots_v"] = json::numbers(s.knots_v());
+  }
+  if (!s.weights().empty()) o["weights"] = json::numbers(s.weights());
+  return o;
 }
 
 }  // namespace warpkit::rig_detail
