@@ -8,6 +8,7 @@
 #include "deform_surfaces.h"
 #include "refine_options.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/core/rig.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
 #include "warpkit/mesh/mesh.h"
@@ -32,7 +33,10 @@ void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::s
     if (!checked.singular.empty()) text += " (first: " + checked.singular + " " + std::to_string(first + 1) + ")";
     return text;
   };
-  for (const StageReport& s : rig.check_domain_stages(checked.points)) {
+  const std::vector<StageReport> reports = checked.binding
+                                                ? check_domain_stages(rig, *checked.binding)
+                                                : rig.check_domain_stages(checked.points);
+  for (const StageReport& s : reports) {
     const std::string where = "deformers[" + std::to_string(s.stage) + "]";
     if (s.report.invalid) throw InputError::at_path(rig_path, where, s.report.what + at(s.report.invalid, s.report.first));
     if (s.report.folded) warn(global, rig_path + ": " + where + ": " + s.report.what + at(s.report.folded, s.report.first));
@@ -40,9 +44,9 @@ void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::s
 }
 
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
-                      const GlobalOptions& global) {
+                      const GlobalOptions& global, RigBinding* binding) {
   check_rig_domain(rig, {points_view(mesh.positions.data(), mesh.vertex_count()),
-                         "vertices", "vertex", mesh.source_name},
+                         "vertices", "vertex", mesh.source_name, binding},
                    rig_path, global);
 }
 
@@ -76,9 +80,17 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     refuse_surface_options(args->surface);
     const Rig rig = read_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
-    check_rig_domain(rig, mesh, args->rig, global);
-    refine_for_deform(mesh, rig, *refine, global);
-    deform_mesh(mesh, rig);
+    // One bind of the vertices serves the domain check, the positions and the normals; a
+    // refined mesh is bound again (its new vertices need it).
+    const auto vertices = [&] {
+      return points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count());
+    };
+    RigBinding binding = bind(rig, vertices());
+    check_rig_domain(rig, mesh, args->rig, global, &binding);
+    const std::size_t before = mesh.vertex_count();
+    refine_for_deform(mesh, rig, *refine, global);  // keeps the vertices, appends new ones
+    if (mesh.vertex_count() != before) binding = bind(rig, vertices());
+    deform_mesh(mesh, rig, binding);
     write_mesh(mesh, args->output);
   });
 }

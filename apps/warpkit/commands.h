@@ -13,6 +13,7 @@
 namespace warpkit {
 class Rig;
 struct Mesh;
+struct RigBinding;
 }  // namespace warpkit
 
 namespace warpkit::cli {
@@ -27,6 +28,8 @@ void add_info_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit polygonize RIG SCENE OUT` (cmd_polygonize.cpp): implicit surfaces, docs/implicit.md.
 void add_polygonize_command(CLI::App& app, const GlobalOptions& global);
 void add_bench_command(CLI::App& app, const GlobalOptions& global);
+/// `warpkit rig check RIG`, `warpkit rig format RIG [OUT]` (cmd_rig.cpp): docs/rig-format.md.
+void add_rig_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit render RIG IN OUT.png` (cmd_render.cpp): a picture of the deformed object and its
 /// rig, docs/rendering.md. Registered only when built with the renderer.
 void add_render_command(CLI::App& app, const GlobalOptions& global);
@@ -40,15 +43,17 @@ struct CheckedPoints {
   std::string plural;    ///< "vertices", "control points", "surface samples"
   std::string singular;  ///< "vertex", or "" when indices mean nothing to the user
   std::string source;    ///< "mesh.obj", "surf.json surfaces[0]"
+  /// The rig's binding to `points`, if the caller made one: checking then binds nothing.
+  RigBinding* binding = nullptr;
 };
 
 /// What every command checks before deforming (cmd_deform.cpp): InputError naming the rig file
 /// and `deformers[i]` where a stage is undefined on the points, a warning where it folds.
 void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::string& rig_path,
                       const GlobalOptions& global);
-/// check_rig_domain on a mesh's vertices.
+/// check_rig_domain on a mesh's vertices (through `binding`, bind(rig, vertices), if given).
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
-                      const GlobalOptions& global);
+                      const GlobalOptions& global, RigBinding* binding = nullptr);
 
 /// \throw InputError if `output` names the same file as one of `inputs` (also via links).
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs);

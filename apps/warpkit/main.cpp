@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add_info_command(app, global);
   add_polygonize_command(app, global);
   add_bench_command(app, global);
+  add_rig_command(app, global);
 #if WARPKIT_HAS_RENDER
   add_render_command(app, global);
   add_demo_command(app, global);

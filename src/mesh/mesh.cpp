@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "warpkit/core/errors.h"
+#include "warpkit/core/rig.h"
 #include "warpkit/core/warp.h"
 
 namespace warpkit {
@@ -42,51 +43,88 @@ void append_number(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+/// Normals n ← cof(J)·n / |cof(J)·n| with J the Jacobian at each using vertex (mesh.h).
+void transform_normals(Mesh& mesh, const std::vector<Mat3>& jacobians) {
+  const std::size_t n = mesh.vertex_count();
+    if (mesh.normal_binding == AttributeBinding::per_vertex) {
+    for (std::size_t i = 0; i < mesh.normal_count() && i < n; ++i)
+      store(mesh.normals, i, transform_normal(jacobians[i], load(mesh.normals, i)));
+  } else {
+    const std::size_t m = mesh.normal_count();
+    const std::vector<double> original = mesh.normals;
+    std::vector<std::uint32_t> owner(m, kNoIndex);  // vertex whose Jacobian gave normal k its value
+    // Values a shared normal takes at other positions, each with the index it was split into.
+    std::unordered_map<std::uint32_t, std::vector<std::pair<Vec3, std::uint32_t>>> splits;
+    for (std::size_t c = 0; c < mesh.corner_normals.size(); ++c) {
+      const std::uint32_t k = mesh.corner_normals[c];
+      if (k == kNoIndex) continue;
+      const std::uint32_t v = mesh.corner_positions[c];
+      if (owner[k] == kNoIndex) {
+        owner[k] = v;
+        store(mesh.normals, k, transform_normal(jacobians[v], load(original, k)));
+        continue;
+      }
+      if (owner[k] == v) continue;
+      const Vec3 t = transform_normal(jacobians[v], load(original, k));
+      if (same_bits(t, load(mesh.normals, k))) continue;
+      auto& alternatives = splits[k];
+      std::uint32_t index = kNoIndex;
+      for (const auto& [value, split] : alternatives)
+        if (same_bits(value, t)) index = split;
+      if (index == kNoIndex) {
+        index = static_cast<std::uint32_t>(mesh.normal_count());
+        mesh.normals.insert(mesh.normals.end(), t.data(), t.data() + 3);
+        alternatives.emplace_back(t, index);
+      }
+      mesh.corner_normals[c] = index;
+    }
+  }
+}
+
+bool has_normals(const Mesh& mesh) {
+  return mesh.normal_binding != AttributeBinding::none && !mesh.normals.empty();
+}
+
 }  // namespace
 
 void deform_mesh(Mesh& mesh, const Warp& warp) {
+  if (const auto* rig = dynamic_cast<const Rig*>(&warp)) {
+    RigBinding binding = bind(*rig, points_view(static_cast<const double*>(mesh.positions.data()),
+                                                mesh.vertex_count()));
+    deform_mesh(mesh, *rig, binding);
+    return;
+  }
   const std::size_t n = mesh.vertex_count();
   if (n == 0) return;
-  if (mesh.normal_binding != AttributeBinding::none && !mesh.normals.empty()) {
-    // Jacobians at the original positions, in one batch.
-    std::vector<Mat3> jacobians(n);
-    warp.jacobian(points_view(static_cast<const double*>(mesh.positions.data()), n), jacobians.data());
-    if (mesh.normal_binding == AttributeBinding::per_vertex) {
-      for (std::size_t i = 0; i < mesh.normal_count() && i < n; ++i)
-        store(mesh.normals, i, transform_normal(jacobians[i], load(mesh.normals, i)));
-    } else {
-      const std::size_t m = mesh.normal_count();
-      const std::vector<double> original = mesh.normals;
-      std::vector<std::uint32_t> owner(m, kNoIndex);  // vertex whose Jacobian gave normal k its value
-      // Values a shared normal takes at other positions, each with the index it was split into.
-      std::unordered_map<std::uint32_t, std::vector<std::pair<Vec3, std::uint32_t>>> splits;
-      for (std::size_t c = 0; c < mesh.corner_normals.size(); ++c) {
-        const std::uint32_t k = mesh.corner_normals[c];
-        if (k == kNoIndex) continue;
-        const std::uint32_t v = mesh.corner_positions[c];
-        if (owner[k] == kNoIndex) {
-          owner[k] = v;
-          store(mesh.normals, k, transform_normal(jacobians[v], load(original, k)));
-          continue;
-        }
-        if (owner[k] == v) continue;
-        const Vec3 t = transform_normal(jacobians[v], load(original, k));
-        if (same_bits(t, load(mesh.normals, k))) continue;
-        auto& alternatives = splits[k];
-        std::uint32_t index = kNoIndex;
-        for (const auto& [value, split] : alternatives)
-          if (same_bits(value, t)) index = split;
-        if (index == kNoIndex) {
-          index = static_cast<std::uint32_t>(mesh.normal_count());
-          mesh.normals.insert(mesh.normals.end(), t.data(), t.data() + 3);
-          alternatives.emplace_back(t, index);
-        }
-        mesh.corner_normals[c] = index;
-      }
-    }
+  const ConstPointsView rest = points_view(static_cast<const double*>(mesh.positions.data()), n);
+  PointMatrix moved(static_cast<Eigen::Index>(n), 3);
+  std::vector<Mat3> jacobians(has_normals(mesh) ? n : 0);
+  if (const auto* bound = dynamic_cast<const BoundDeformer*>(&warp)) {
+    // One bind for positions and Jacobians.
+    bound->deform(bound->bind(rest), PointsView(moved.data(), moved.rows(), 3),
+                  jacobians.empty() ? nullptr : jacobians.data());
+  } else {
+    if (!jacobians.empty()) warp.jacobian(rest, jacobians.data());
+    warp.apply(rest, PointsView(moved.data(), moved.rows(), 3));
   }
-  warp.apply(points_view(static_cast<const double*>(mesh.positions.data()), n), points_view(mesh.positions.data(), n));
+  if (!jacobians.empty()) transform_normals(mesh, jacobians);
+  std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
 }
+
+void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptions& run) {
+  const std::size_t n = mesh.vertex_count();
+  if (binding.point_count() != n)
+    throw Error("deform_mesh: the binding is for " + std::to_string(binding.point_count()) +
+                " points but the mesh has " + std::to_string(n) + " vertices");
+  if (n == 0) return;
+  PointMatrix moved(static_cast<Eigen::Index>(n), 3);
+  std::vector<Mat3> jacobians(has_normals(mesh) ? n : 0);
+  deform(rig, binding, PointsView(moved.data(), moved.rows(), 3),
+         jacobians.empty() ? nullptr : jacobians.data(), run);
+  if (!jacobians.empty()) transform_normals(mesh, jacobians);
+  std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
+}
+
 
 MeshInfo mesh_info(const Mesh& mesh) {
   MeshInfo info;

@@ -20,12 +20,15 @@
 #include <string>
 #include <vector>
 
+#include "warpkit/core/run_options.h"
 #include "warpkit/core/types.h"
 #include "warpkit/mesh/triangle_mesh.h"
 
 namespace warpkit {
 
 class Warp;
+class Rig;
+struct RigBinding;
 
 /// The mesh file formats warpkit reads and writes.
 enum class MeshFormat { obj, ply, stl, off };
@@ -104,7 +107,16 @@ struct Mesh {
 /// zero result stays zero (never NaN). STL facet normals are recomputed from the deformed
 /// triangles when the mesh is written.
 /// \pre mesh indices valid (as read_mesh leaves them).
+/// A Rig binds once for positions and Jacobians (deform below); a bound deformer alone binds
+/// once too.
 void deform_mesh(Mesh& mesh, const Warp& warp);
+
+/// As deform_mesh, through a binding of `rig` to the mesh's current positions (core/rig.h):
+/// bind once, then deform the mesh (or copies of it) after each edit of the rig; only stages
+/// whose bind-time parameters or input changed are rebound.
+/// \pre binding = bind(rig, the mesh's positions). \throw Error when the binding is for
+/// another number of points; Cancelled through `run` (the mesh is then unchanged).
+void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptions& run = {});
 
 /// Counts and bounding box of a mesh, for `warpkit info`.
 struct MeshInfo {
