@@ -28,25 +28,32 @@ struct DeformArgs {
 void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::string& rig_path,
                       const GlobalOptions& global) {
   const auto at = [&](std::size_t count, std::size_t first) {
-    std::string text = " at " + std::to_string(count) + " of " + std::to_string(checked.points.rows()) +
-                       " " + checked.plural + " of " + checked.source;
-    if (!checked.singular.empty()) text += " (first: " + checked.singular + " " + std::to_string(first + 1) + ")";
+    std::string text = " at " + std::to_string(count) + " of " +
+                       std::to_string(checked.points.rows()) + " " + checked.plural + " of " +
+                       checked.source;
+    if (!checked.singular.empty())
+      text += " (first: " + checked.singular + " " + std::to_string(first + 1) + ")";
     return text;
   };
   const std::vector<StageReport> reports = checked.binding
-                                                ? check_domain_stages(rig, *checked.binding)
-                                                : rig.check_domain_stages(checked.points);
+                                               ? check_domain_stages(rig, *checked.binding)
+                                               : rig.check_domain_stages(checked.points);
   for (const StageReport& s : reports) {
     const std::string where = "deformers[" + std::to_string(s.stage) + "]";
-    if (s.report.invalid) throw InputError::at_path(rig_path, where, s.report.what + at(s.report.invalid, s.report.first));
-    if (s.report.folded) warn(global, rig_path + ": " + where + ": " + s.report.what + at(s.report.folded, s.report.first));
+    if (s.report.invalid)
+      throw InputError::at_path(rig_path, where,
+                                s.report.what + at(s.report.invalid, s.report.first));
+    if (s.report.folded)
+      warn(global,
+           rig_path + ": " + where + ": " + s.report.what + at(s.report.folded, s.report.first));
   }
 }
 
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global, RigBinding* binding) {
-  check_rig_domain(rig, {points_view(mesh.positions.data(), mesh.vertex_count()),
-                         "vertices", "vertex", mesh.source_name, binding},
+  check_rig_domain(rig,
+                   {points_view(mesh.positions.data(), mesh.vertex_count()), "vertices", "vertex",
+                    mesh.source_name, binding},
                    rig_path, global);
 }
 
@@ -54,20 +61,25 @@ void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std
   std::error_code ec;
   for (const std::string& in : inputs) {
     if (std::filesystem::equivalent(output, in, ec))
-      throw InputError::in_file(output, "is also an input (" + in +
-                                            "); warpkit never overwrites its inputs, write to another file");
+      throw InputError::in_file(
+          output, "is also an input (" + in +
+                      "); warpkit never overwrites its inputs, write to another file");
   }
 }
 
 void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<DeformArgs>();
-  CLI::App* cmd = app.add_subcommand("deform", "Deform a mesh or surface file by a rig; formats by extension");
+  CLI::App* cmd =
+      app.add_subcommand("deform", "Deform a mesh or surface file by a rig; formats by extension");
   cmd->add_option("RIG", args->rig, "Rig file (JSON, docs/rig-format.md)")->required();
-  cmd->add_option("IN", args->input, "Input mesh (.obj .ply .stl .off) or surface file (.json)")->required();
-  cmd->add_option("OUT", args->output, "Output mesh (.obj .ply .stl .off) or, for surfaces, .json")->required();
-  cmd->add_flag("--stats", args->stats,
-                "Print the deviation from the exactly warped surface (surface files: and time; meshes: and "
-                "vertices added by --refine)");
+  cmd->add_option("IN", args->input, "Input mesh (.obj .ply .stl .off) or surface file (.json)")
+      ->required();
+  cmd->add_option("OUT", args->output, "Output mesh (.obj .ply .stl .off) or, for surfaces, .json")
+      ->required();
+  cmd->add_flag(
+      "--stats", args->stats,
+      "Print the deviation from the exactly warped surface (surface files: and time; meshes: and "
+      "vertices added by --refine)");
   add_surface_deform_options(*cmd, args->surface);
   auto refine = std::make_shared<RefineArgs>();
   add_refine_options(cmd, *refine);  // after --stats, which it shares
@@ -75,7 +87,8 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
     if (is_surface_file(args->input)) {
       refuse_refine_options(*refine);
-      return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats, global);
+      return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats,
+                                 global);
     }
     refuse_surface_options(args->surface);
     const Rig rig = read_rig(args->rig);

@@ -1,7 +1,7 @@
 #include "warpkit/mesh/mesh.h"
 
-#include <charconv>
 #include <Eigen/Geometry>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
@@ -13,7 +13,9 @@
 namespace warpkit {
 namespace {
 
-bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
+}
 
 /// n' = cof(J)·n, renormalised (Barr 1984). cof(J) = det(J)·J⁻ᵀ has the columns
 /// (j1×j2, j2×j0, j0×j1), which needs no inverse and stays defined where J is singular.
@@ -30,7 +32,9 @@ Vec3 transform_normal(const Mat3& j, const Vec3& n) {
   return r / length;
 }
 
-Vec3 load(const std::vector<double>& a, std::size_t i) { return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]); }
+Vec3 load(const std::vector<double>& a, std::size_t i) {
+  return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
+}
 void store(std::vector<double>& a, std::size_t i, const Vec3& v) {
   a[3 * i] = v.x();
   a[3 * i + 1] = v.y();
@@ -46,7 +50,7 @@ void append_number(std::string& out, double v) {
 /// Normals n ← cof(J)·n / |cof(J)·n| with J the Jacobian at each using vertex (mesh.h).
 void transform_normals(Mesh& mesh, const std::vector<Mat3>& jacobians) {
   const std::size_t n = mesh.vertex_count();
-    if (mesh.normal_binding == AttributeBinding::per_vertex) {
+  if (mesh.normal_binding == AttributeBinding::per_vertex) {
     for (std::size_t i = 0; i < mesh.normal_count() && i < n; ++i)
       store(mesh.normals, i, transform_normal(jacobians[i], load(mesh.normals, i)));
   } else {
@@ -89,8 +93,8 @@ bool has_normals(const Mesh& mesh) {
 
 void deform_mesh(Mesh& mesh, const Warp& warp) {
   if (const auto* rig = dynamic_cast<const Rig*>(&warp)) {
-    RigBinding binding = bind(*rig, points_view(static_cast<const double*>(mesh.positions.data()),
-                                                mesh.vertex_count()));
+    RigBinding binding = bind(
+        *rig, points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count()));
     deform_mesh(mesh, *rig, binding);
     return;
   }
@@ -125,7 +129,6 @@ void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptio
   std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
 }
 
-
 MeshInfo mesh_info(const Mesh& mesh) {
   MeshInfo info;
   info.format = mesh.format;
@@ -133,7 +136,8 @@ MeshInfo mesh_info(const Mesh& mesh) {
   info.vertices = mesh.vertex_count();
   info.faces = mesh.face_count();
   info.corners = mesh.corner_count();
-  for (std::size_t f = 0; f < mesh.face_count(); ++f) info.triangles += mesh.face_offsets[f + 1] - mesh.face_offsets[f] - 2;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    info.triangles += mesh.face_offsets[f + 1] - mesh.face_offsets[f] - 2;
   info.normals = mesh.normal_count();
   info.uvs = mesh.uv_count();
   info.colors = mesh.colored_vertices;
@@ -158,11 +162,14 @@ MeshInfo mesh_info(const Mesh& mesh) {
 
 std::string describe(const MeshInfo& info) {
   static const char* const kFormats[] = {"OBJ", "PLY", "STL", "OFF"};
-  std::string out = std::string("format: ") + kFormats[static_cast<int>(info.format)] + " (" + info.encoding + ")\n";
-  const auto line = [&](const char* name, std::size_t n) { out += std::string(name) + ": " + std::to_string(n) + "\n"; };
+  std::string out = std::string("format: ") + kFormats[static_cast<int>(info.format)] + " (" +
+                    info.encoding + ")\n";
+  const auto line = [&](const char* name, std::size_t n) {
+    out += std::string(name) + ": " + std::to_string(n) + "\n";
+  };
   line("vertices", info.vertices);
-  out += "faces: " + std::to_string(info.faces) + " (" + std::to_string(info.corners) + " corners, " +
-         std::to_string(info.triangles) + " triangles)\n";
+  out += "faces: " + std::to_string(info.faces) + " (" + std::to_string(info.corners) +
+         " corners, " + std::to_string(info.triangles) + " triangles)\n";
   line("normals", info.normals);
   line("texture coordinates", info.uvs);
   line("vertex colours", info.colors);
@@ -197,7 +204,8 @@ std::string describe(const MeshInfo& info) {
 TriangleMesh triangulate(const Mesh& mesh) {
   TriangleMesh tm;
   const std::size_t corners = mesh.corner_count();
-  const auto every = [&](AttributeBinding b, const std::vector<std::uint32_t>& index, std::size_t count_per_vertex) {
+  const auto every = [&](AttributeBinding b, const std::vector<std::uint32_t>& index,
+                         std::size_t count_per_vertex) {
     if (b == AttributeBinding::per_vertex) return count_per_vertex == mesh.vertex_count();
     if (b != AttributeBinding::per_corner || index.size() != corners) return false;
     for (std::uint32_t i : index)
@@ -221,7 +229,8 @@ TriangleMesh triangulate(const Mesh& mesh) {
   } else {
     struct KeyHash {
       std::size_t operator()(const std::array<std::uint32_t, 3>& k) const {
-        return (static_cast<std::size_t>(k[0]) * 0x9E3779B97F4A7C15ULL) ^ (static_cast<std::size_t>(k[1]) * 0xC2B2AE3D27D4EB4FULL) ^
+        return (static_cast<std::size_t>(k[0]) * 0x9E3779B97F4A7C15ULL) ^
+               (static_cast<std::size_t>(k[1]) * 0xC2B2AE3D27D4EB4FULL) ^
                (static_cast<std::size_t>(k[2]) * 0x165667B19E3779F9ULL);
       }
     };
@@ -231,7 +240,9 @@ TriangleMesh triangulate(const Mesh& mesh) {
       const std::uint32_t v = mesh.corner_positions[c];
       const std::array<std::uint32_t, 3> key = {
           v, uvs ? (mesh.uv_binding == AttributeBinding::per_corner ? mesh.corner_uvs[c] : v) : 0,
-          file_normals ? (mesh.normal_binding == AttributeBinding::per_corner ? mesh.corner_normals[c] : v) : 0};
+          file_normals
+              ? (mesh.normal_binding == AttributeBinding::per_corner ? mesh.corner_normals[c] : v)
+              : 0};
       const auto [it, inserted] = index.emplace(key, static_cast<std::uint32_t>(sources.size()));
       if (inserted) sources.push_back(key);
       corner_vertex[c] = it->second;
@@ -239,18 +250,23 @@ TriangleMesh triangulate(const Mesh& mesh) {
   }
   const std::size_t count = sources.size();
   tm.positions.resize(static_cast<Eigen::Index>(count), 3);
-  for (std::size_t i = 0; i < count; ++i) tm.positions.row(static_cast<Eigen::Index>(i)) = load(mesh.positions, sources[i][0]).transpose();
+  for (std::size_t i = 0; i < count; ++i)
+    tm.positions.row(static_cast<Eigen::Index>(i)) =
+        load(mesh.positions, sources[i][0]).transpose();
   for (std::size_t f = 0; f < mesh.face_count(); ++f)
     for (std::uint32_t c = mesh.face_offsets[f] + 1; c + 1 < mesh.face_offsets[f + 1]; ++c)
-      tm.triangles.push_back({corner_vertex[mesh.face_offsets[f]], corner_vertex[c], corner_vertex[c + 1]});
+      tm.triangles.push_back(
+          {corner_vertex[mesh.face_offsets[f]], corner_vertex[c], corner_vertex[c + 1]});
   if (uvs) {
     tm.uvs.resize(static_cast<Eigen::Index>(count), 2);
     for (std::size_t i = 0; i < count; ++i)
-      tm.uvs.row(static_cast<Eigen::Index>(i)) << mesh.uvs[2 * sources[i][1]], mesh.uvs[2 * sources[i][1] + 1];
+      tm.uvs.row(static_cast<Eigen::Index>(i)) << mesh.uvs[2 * sources[i][1]],
+          mesh.uvs[2 * sources[i][1] + 1];
   }
   tm.normals.resize(static_cast<Eigen::Index>(count), 3);
   if (file_normals) {
-    for (std::size_t i = 0; i < count; ++i) tm.normals.row(static_cast<Eigen::Index>(i)) = load(mesh.normals, sources[i][2]).transpose();
+    for (std::size_t i = 0; i < count; ++i)
+      tm.normals.row(static_cast<Eigen::Index>(i)) = load(mesh.normals, sources[i][2]).transpose();
   } else {
     // Area-weighted: Σ over a position's triangles of (b − a) × (c − a) (twice the area times
     // the unit normal), normalised.
@@ -283,9 +299,13 @@ Mesh mesh_from_triangles(const TriangleMesh& triangles) {
   const bool normals = triangles.normals.rows() > 0;
   const bool uvs = triangles.uvs.rows() > 0;
   if (normals && static_cast<std::size_t>(triangles.normals.rows()) != n)
-    throw InputError::in_file("triangle mesh", std::to_string(triangles.normals.rows()) + " normals for " + std::to_string(n) + " vertices");
+    throw InputError::in_file("triangle mesh", std::to_string(triangles.normals.rows()) +
+                                                   " normals for " + std::to_string(n) +
+                                                   " vertices");
   if (uvs && static_cast<std::size_t>(triangles.uvs.rows()) != n)
-    throw InputError::in_file("triangle mesh", std::to_string(triangles.uvs.rows()) + " texture coordinates for " + std::to_string(n) + " vertices");
+    throw InputError::in_file("triangle mesh", std::to_string(triangles.uvs.rows()) +
+                                                   " texture coordinates for " + std::to_string(n) +
+                                                   " vertices");
   if (normals) {
     mesh.normals.assign(triangles.normals.data(), triangles.normals.data() + 3 * n);
     mesh.normal_binding = AttributeBinding::per_corner;
@@ -298,8 +318,9 @@ Mesh mesh_from_triangles(const TriangleMesh& triangles) {
   for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
     for (std::uint32_t v : triangles.triangles[t]) {
       if (v >= n)
-        throw InputError::in_file("triangle mesh", "triangle " + std::to_string(t) + " index " + std::to_string(v) +
-                                                       " out of range (" + std::to_string(n) + " vertices)");
+        throw InputError::in_file("triangle mesh", "triangle " + std::to_string(t) + " index " +
+                                                       std::to_string(v) + " out of range (" +
+                                                       std::to_string(n) + " vertices)");
       mesh.corner_positions.push_back(v);
       if (normals) mesh.corner_normals.push_back(v);
       if (uvs) mesh.corner_uvs.push_back(v);

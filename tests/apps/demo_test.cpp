@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/cli.h"
+#include "support/rig_checks.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
 #include "warpkit/io/scene_json.h"
@@ -79,6 +80,8 @@ TEST(CliDemoTest, writes_every_file_and_the_rigs_reproduce_the_meshes) {
     const Mesh mesh = read_mesh(base + ".obj");
     EXPECT_GT(mesh.face_count(), 100u) << name;
     EXPECT_NO_THROW(read_rig(base + ".json")) << name;
+    // The rig writer's contract holds for every demo rig (docs/rig-format.md).
+    test::expect_round_trip(read_rig(base + ".json"), name);
   }
   // The written rig on the written input gives the written mesh, byte for byte.
   for (const MeshItem& item : kMeshItems) {

@@ -51,9 +51,10 @@ struct Mesh {
   std::string encoding = "ascii";       ///< "ascii", "binary_little_endian", "binary_big_endian"
   std::string source_name;              ///< file name for messages ("" when built in code)
 
-  std::vector<double> positions;  ///< 3·V vertex positions x0 y0 z0 x1…, model units (STL: 3 per facet)
-  std::vector<double> normals;    ///< 3·M normals (OBJ vn, PLY nx ny nz, NOFF normals)
-  std::vector<double> uvs;        ///< 2·T texture coordinates u v (OBJ vt, PLY u v / s t)
+  std::vector<double>
+      positions;  ///< 3·V vertex positions x0 y0 z0 x1…, model units (STL: 3 per facet)
+  std::vector<double> normals;  ///< 3·M normals (OBJ vn, PLY nx ny nz, NOFF normals)
+  std::vector<double> uvs;      ///< 2·T texture coordinates u v (OBJ vt, PLY u v / s t)
   AttributeBinding normal_binding = AttributeBinding::none;
   AttributeBinding uv_binding = AttributeBinding::none;
 
@@ -61,20 +62,22 @@ struct Mesh {
   /// or empty when there are no faces).
   std::vector<std::uint32_t> face_offsets;
   std::vector<std::uint32_t> corner_positions;  ///< vertex index per corner
-  std::vector<std::uint32_t> corner_normals;    ///< per corner (per_corner binding) or empty; kNoIndex = none
-  std::vector<std::uint32_t> corner_uvs;        ///< per corner (per_corner binding) or empty; kNoIndex = none
+  std::vector<std::uint32_t>
+      corner_normals;  ///< per corner (per_corner binding) or empty; kNoIndex = none
+  std::vector<std::uint32_t>
+      corner_uvs;  ///< per corner (per_corner binding) or empty; kNoIndex = none
 
   // What else the file holds; kept byte-exact in `source`, counted here for `info` and for
   // deciding which formats can hold the mesh.
-  std::size_t colored_vertices = 0;   ///< vertices with a colour (OBJ v x y z r g b, PLY red…, COFF)
-  std::size_t colored_faces = 0;      ///< faces with a colour (PLY face red…, OFF face colours)
-  std::size_t lines = 0;              ///< OBJ `l` polylines
-  std::size_t points = 0;             ///< OBJ `p` point elements
-  std::vector<std::string> objects;   ///< OBJ `o` names, distinct, in first-use order
-  std::vector<std::string> groups;    ///< OBJ `g` names, distinct, in first-use order
-  std::vector<std::string> materials; ///< OBJ `usemtl` names, distinct, in first-use order
+  std::size_t colored_vertices = 0;  ///< vertices with a colour (OBJ v x y z r g b, PLY red…, COFF)
+  std::size_t colored_faces = 0;     ///< faces with a colour (PLY face red…, OFF face colours)
+  std::size_t lines = 0;             ///< OBJ `l` polylines
+  std::size_t points = 0;            ///< OBJ `p` point elements
+  std::vector<std::string> objects;    ///< OBJ `o` names, distinct, in first-use order
+  std::vector<std::string> groups;     ///< OBJ `g` names, distinct, in first-use order
+  std::vector<std::string> materials;  ///< OBJ `usemtl` names, distinct, in first-use order
   std::vector<std::string> material_libraries;  ///< OBJ `mtllib` file names
-  std::size_t smoothing_statements = 0;  ///< OBJ `s` lines
+  std::size_t smoothing_statements = 0;         ///< OBJ `s` lines
   std::vector<std::string> comments;  ///< comment texts (OBJ/OFF `#`, PLY `comment`), in order
   /// Data only this format can hold, one description each (e.g. "PLY property vertex.quality",
   /// "OBJ free-form statement 'curv'", "STL attribute bytes"); converting to another format
@@ -121,15 +124,15 @@ void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptio
 /// Counts and bounding box of a mesh, for `warpkit info`.
 struct MeshInfo {
   MeshFormat format = MeshFormat::obj;
-  std::string encoding;            ///< "ascii", "binary_little_endian", "binary_big_endian"
+  std::string encoding;  ///< "ascii", "binary_little_endian", "binary_big_endian"
   std::size_t vertices = 0;
   std::size_t faces = 0;
-  std::size_t corners = 0;         ///< sum of face sizes
-  std::size_t triangles = 0;       ///< after fan triangulation: Σ (face size − 2)
+  std::size_t corners = 0;    ///< sum of face sizes
+  std::size_t triangles = 0;  ///< after fan triangulation: Σ (face size − 2)
   std::size_t normals = 0;
   std::size_t uvs = 0;
-  std::size_t colors = 0;          ///< coloured vertices
-  std::size_t face_colors = 0;     ///< coloured faces
+  std::size_t colors = 0;       ///< coloured vertices
+  std::size_t face_colors = 0;  ///< coloured faces
   std::size_t lines = 0;
   std::size_t points = 0;
   std::size_t objects = 0;
@@ -137,8 +140,8 @@ struct MeshInfo {
   std::size_t materials = 0;
   std::size_t comments = 0;
   std::vector<std::string> extra_data;  ///< Mesh::extra_data
-  Vec3 bbox_min = Vec3::Zero();    ///< smallest x, y, z over all vertices (0 when there are none)
-  Vec3 bbox_max = Vec3::Zero();    ///< largest x, y, z over all vertices (0 when there are none)
+  Vec3 bbox_min = Vec3::Zero();  ///< smallest x, y, z over all vertices (0 when there are none)
+  Vec3 bbox_max = Vec3::Zero();  ///< largest x, y, z over all vertices (0 when there are none)
 };
 
 /// Counts and bounding box of `mesh`.
