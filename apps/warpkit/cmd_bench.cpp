@@ -8,6 +8,7 @@
 #endif
 
 #include "commands.h"
+#include "interrupt.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
 #include "warpkit/mesh/mesh.h"
@@ -37,7 +38,8 @@ void add_bench_command(CLI::App& app, const GlobalOptions&) {
     if (args->threads > 0) omp_set_num_threads(args->threads);
 #endif
     const DeformTiming t =
-        time_deform(rig, points_view(mesh.positions.data(), mesh.vertex_count()), args->repeat);
+        time_deform(rig, points_view(mesh.positions.data(), mesh.vertex_count()), args->repeat,
+                    run_options());
     nlohmann::ordered_json out;
     out["vertices"] = t.vertices;
     out["repeat"] = t.repeat;

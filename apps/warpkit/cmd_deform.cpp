@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "commands.h"
+#include "interrupt.h"
+#include "progress_printer.h"
 #include "deform_surfaces.h"
 #include "refine_options.h"
 #include "warpkit/core/errors.h"
@@ -98,13 +100,16 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     const auto vertices = [&] {
       return points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count());
     };
-    RigBinding binding = bind(rig, vertices());
+    ProgressPrinter printer(global);
+    const RunOptions run = run_options(&printer);
+    RigBinding binding = bind(rig, vertices(), run);
     check_rig_domain(rig, mesh, args->rig, global, &binding);
     const std::size_t before = mesh.vertex_count();
     refine_for_deform(mesh, rig, *refine, global);  // keeps the vertices, appends new ones
-    if (mesh.vertex_count() != before) binding = bind(rig, vertices());
-    deform_mesh(mesh, rig, binding);
-    write_mesh(mesh, args->output);
+    if (mesh.vertex_count() != before) binding = bind(rig, vertices(), run);
+    deform_mesh(mesh, rig, binding, run);
+    printer.clear();
+    write_mesh(mesh, args->output, run);
   });
 }
 

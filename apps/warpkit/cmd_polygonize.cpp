@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "interrupt.h"
+#include "progress_printer.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/implicit/polygonize.h"
 #include "warpkit/io/mesh_io.h"
@@ -60,7 +62,10 @@ void run_polygonize(const PolygonizeArgs& args, const GlobalOptions& global) {
 
   const auto rig = std::make_shared<const Rig>(read_rig(args.rig));
   const Scene scene = read_scene(args.scene);
+  ProgressPrinter printer(global);
+  options.run = run_options(&printer);
   const implicit::PolygonizeResult result = implicit::polygonize(scene.field, rig, options);
+  printer.clear();
 
   if (result.stats.no_preimage > 0)
     warn(global, std::to_string(result.stats.no_preimage) +
@@ -72,7 +77,7 @@ void run_polygonize(const PolygonizeArgs& args, const GlobalOptions& global) {
                      " boundary edges): the surface leaves the bounds or lost its preimage");
   if (result.mesh.triangles.empty()) warn(global, "the surface is empty: nothing inside the bounds");
 
-  write_mesh(mesh_from_triangles(result.mesh), args.out);
+  write_mesh(mesh_from_triangles(result.mesh), args.out, options.run);
   if (args.stats) print_stats(args.mode, result);
 }
 

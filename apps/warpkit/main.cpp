@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit::cli {
@@ -31,8 +32,12 @@ int main(int argc, char** argv) {
   add_render_command(app, global);
   add_demo_command(app, global);
 #endif
+  install_interrupt_handler();
   try {
     app.parse(argc, argv);
+  } catch (const warpkit::Cancelled&) {
+    std::cerr << "warpkit: interrupted\n";
+    return 130;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

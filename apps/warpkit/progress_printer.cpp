@@ -8,7 +8,9 @@ namespace warpkit::cli {
 
 namespace {
 /// Fractions are shown only once an operation has run this long: short ones stay silent.
-constexpr std::chrono::milliseconds kShowAfter{700};
+constexpr std::chrono::milliseconds kShowAfter{500};
+/// The ETA is shown from this fraction on (earlier estimates jump around).
+constexpr double kEtaFrom = 0.05;
 }  // namespace
 
 ProgressPrinter::ProgressPrinter(const GlobalOptions& global)
@@ -19,7 +21,7 @@ ProgressPrinter::~ProgressPrinter() { clear(); }
 
 Progress ProgressPrinter::callback() {
   if (!enabled_) return {};
-  start_ = std::chrono::steady_clock::now();
+  start_ = stage_start_ = std::chrono::steady_clock::now();
   return [this](double fraction, const char* stage) { update(fraction, stage); };
 }
 
@@ -33,12 +35,22 @@ void ProgressPrinter::stage(const std::string& text) {
 }
 
 void ProgressPrinter::update(double fraction, const char* stage) {
-  if (std::chrono::steady_clock::now() - start_ < kShowAfter) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (last_stage_ != stage) stage_start_ = now;
+  if (now - start_ < kShowAfter) {
+    last_stage_ = stage;
+    return;
+  }
   const int percent = static_cast<int>(fraction * 100.0 + 0.5);
   if (percent == last_percent_ && last_stage_ == stage) return;
   last_percent_ = percent;
   last_stage_ = stage;
-  std::fprintf(stderr, "\r\033[Kwarpkit: %s %3d%%", stage, percent);
+  // ETA of the whole operation from the fraction done since this stage began.
+  const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
+  char eta[32] = "";
+  if (fraction >= kEtaFrom && fraction < 1)
+    std::snprintf(eta, sizeof eta, "  ETA %.0fs", elapsed * (1 - fraction) / fraction + 0.5);
+  std::fprintf(stderr, "\r\033[Kwarpkit: %s %3d%%%s", stage, percent, eta);
   std::fflush(stderr);
   shown_ = true;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// A one-line progress indicator on stderr ("warpkit: rendering  42%"), for the operations that
-// take more than about a second. Silent with --quiet or when stderr is not a terminal, so
+// A one-line progress indicator on stderr ("warpkit: binding  42%  ETA 3s"), for the operations
+// that take more than half a second. Silent with --quiet or when stderr is not a terminal, so
 // scripts and logs never see it.
 
 #include <chrono>
@@ -35,7 +35,7 @@ class ProgressPrinter {
   bool shown_ = false;
   int last_percent_ = -1;
   std::string last_stage_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, stage_start_;
 };
 
 }  // namespace warpkit::cli

@@ -1,6 +1,8 @@
 // --refine / --refine-rel / --stats of `warpkit deform` (refine_options.h, docs/refinement.md).
 #include "refine_options.h"
 
+#include "interrupt.h"
+
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -83,6 +85,7 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
           "--refine-rel needs a mesh with a bounding box of non-zero size; use --refine TOL");
     options.tolerance = args.relative * diagonal;
   }
+  options.run = run_options();
   const RefineStats s = refine_for_warp(mesh, warp, options);
   if (stats) {
     std::cout << "tolerance: " << number(options.tolerance)

@@ -92,6 +92,9 @@ struct EdgeCrossings {
   std::size_t vertex_count = 0;
 };
 
+/// Planes of samples per block between progress reports and cancellation checks.
+constexpr long long kPlanesPerBlock = 8;
+
 // Everything one marching run needs to share between its stages.
 struct March {
   const Field& field;
@@ -124,16 +127,23 @@ void March::sample() {
   values.assign(static_cast<std::size_t>(grid.samples()), 0.0);
   const long long nz = grid.sz(), plane = grid.plane();
   std::size_t undefined = 0;
-  // One batch (one virtual call per field node) per z-plane of samples.
+  // One batch (one virtual call per field node) per z-plane of samples; progress and
+  // cancellation between blocks of planes.
+  for (long long k0 = 0; k0 < nz; k0 += kPlanesPerBlock) {
+    options.run.check_cancel();
+    options.run.report(0.8 * static_cast<double>(k0) / static_cast<double>(nz), "sampling");
+    const long long k1 = std::min(nz, k0 + kPlanesPerBlock);
 #pragma omp parallel for schedule(dynamic) reduction(+ : undefined)
-  for (long long k = 0; k < nz; ++k) {
-    PointMatrix points(plane, 3);
-    for (long long j = 0; j < grid.sy(); ++j)
-      for (long long i = 0; i < grid.sx(); ++i) points.row(j * grid.sx() + i) = grid.position(i, j, k).transpose();
-    double* out = values.data() + k * plane;
-    field.values(ConstPointsView(points.data(), plane, 3), out);
-    for (long long s = 0; s < plane; ++s) undefined += std::isinf(out[s]) ? 1 : 0;
+    for (long long k = k0; k < k1; ++k) {
+      PointMatrix points(plane, 3);
+      for (long long j = 0; j < grid.sy(); ++j)
+        for (long long i = 0; i < grid.sx(); ++i) points.row(j * grid.sx() + i) = grid.position(i, j, k).transpose();
+      double* out = values.data() + k * plane;
+      field.values(ConstPointsView(points.data(), plane, 3), out);
+      for (long long s = 0; s < plane; ++s) undefined += std::isinf(out[s]) ? 1 : 0;
+    }
   }
+  options.run.check_cancel();
   no_preimage = undefined;
 }
 
@@ -469,9 +479,14 @@ Grid make_grid(const Bounds& box, const PolygonizeOptions& o, bool margin) {
 PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOptions& options) {
   March m{field, grid, options, {}, {}, {}, 0, 0};
   m.sample();
+  options.run.check_cancel();
   m.find_crossings();
+  options.run.check_cancel();
   m.place_vertices();
+  options.run.check_cancel();
+  options.run.report(0.8, "polygonising");
   m.emit_triangles();
+  options.run.check_cancel();
   if (m.no_preimage > 0) m.drop_unused_vertices();
   m.set_normals();
   PolygonizeResult result;

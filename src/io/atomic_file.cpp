@@ -2,6 +2,8 @@
 // POSIX calls live here only: the rest of the library stays portable.
 #include "warpkit/io/atomic_file.h"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -20,7 +22,7 @@ std::string reason(int error) { return std::strerror(error); }
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, std::string_view bytes) {
+void write_file_atomically(const std::string& path, std::string_view bytes, const RunOptions& run) {
   const std::size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
   const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -60,8 +62,16 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
 
   const char* p = bytes.data();
   std::size_t left = bytes.size();
+  const auto cancelled = [&] {
+    if (!run.cancelled()) return false;
+    ::close(fd);
+    ::unlink(temp_path.c_str());
+    return true;
+  };
+  constexpr std::size_t kChunk = std::size_t{8} << 20;  // cancellation checked every 8 MiB
   while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
+    if (cancelled()) throw Cancelled();
+    const ssize_t n = ::write(fd, p, std::min(left, kChunk));
     if (n < 0) {
       if (errno == EINTR) continue;
       const int error = errno;
@@ -70,6 +80,11 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
     }
     p += n;
     left -= static_cast<std::size_t>(n);
+  }
+  if (run.cancelled()) {
+    ::close(fd);
+    ::unlink(temp_path.c_str());
+    throw Cancelled();
   }
   if (::close(fd) != 0) fail("", errno);
   if (::rename(temp_path.c_str(), path.c_str()) != 0) fail("", errno);

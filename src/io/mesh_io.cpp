@@ -427,7 +427,7 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
   return {};
 }
 
-void write_mesh(const Mesh& mesh, const std::string& path) {
+void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run) {
   const MeshFormat format = format_from_path(path);
   std::string bytes;
   try {
@@ -435,7 +435,7 @@ void write_mesh(const Mesh& mesh, const std::string& path) {
   } catch (const LossError& e) {
     throw LossError(path + ": " + e.what());
   }
-  write_file_atomically(path, bytes);
+  write_file_atomically(path, bytes, run);
 }
 
 }  // namespace warpkit

@@ -77,6 +77,8 @@ class Refiner {
     setup();
     bool changed = false;  // anything split or triangulated
     for (int round = 0;; ++round) {
+      options_.run.check_cancel();
+      options_.run.report(static_cast<double>(round) / (options_.max_depth + 1), "refining");
       bool round_changed = subdivide_all();
       std::vector<std::uint32_t> unchecked;
       for (std::uint32_t f = 0; f < faces_.size(); ++f)

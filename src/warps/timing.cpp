@@ -22,16 +22,17 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat) {
+DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat,
+                         const RunOptions& run) {
   if (repeat < 1) throw std::invalid_argument("time_deform: repeat must be >= 1");
   std::vector<double> binds, deforms, totals;
   PointMatrix out(points.rows(), 3);
   for (int r = 0; r < repeat; ++r) {
     auto start = std::chrono::steady_clock::now();
-    RigBinding binding = bind(rig, points);
+    RigBinding binding = bind(rig, points, run);
     const double bind_ms = ms_since(start);
     start = std::chrono::steady_clock::now();
-    deform(rig, binding, PointsView(out.data(), out.rows(), 3));
+    deform(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run);
     const double deform_ms = ms_since(start);
     if (!binding.rebound.empty()) throw Error("time_deform: deform rebound a stage");
     binds.push_back(bind_ms);

@@ -48,11 +48,13 @@ class TempDir {
 /// A path in single quotes, for run_cli argument strings.
 inline std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
-/// Runs `warpkit ARGS` (ARGS already shell-quoted as needed) with stdin from /dev/null.
-inline CliResult run_cli(const std::string& args) {
+/// Runs `warpkit ARGS` (ARGS already shell-quoted as needed) with stdin from /dev/null and the
+/// environment assignments `env` ("NAME=value ...", shell-quoted) in front.
+inline CliResult run_cli(const std::string& args, const std::string& env = "") {
   TempDir dir;
   const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const std::string cmd = std::string("'") + WARPKIT_CLI + "' " + args + " </dev/null >'" + out + "' 2>'" + err + "'";
+  const std::string cmd = env + (env.empty() ? "" : " ") + "'" + WARPKIT_CLI + "' " + args +
+                          " </dev/null >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -17,6 +17,7 @@
 
 #include "warpkit/core/errors.h"
 #include "warpkit/core/warp.h"
+#include "warpkit/core/run_options.h"
 #include "warpkit/implicit/field.h"
 #include "warpkit/mesh/triangle_mesh.h"
 
@@ -41,6 +42,8 @@ struct PolygonizeOptions {
   double root_tolerance = 1e-7;  ///< root finding stops when the bracket is below this × cell
   int max_root_iterations = 100; ///< root-finding steps per vertex before giving up
   long long max_samples = 512LL * 512 * 512;  ///< refuse grids with more samples than this
+  /// Progress ("sampling", "polygonising") and cancellation (Cancelled, nothing returned).
+  RunOptions run;
 };
 
 struct PolygonizeStats {

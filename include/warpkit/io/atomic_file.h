@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "warpkit/core/run_options.h"
+
 namespace warpkit {
 
 /// Writes `bytes` to a temporary file beside `path` (same directory, name `.NAME.warpkit-XXXXXX`)
@@ -14,8 +16,11 @@ namespace warpkit {
 /// rename replaces the directory entry, never the old file's contents in place. A new file gets
 /// mode 0666 minus the umask; an existing one keeps its mode. (No fsync: a crash of the whole
 /// machine may lose the new contents, never leave a half-written file under `path`.)
+/// Cancellation (`run.cancel`) is checked between chunks of the write and before the rename; a
+/// cancelled write removes the temporary file and throws Cancelled, leaving `path` as it was.
 /// \throw Error with the reason ("cannot write out.obj: No space left on device").
-void write_file_atomically(const std::string& path, std::string_view bytes);
+void write_file_atomically(const std::string& path, std::string_view bytes,
+                           const RunOptions& run = {});
 
 /// The whole contents of a file. \throw InputError (in_file) when it cannot be opened or read.
 std::string read_file(const std::string& path);

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "warpkit/core/run_options.h"
 #include "warpkit/mesh/mesh.h"  // MeshFormat, Mesh
 
 namespace warpkit {
@@ -48,6 +49,6 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format);
 /// `path` may be the file the mesh was read from (read_mesh holds the whole file in memory).
 /// \throw InputError for an unknown extension; LossError as serialize_mesh, prefixed with
 ///        `path: `; Error when the file cannot be written.
-void write_mesh(const Mesh& mesh, const std::string& path);
+void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run = {});
 
 }  // namespace warpkit

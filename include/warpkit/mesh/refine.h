@@ -7,6 +7,7 @@
 
 #include <cstddef>
 
+#include "warpkit/core/run_options.h"
 #include "warpkit/mesh/mesh.h"
 
 namespace warpkit {
@@ -20,6 +21,8 @@ struct RefineOptions {
   int max_depth = 16;
   /// Most vertices refinement may add; beyond it refine_for_warp throws (the mesh unchanged).
   std::size_t max_added_vertices = 4'000'000;
+  /// Progress ("refining", per round) and cancellation (Cancelled, the mesh unchanged).
+  RunOptions run;
 };
 
 struct RefineStats {

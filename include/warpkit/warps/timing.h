@@ -21,6 +21,7 @@ struct DeformTiming {
 /// Binds the rig to `points` and deforms them through the binding (core/rig.h), `repeat`
 /// times, timing the two calls separately. \throw Error if a deform rebinds a stage.
 /// \pre repeat ≥ 1. \throw std::invalid_argument when repeat < 1.
-DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat);
+DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat,
+                         const RunOptions& run = {});
 
 }  // namespace warpkit
