@@ -19,6 +19,10 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Number text (src/core/number_text.cpp): {fmt} formats, fast_float parses; both header-only and
+# both build where libc++ has no floating-point to_chars/from_chars (Emscripten 3.1.6).
+find_package(fmt REQUIRED)
+find_package(FastFloat REQUIRED)
 find_package(OpenMP)
 
 include(GNUInstallDirs)
@@ -35,7 +39,8 @@ target_include_directories(warpkit PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(warpkit PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(warpkit PUBLIC WARPKIT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(warpkit PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json)
+target_link_libraries(warpkit PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json
+  fmt::fmt-header-only FastFloat::fast_float)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(warpkit PUBLIC OpenMP::OpenMP_CXX)
 endif()

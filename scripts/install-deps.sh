@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev        # linear algebra (points, Jacobians, least squares)
   libnanoflann-dev     # k-d tree for point-set reference sets
   nlohmann-json3-dev   # rig, surface and scene JSON
+  libfmt-dev           # shortest round-trip number text ({fmt}, header-only; no float std::to_chars in Emscripten's libc++)
+  libfast-float-dev    # number parsing in the mesh readers (no float std::from_chars in Emscripten's libc++)
   libcli11-dev         # command-line parsing
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`

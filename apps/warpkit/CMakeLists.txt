@@ -3,6 +3,8 @@ find_package(CLI11 REQUIRED)
 add_executable(warpkit_cli ${WARPKIT_CLI_SOURCES})
 set_target_properties(warpkit_cli PROPERTIES OUTPUT_NAME warpkit)
 target_link_libraries(warpkit_cli PRIVATE warpkit CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The library's internal headers the CLI shares (core/number_text.h: the one number format).
+target_include_directories(warpkit_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(WARPKIT_RENDER)
   target_link_libraries(warpkit_cli PRIVATE warpkit_render)
   target_compile_definitions(warpkit_cli PRIVATE WARPKIT_HAS_RENDER=1)

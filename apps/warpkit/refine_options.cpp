@@ -1,30 +1,22 @@
 // --refine / --refine-rel / --stats of `warpkit deform` (refine_options.h, docs/refinement.md).
 #include "refine_options.h"
 
-#include <charconv>
 #include <cmath>
 #include <iostream>
 
+#include "core/number_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/mesh/refine.h"
 
 namespace warpkit::cli {
 namespace {
 
-std::string number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 /// A usage error unless the text is a number > 0 and finite.
 CLI::Validator positive_finite(const std::string& what) {
   return CLI::Validator(
       [what](std::string& text) -> std::string {
         double v = 0.0;
-        const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-        if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !(v > 0.0) ||
-            !std::isfinite(v))
+        if (!parse_number(text, v) || !(v > 0.0) || !std::isfinite(v))
           return what + " must be a number > 0, got \"" + text + "\"";
         return std::string();
       },
@@ -66,9 +58,9 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
   if (!absolute && !relative) {
     if (stats) {
       const RefineStats s = measure_deviation(mesh, warp);
-      std::cout << "added vertices: 0\nmax deviation: " << number(s.max_deviation) << " (edges "
-                << number(s.max_edge_deviation) << ", triangle centroids "
-                << number(s.max_centroid_deviation) << ")\n";
+      std::cout << "added vertices: 0\nmax deviation: " << number_text(s.max_deviation) << " (edges "
+                << number_text(s.max_edge_deviation) << ", triangle centroids "
+                << number_text(s.max_centroid_deviation) << ")\n";
     }
     return;
   }
@@ -85,20 +77,20 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
   }
   const RefineStats s = refine_for_warp(mesh, warp, options);
   if (stats) {
-    std::cout << "tolerance: " << number(options.tolerance)
+    std::cout << "tolerance: " << number_text(options.tolerance)
               << "\nadded vertices: " << s.added_vertices << "\nsplit edges: " << s.split_edges
               << "\nrefined faces: " << s.triangulated_faces << " (faces " << s.faces_before
-              << " -> " << s.faces_after << ")\nmax deviation: " << number(s.max_deviation)
-              << " (edges " << number(s.max_edge_deviation) << ", triangle centroids "
-              << number(s.max_centroid_deviation) << ")\n";
+              << " -> " << s.faces_after << ")\nmax deviation: " << number_text(s.max_deviation)
+              << " (edges " << number_text(s.max_edge_deviation) << ", triangle centroids "
+              << number_text(s.max_centroid_deviation) << ")\n";
   }
   if (s.depth_limited)
     warn(global, mesh.source_name + ": refinement stopped at its depth limit; max deviation " +
-                     number(s.max_deviation) + " > tolerance " + number(options.tolerance));
+                     number_text(s.max_deviation) + " > tolerance " + number_text(options.tolerance));
   if (!global.quiet)
     std::cerr << "warpkit: refine " << mesh.source_name << ": " << s.added_vertices
-              << " vertices added, max deviation " << number(s.max_deviation) << " (tolerance "
-              << number(options.tolerance) << ")\n";
+              << " vertices added, max deviation " << number_text(s.max_deviation) << " (tolerance "
+              << number_text(options.tolerance) << ")\n";
 }
 
 }  // namespace warpkit::cli

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/number_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/mesh/mesh.h"
 
@@ -132,20 +133,10 @@ inline std::string quoted(std::string_view token) {
   return "\"" + std::string(token) + "\"";
 }
 
-/// Parses a whole token as a double (a leading '+' allowed). False if it is not a number.
+/// Parses a whole token as a double (core/number_text.h's parse_number: a leading '+' allowed,
+/// beyond the double range ±inf). False if it is not a number.
 inline bool parse_double(const char* b, const char* e, double& out) {
-  const bool plus = b < e && *b == '+';
-  if (plus) ++b;
-  if (b == e || (plus && *b == '-')) return false;  // "+" alone and "+-1" are not numbers
-  const auto r = std::from_chars(b, e, out);
-  if (r.ec == std::errc::result_out_of_range) {
-    // from_chars leaves `out` unchanged on overflow/underflow; the text is a number, so keep its
-    // value as strtod would (±inf or ±0), which the finite check then reports or keeps.
-    std::string s(b, e);
-    out = std::strtod(s.c_str(), nullptr);
-    return true;
-  }
-  return r.ec == std::errc() && r.ptr == e;
+  return parse_number(std::string_view(b, static_cast<std::size_t>(e - b)), out);
 }
 
 /// Parses a whole token as a signed 64-bit integer (a leading '+' allowed).
@@ -174,19 +165,6 @@ int read_numbers(const char* p, const char* e, double* out, int max, const char*
     p = te;
   }
   return n;
-}
-
-/// Appends the shortest decimal text that reads back as exactly `v`.
-inline void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-/// Appends the shortest decimal text that reads back as exactly the float `v`.
-inline void append_number(std::string& out, float v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
 }
 
 /// `v` rounded to float. \throw LossError when it is beyond the float range (it would become

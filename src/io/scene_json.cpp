@@ -1,8 +1,8 @@
 #include "warpkit/io/scene_json.h"
 
 #include <cmath>
-#include <sstream>
 
+#include "core/number_text.h"
 #include "io/json_reader.h"
 
 namespace warpkit {
@@ -10,12 +10,6 @@ namespace warpkit {
 namespace {
 
 using namespace implicit;
-
-std::string number_text(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 
 // [x, y, z] with every entry > 0.
 Vec3 positive_vec3(const json::Value& v) {

@@ -1,8 +1,7 @@
 // Surface files (io/surface_file.h, docs/representations.md "Surface files").
 #include "warpkit/io/surface_file.h"
 
-#include <charconv>
-
+#include "core/number_text.h"
 #include "io/json_reader.h"
 #include "io/curve_json.h"
 #include "warpkit/io/atomic_file.h"
@@ -23,12 +22,6 @@ std::vector<Surface> surfaces_from_json(const nlohmann::json& root, const std::s
   for (const json::Value& entry : entries) surfaces.push_back(rig_detail::parse_surface(entry));
   top.finish();
   return surfaces;
-}
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
 }
 
 void append_numbers(std::string& out, const std::vector<double>& values) {

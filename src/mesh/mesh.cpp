@@ -6,6 +6,7 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "core/number_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/core/warp.h"
@@ -39,12 +40,6 @@ void store(std::vector<double>& a, std::size_t i, const Vec3& v) {
   a[3 * i] = v.x();
   a[3 * i + 1] = v.y();
   a[3 * i + 2] = v.z();
-}
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
 }
 
 /// Normals n ← cof(J)·n / |cof(J)·n| with J the Jacobian at each using vertex (mesh.h).
