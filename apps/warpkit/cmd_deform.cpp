@@ -93,6 +93,7 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     refuse_surface_options(args->surface);
     const Rig rig = read_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
+    warn_if_empty(mesh, global);
     // One bind of the vertices serves the domain check, the positions and the normals; a
     // refined mesh is bound again (its new vertices need it).
     const auto vertices = [&] {

@@ -7,11 +7,15 @@
 
 namespace warpkit::cli {
 
-void add_info_command(CLI::App& app, const GlobalOptions&) {
+void add_info_command(CLI::App& app, const GlobalOptions& global) {
   auto input = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("info", "Counts of vertices, faces, attributes and the bounding box");
   cmd->add_option("IN", *input, "Mesh file: .obj .ply .stl .off")->required();
-  cmd->callback([input]() { std::cout << describe(mesh_info(read_mesh(*input))); });
+  cmd->callback([input, &global]() {
+    const Mesh mesh = read_mesh(*input);
+    warn_if_empty(mesh, global);
+    std::cout << describe(mesh_info(mesh));
+  });
 }
 
 }  // namespace warpkit::cli

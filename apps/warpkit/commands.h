@@ -60,5 +60,7 @@ void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std
 
 /// Prints a warning line on stderr unless --quiet.
 void warn(const GlobalOptions& global, const std::string& message);
+/// Warns `FILE: the mesh has no vertices` for a mesh without vertices (docs/errors.md).
+void warn_if_empty(const Mesh& mesh, const GlobalOptions& global);
 
 }  // namespace warpkit::cli

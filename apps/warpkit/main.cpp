@@ -3,10 +3,14 @@
 
 #include "commands.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/mesh/mesh.h"
 
 namespace warpkit::cli {
 void warn(const GlobalOptions& global, const std::string& message) {
   if (!global.quiet) std::cerr << "warpkit: warning: " << message << "\n";
+}
+void warn_if_empty(const Mesh& mesh, const GlobalOptions& global) {
+  if (mesh.vertex_count() == 0) warn(global, mesh.source_name + ": the mesh has no vertices");
 }
 }  // namespace warpkit::cli
 

@@ -1,13 +1,19 @@
 #include "warpkit/core/errors.h"
 
+#include "core/printable_text.h"
+
 namespace warpkit {
 
+// What a file said (tokens, names, JSON keys) reaches the message and the location through here:
+// whatever is not printable UTF-8 is escaped, so the message stays one readable line.
 InputError::InputError(Kind kind, std::string file, std::string location, std::string message)
-    : std::invalid_argument(format(kind, file, location, message)),
+    : std::invalid_argument(format(kind, file, printable_text(location), printable_text(message))),
       kind_(kind),
       file_(std::move(file)),
-      location_(std::move(location)),
-      message_(std::move(message)) {}
+      location_(printable_text(location)),
+      message_(printable_text(message)) {}
+
+LossError::LossError(const std::string& message) : Error(printable_text(message)) {}
 
 std::string InputError::format(Kind kind, const std::string& file, const std::string& location,
                                const std::string& message) {

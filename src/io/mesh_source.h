@@ -3,6 +3,7 @@
 /// warpkit::MeshSource, the file behind a Mesh (where each record lies in it), and the small
 /// text helpers the four format readers and writers share.
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "core/number_text.h"
+#include "core/printable_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/mesh/mesh.h"
 
@@ -127,10 +129,20 @@ inline const char* token_end(const char* p, const char* e) {
   return p;
 }
 
-/// The token text for messages, shortened to 32 characters, in double quotes.
+/// The token text for messages, shortened to 32 bytes (not inside a UTF-8 character), in double
+/// quotes. (InputError escapes what is not printable UTF-8.)
 inline std::string quoted(std::string_view token) {
-  if (token.size() > 32) return "\"" + std::string(token.substr(0, 32)) + "…\"";
+  if (token.size() > 32) return "\"" + std::string(token.substr(0, utf8_prefix_length(token, 32))) + "…\"";
   return "\"" + std::string(token) + "\"";
+}
+
+/// A NUL byte is never text: \throw InputError `FILE:LINE: NUL byte: not a text FORMAT` at the
+/// first one in bytes[from, end) (lines counted from the start of the file).
+inline void check_no_nul(std::string_view bytes, std::size_t from, const std::string& file, const char* format) {
+  const std::size_t nul = bytes.find('\0', from);
+  if (nul == std::string_view::npos) return;
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+  throw InputError::at_line(file, line, std::string("NUL byte: not a text ") + format);
 }
 
 /// Parses a whole token as a double (core/number_text.h's parse_number: a leading '+' allowed,

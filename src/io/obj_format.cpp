@@ -31,6 +31,7 @@ class ObjParser {
   void run() {
     const std::string_view text = source_.bytes;
     if (text.empty()) throw InputError::in_file(file_, "empty file");
+    check_no_nul(text, 0, file_, "OBJ");
     reserve(text);
     LineReader reader(text);
     Line line;

@@ -15,6 +15,7 @@ class OffParser {
 
   void run() {
     if (source_.bytes.empty()) throw InputError::in_file(file_, "empty file");
+    check_no_nul(source_.bytes, 0, file_, "OFF");
     // Header keyword: [ST][C][N]OFF, optionally followed by the counts on the same line.
     const char* p = nullptr;
     const char* e = nullptr;

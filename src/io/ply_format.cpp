@@ -191,9 +191,12 @@ class PlyParser {
     Line line;
     reader.next(line);
     const std::string_view first(line.begin, static_cast<std::size_t>(line.end - line.begin));
+    if (first.find('\0') != std::string_view::npos) fail_line(1, "NUL byte: not a text PLY");
     if (first != "ply") fail_line(1, "expected \"ply\", got " + quoted(first));
     bool format_seen = false, ended = false;
     while (reader.next(line)) {
+      if (std::memchr(line.begin, '\0', static_cast<std::size_t>(line.end - line.begin)))
+        fail_line(line.number, "NUL byte: not a text PLY");
       const char* p = skip_space(line.begin, line.end);
       const char* e = line.end;
       const char* te = token_end(p, e);
@@ -520,6 +523,7 @@ class PlyParser {
   }
 
   void ascii_data() {
+    check_no_nul(source_.bytes, data_begin_, file_, "PLY");
     p_ = source_.bytes.data() + data_begin_;
     line_ = header_end_line_ + 1;
     const auto fail = [&](const std::string& m) { fail_line(line_, m); };

@@ -182,6 +182,7 @@ void parse_stl(Mesh& mesh, MeshSource& source) {
                               "binary STL needs 84 bytes (80-byte header and triangle count), the file has " +
                                   std::to_string(bytes.size()));
   }
+  check_no_nul(bytes, 0, file, "STL");
   AsciiStlParser(mesh, source).run();
 }
 

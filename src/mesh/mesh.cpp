@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/number_text.h"
+#include "core/printable_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/core/warp.h"
@@ -175,7 +176,7 @@ std::string describe(const MeshInfo& info) {
   line("groups", info.groups);
   line("materials", info.materials);
   line("comments", info.comments);
-  for (const std::string& e : info.extra_data) out += "other data: " + e + "\n";
+  for (const std::string& e : info.extra_data) out += "other data: " + printable_text(e) + "\n";
   if (info.vertices == 0) {
     out += "bounding box: none (no vertices)\n";
   } else {

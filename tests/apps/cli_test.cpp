@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "support/cli.h"
 
@@ -153,6 +155,71 @@ TEST(CliInfoTest, counts_and_bounding_box) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("vertices: 8\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("bounding box: [-1, -1, -1] .. [1, 1, 1]\n"), std::string::npos) << r.out;
+}
+
+// Bad input that used to pass (issue 9): random bytes named .obj, a mesh without vertices, and
+// bytes that are not printable UTF-8 in names and in messages.
+const char* const kTwistRig = R"({"deformers": [{"type": "twist", "axis": "z", "rate": 0.5}]})";
+
+TEST(CliBadInputTest, random_bytes_are_not_an_obj) {
+  TempDir dir;
+  std::mt19937 rng(9);
+  std::string garbage(4096, '\0');
+  for (char& c : garbage) c = static_cast<char>(rng() & 0xff);
+  const std::size_t nul = garbage.find('\0');
+  ASSERT_NE(nul, std::string::npos);
+  const auto line = 1 + std::count(garbage.begin(), garbage.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  write_text(dir / "garbage.obj", garbage);
+  write_text(dir / "rig.json", kTwistRig);
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "garbage.obj") + " " + q(dir / "out.obj"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (dir / "garbage.obj").string() + ":" + std::to_string(line) + ": NUL byte: not a text OBJ\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
+  EXPECT_EQ(read_text(dir / "garbage.obj"), garbage);
+}
+
+TEST(CliBadInputTest, a_mesh_without_vertices_warns) {
+  TempDir dir;
+  write_text(dir / "empty.obj", "# nothing here\n");
+  write_text(dir / "rig.json", kTwistRig);
+  const std::string warning = "warpkit: warning: " + (dir / "empty.obj").string() + ": the mesh has no vertices\n";
+  const std::string deform = "deform " + q(dir / "rig.json") + " " + q(dir / "empty.obj") + " " + q(dir / "out.obj");
+  auto r = run_cli(deform);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.err, warning);
+  EXPECT_EQ(read_text(dir / "out.obj"), "# nothing here\n");
+  r = run_cli("info " + q(dir / "empty.obj"));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.err, warning);
+  EXPECT_NE(r.out.find("vertices: 0\n"), std::string::npos) << r.out;
+  for (const std::string& args : {"-q " + deform, "-q info " + q(dir / "empty.obj")}) {
+    r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_EQ(r.err, "") << args;
+  }
+}
+
+TEST(CliBadInputTest, names_that_are_not_utf8_are_escaped) {
+  TempDir dir;
+  // A PLY property named "qu\xf6lity" (Latin-1): kept as other data, named escaped.
+  write_text(dir / "q.ply",
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+             "property float z\nproperty float qu\xf6lity\nelement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
+  auto r = run_cli("info " + q(dir / "q.ply"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\nother data: PLY property vertex.qu\\xf6lity\n"), std::string::npos) << r.out;
+  write_text(dir / "rig.json", R"({"deformers": []})");
+  r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "q.ply") + " " + q(dir / "q.stl"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (dir / "q.stl").string() + ": STL cannot hold PLY property vertex.qu\\xf6lity of " +
+                       (dir / "q.ply").string() + "; write .ply\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.stl"));
+  // A token that is not UTF-8, with a control character, in a parse error: one line.
+  write_text(dir / "bad.obj", "v 0 0 0\nv 1 \xf6\x1b[2J 0\n");
+  r = run_cli("info " + q(dir / "bad.obj"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (dir / "bad.obj").string() + ":2: expected a number, got \"\\xf6\\x1b[2J\"\n");
 }
 
 }  // namespace

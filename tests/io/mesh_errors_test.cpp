@@ -59,6 +59,11 @@ std::vector<BadInput> catalogue() {
   return {
       // --- OBJ ---
       {"obj empty", obj, "", "m.obj: empty file"},
+      {"obj NUL byte", obj, std::string("v 0 0 0\nv 1 0 0\n# a comment\nv 0 1 \0\n", 36), "m.obj:4: NUL byte: not a text OBJ"},
+      {"obj invalid UTF-8", obj, "v 1 \xf6 3\n", "m.obj:1: expected a number, got \"\\xf6\""},
+      {"obj control character", obj, "v 1 2\x01 3\n", "m.obj:1: expected a number, got \"2\\x01\""},
+      {"obj long token cut", obj, "v 1 " + std::string(31, 'a') + "\xc3\xa9 3\n",
+       "m.obj:1: expected a number, got \"" + std::string(31, 'a') + "…\""},
       {"obj not a number", obj, "v 1 abc 3\n", "m.obj:1: expected a number, got \"abc\""},
       {"obj plus minus", obj, "v 1 +-2 3\n", "m.obj:1: expected a number, got \"+-2\""},
       {"obj truncated vertex", obj, "v 0 0 0\nv 1 2", "m.obj:2: vertex needs 3 coordinates, got 2"},
@@ -122,8 +127,15 @@ std::vector<BadInput> catalogue() {
       {"ply ascii truncated", ply, kAsciiPlyHead + "0 0 0\n1 0 0\n0 1 0\n3 0 1      \n",
        "m.ply:13: file ends inside element face record 0 (of 1)"},
       {"ply ascii nan", ply, kAsciiPlyHead + "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "m.ply:11: vertex property z is not finite"},
+      {"ply NUL in header", ply, std::string("ply\nformat ascii 1.0\ncomment \0\n", 31), "m.ply:3: NUL byte: not a text PLY"},
+      {"ply NUL on line 1", ply, std::string("ply\0\n", 5), "m.ply:1: NUL byte: not a text PLY"},
+      {"ply NUL in ascii data", ply, kAsciiPlyHead + "0 0 0\n1 0 0" + std::string(1, '\0') + "\n0 1 0\n3 0 1 2\n",
+       "m.ply:11: NUL byte: not a text PLY"},
+      {"ply invalid UTF-8 type", ply, "ply\nformat ascii 1.0\nelement vertex 0\nproperty qu\xe4" "d x\n",
+       "m.ply:4: unknown property type \"qu\\xe4d\""},
       // --- STL ---
       {"stl empty", stl, "", "m.stl: empty file"},
+      {"stl NUL in ascii", stl, std::string("solid x\nfacet normal 0 0 1\n\0outer loop\n", 39), "m.stl:3: NUL byte: not a text STL"},
       {"stl too short", stl, std::string(50, 'x'), "m.stl: byte 0: binary STL needs 84 bytes (80-byte header and triangle count), the file has 50"},
       {"stl wrong count", stl, std::string(80, ' ') + le32(3) + std::string(50, '\0'),
        "m.stl: byte 80: binary STL declares 3 triangles (234 bytes) but the file has 134 bytes"},
@@ -137,6 +149,7 @@ std::vector<BadInput> catalogue() {
       {"stl short vertex", stl, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n", "m.stl:4: vertex needs 3 coordinates, got 2"},
       // --- OFF ---
       {"off empty", off, "", "m.off: empty file"},
+      {"off NUL byte", off, kTriangleOff + std::string("3 0 1\0 2\n", 9), "m.off:6: NUL byte: not a text OFF"},
       {"off bad keyword", off, "OFX\n3 1 0\n", "m.off:1: expected \"OFF\", got \"OFX\""},
       {"off binary", off, "OFF BINARY\n", "m.off:1: binary OFF is not supported"},
       {"off bad counts", off, "OFF\nx 1 0\n", "m.off:2: expected vertex, face and edge counts, got \"x 1 0\""},

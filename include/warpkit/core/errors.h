@@ -18,7 +18,8 @@ class Error : public std::runtime_error {
 };
 
 /// Bad input: a malformed file, a wrong rig field, NaN, a degenerate curve…
-/// what() is the full one-line message, with the file and location in front.
+/// what() is the full one-line message, with the file and location in front. Bytes of the message
+/// and location that are not printable UTF-8 (quoted from a file) are escaped as `\xNN`.
 class InputError : public std::invalid_argument {
  public:
   /// `FILE:LINE: message` (line ≥ 1).
@@ -54,10 +55,11 @@ class Cancelled : public Error {
   Cancelled() : Error("cancelled") {}
 };
 
-/// A format cannot hold what the input has (e.g. UVs into STL); the message names what would be lost.
+/// A format cannot hold what the input has (e.g. UVs into STL); the message names what would be
+/// lost, with bytes that are not printable UTF-8 (names from the file) escaped as `\xNN`.
 class LossError : public Error {
  public:
-  using Error::Error;
+  explicit LossError(const std::string& message);
 };
 
 }  // namespace warpkit
