@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
+
+#include <nlohmann/json.hpp>
 
 #include "support/cli.h"
 
@@ -220,6 +223,39 @@ TEST(CliBadInputTest, names_that_are_not_utf8_are_escaped) {
   r = run_cli("info " + q(dir / "bad.obj"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, (dir / "bad.obj").string() + ":2: expected a number, got \"\\xf6\\x1b[2J\"\n");
+}
+
+// `warpkit bench`: the fields, their order and their relations (no assertion on how long anything took).
+TEST(CliBenchTest, prints_the_documented_fields_and_their_relations) {
+  TempDir dir;
+  write_text(dir / "cube.obj", kCube);
+  write_text(dir / "twist.json", kTwistRig);
+  write_text(dir / "wire.json",
+             R"({"deformers": [{"type": "wires", "wires": [{"radius": 1,
+                 "reference": {"type": "polyline", "points": [[-1, 0, 0], [1, 0, 0]]},
+                 "deformed": {"type": "polyline", "points": [[-1, 0, 0.5], [1, 0, 0.5]]}}]}]})");
+  const auto bench = [&](const std::string& rig, int repeat) {
+    const auto r = run_cli("bench " + q(dir / rig) + " " + q(dir / "cube.obj") + " --repeat " + std::to_string(repeat));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.back(), '\n');
+    return nlohmann::ordered_json::parse(r.out);
+  };
+  for (const char* rig : {"twist.json", "wire.json"}) {
+    const nlohmann::ordered_json j = bench(rig, 3);
+    std::vector<std::string> keys;
+    for (const auto& item : j.items()) keys.push_back(item.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"vertices", "repeat", "bind_ms", "deform_ms", "median_ms"})) << rig;
+    EXPECT_EQ(j["vertices"].get<int>(), 8) << rig;
+    EXPECT_EQ(j["repeat"].get<int>(), 3) << rig;
+  }
+  // One repeat: each median is that repeat's time, and the total their sum (printed exactly).
+  const nlohmann::ordered_json wire = bench("wire.json", 1);
+  EXPECT_EQ(wire["median_ms"].get<double>(), wire["bind_ms"].get<double>() + wire["deform_ms"].get<double>());
+  // Two repeats: the median of two is their mean, so the same holds up to the rounding of the sums.
+  constexpr double kRounding = 8 * std::numeric_limits<double>::epsilon();
+  const nlohmann::ordered_json two = bench("wire.json", 2);
+  EXPECT_NEAR(two["median_ms"].get<double>(), two["bind_ms"].get<double>() + two["deform_ms"].get<double>(),
+              kRounding * two["median_ms"].get<double>());
 }
 
 }  // namespace
