@@ -1,5 +1,5 @@
-// Mesh file dispatch: format by extension, reading, the lossless rewrite of the source format,
-// and fresh files (with loss checks) for conversions. See docs/mesh-formats.md.
+// Mesh file dispatch: format by extension, reading, and writing: the lossless rewrite of the
+// source format, or a fresh file (with loss checks) for conversions. See docs/mesh-formats.md.
 #include "warpkit/io/mesh_io.h"
 
 #include <algorithm>
@@ -50,20 +50,6 @@ void triangle_normal(const double* a, const double* b, const double* c, double* 
   n[2] = unit.z();
 }
 
-namespace {
-
-const char* upper_name(MeshFormat f) {
-  switch (f) {
-    case MeshFormat::obj: return "OBJ";
-    case MeshFormat::ply: return "PLY";
-    case MeshFormat::stl: return "STL";
-    case MeshFormat::off: return "OFF";
-  }
-  return "?";
-}
-
-/// The attribute (normals or uvs, `width` numbers each) of each vertex when every corner at a
-/// vertex carries the same values and every vertex has one; false otherwise.
 bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, AttributeBinding binding,
                        const std::vector<std::uint32_t>& corner_index, int width, std::vector<double>& out) {
   const std::size_t n = mesh.vertex_count();
@@ -87,6 +73,34 @@ bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, Attr
     }
   }
   return std::all_of(set.begin(), set.end(), [](std::uint8_t s) { return s != 0; });
+}
+
+void append_xyz(std::string& out, const double* v) {
+  append_number(out, v[0]);
+  out += ' ';
+  append_number(out, v[1]);
+  out += ' ';
+  append_number(out, v[2]);
+}
+
+void append_face_lists(std::string& out, const Mesh& m) {
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
+    out += '\n';
+  }
+}
+
+namespace {
+
+const char* upper_name(MeshFormat f) {
+  switch (f) {
+    case MeshFormat::obj: return "OBJ";
+    case MeshFormat::ply: return "PLY";
+    case MeshFormat::stl: return "STL";
+    case MeshFormat::off: return "OFF";
+  }
+  return "?";
 }
 
 /// What writing `mesh` as a fresh `target` file would lose (empty: nothing).
@@ -165,143 +179,6 @@ bool lossless_path(const Mesh& mesh, MeshFormat target) {
                               : mesh.normals.size() == s.normal_values;
   return mesh.positions.size() == s.position_values && normals_ok && mesh.face_count() == s.face_count &&
          mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count;
-}
-
-void append_xyz(std::string& out, const double* v) {
-  append_number(out, v[0]);
-  out += ' ';
-  append_number(out, v[1]);
-  out += ' ';
-  append_number(out, v[2]);
-}
-
-/// PLY and OFF faces: `n i0 … in-1` per line, 0-based.
-void append_face_lists(std::string& out, const Mesh& m) {
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
-    out += '\n';
-  }
-}
-
-std::string fresh_obj(const Mesh& m) {
-  std::string out;
-  for (const std::string& c : m.comments) out += "# " + c + "\n";
-  // An empty file is not a mesh (it reads as an error); an empty mesh says so.
-  if (out.empty() && m.vertex_count() == 0) out = "# empty mesh\n";
-  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
-    out += "v ";
-    append_xyz(out, &m.positions[3 * i]);
-    out += '\n';
-  }
-  for (std::size_t i = 0; i < m.uv_count(); ++i) {
-    out += "vt ";
-    append_number(out, m.uvs[2 * i]);
-    out += ' ';
-    append_number(out, m.uvs[2 * i + 1]);
-    out += '\n';
-  }
-  for (std::size_t i = 0; i < m.normal_count(); ++i) {
-    out += "vn ";
-    append_xyz(out, &m.normals[3 * i]);
-    out += '\n';
-  }
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += 'f';
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {
-      const std::uint32_t v = m.corner_positions[c];
-      std::uint32_t vt = kNoIndex, vn = kNoIndex;
-      if (m.uv_binding == AttributeBinding::per_corner) vt = m.corner_uvs[c];
-      if (m.uv_binding == AttributeBinding::per_vertex) vt = v;
-      if (m.normal_binding == AttributeBinding::per_corner) vn = m.corner_normals[c];
-      if (m.normal_binding == AttributeBinding::per_vertex) vn = v;
-      out += ' ';
-      out += std::to_string(v + 1ULL);
-      if (vt != kNoIndex || vn != kNoIndex) out += '/';
-      if (vt != kNoIndex) out += std::to_string(vt + 1ULL);
-      if (vn != kNoIndex) out += '/' + std::to_string(vn + 1ULL);
-    }
-    out += '\n';
-  }
-  return out;
-}
-
-std::string fresh_ply(const Mesh& m) {
-  std::vector<double> normals, uvs;
-  const bool has_normals = m.normal_binding != AttributeBinding::none &&
-                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
-  const bool has_uvs = m.uv_binding != AttributeBinding::none && per_vertex_values(m, m.uvs, m.uv_binding, m.corner_uvs, 2, uvs);
-  std::uint32_t largest = 0;
-  for (std::size_t f = 0; f < m.face_count(); ++f) largest = std::max(largest, m.face_offsets[f + 1] - m.face_offsets[f]);
-  std::string out = "ply\nformat ascii 1.0\n";
-  for (const std::string& c : m.comments) out += "comment " + c + "\n";
-  out += "element vertex " + std::to_string(m.vertex_count()) + "\n";
-  out += "property double x\nproperty double y\nproperty double z\n";
-  if (has_normals) out += "property double nx\nproperty double ny\nproperty double nz\n";
-  if (has_uvs) out += "property double u\nproperty double v\n";
-  out += "element face " + std::to_string(m.face_count()) + "\n";
-  out += largest > 255 ? "property list uint uint vertex_indices\n" : "property list uchar uint vertex_indices\n";
-  out += "end_header\n";
-  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
-    append_xyz(out, &m.positions[3 * i]);
-    if (has_normals) {
-      out += ' ';
-      append_xyz(out, &normals[3 * i]);
-    }
-    if (has_uvs) {
-      out += ' ';
-      append_number(out, uvs[2 * i]);
-      out += ' ';
-      append_number(out, uvs[2 * i + 1]);
-    }
-    out += '\n';
-  }
-  append_face_lists(out, m);
-  return out;
-}
-
-std::string fresh_off(const Mesh& m) {
-  std::vector<double> normals;
-  const bool has_normals = m.normal_binding != AttributeBinding::none &&
-                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
-  std::string out = has_normals ? "NOFF\n" : "OFF\n";
-  for (const std::string& c : m.comments) out += "# " + c + "\n";
-  out += std::to_string(m.vertex_count()) + " " + std::to_string(m.face_count()) + " 0\n";
-  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
-    append_xyz(out, &m.positions[3 * i]);
-    if (has_normals) {
-      out += ' ';
-      append_xyz(out, &normals[3 * i]);
-    }
-    out += '\n';
-  }
-  append_face_lists(out, m);
-  return out;
-}
-
-std::string fresh_stl(const Mesh& m) {
-  std::string out = "solid warpkit\n";
-  double n[3];
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    const std::uint32_t first = m.face_offsets[f];
-    for (std::uint32_t c = first + 1; c + 1 < m.face_offsets[f + 1]; ++c) {
-      // Fan triangulation (corner 0, k, k+1), as triangulate() does.
-      const double* p[3] = {&m.positions[3 * m.corner_positions[first]], &m.positions[3 * m.corner_positions[c]],
-                            &m.positions[3 * m.corner_positions[c + 1]]};
-      triangle_normal(p[0], p[1], p[2], n);
-      out += "facet normal ";
-      append_xyz(out, n);
-      out += "\n outer loop\n";
-      for (const double* q : p) {
-        out += "  vertex ";
-        append_xyz(out, q);
-        out += '\n';
-      }
-      out += " endloop\nendfacet\n";
-    }
-  }
-  out += "endsolid warpkit\n";
-  return out;
 }
 
 }  // namespace
@@ -419,10 +296,10 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
     throw LossError(message);
   }
   switch (format) {
-    case MeshFormat::obj: return fresh_obj(mesh);
-    case MeshFormat::ply: return fresh_ply(mesh);
-    case MeshFormat::stl: return fresh_stl(mesh);
-    case MeshFormat::off: return fresh_off(mesh);
+    case MeshFormat::obj: return write_obj_fresh(mesh);
+    case MeshFormat::ply: return write_ply_fresh(mesh);
+    case MeshFormat::stl: return write_stl_fresh(mesh);
+    case MeshFormat::off: return write_off_fresh(mesh);
   }
   return {};
 }

@@ -215,6 +215,22 @@ std::string write_ply_lossless(const Mesh& mesh);
 std::string write_stl_lossless(const Mesh& mesh);
 std::string write_off_lossless(const Mesh& mesh);
 
+/// Fresh writers (a mesh built in code, or converted from another format; the loss checks are
+/// done): the whole file from the arrays, shortest round-trip numbers.
+std::string write_obj_fresh(const Mesh& mesh);
+std::string write_ply_fresh(const Mesh& mesh);  ///< ascii, double properties
+std::string write_stl_fresh(const Mesh& mesh);  ///< ascii, fan-triangulated faces
+std::string write_off_fresh(const Mesh& mesh);
+
+/// The attribute (normals or uvs, `width` numbers each) of each vertex when every corner at a
+/// vertex carries the same values and every vertex has one; false otherwise.
+bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, AttributeBinding binding,
+                       const std::vector<std::uint32_t>& corner_index, int width, std::vector<double>& out);
+/// Appends `x y z` (shortest round-trip numbers).
+void append_xyz(std::string& out, const double* v);
+/// PLY and OFF faces: `n i0 … in-1` per line, 0-based.
+void append_face_lists(std::string& out, const Mesh& m);
+
 /// Whether write_ply_lossless can write the refined `mesh` (refine.h) in place: every vertex
 /// property is one warpkit holds (x y z, normals, uvs), and the face index type holds the new
 /// vertex indices.

@@ -547,4 +547,46 @@ std::string write_obj_lossless(const Mesh& mesh) {
   return out;
 }
 
+std::string write_obj_fresh(const Mesh& m) {
+  std::string out;
+  for (const std::string& c : m.comments) out += "# " + c + "\n";
+  // An empty file is not a mesh (it reads as an error); an empty mesh says so.
+  if (out.empty() && m.vertex_count() == 0) out = "# empty mesh\n";
+  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+    out += "v ";
+    append_xyz(out, &m.positions[3 * i]);
+    out += '\n';
+  }
+  for (std::size_t i = 0; i < m.uv_count(); ++i) {
+    out += "vt ";
+    append_number(out, m.uvs[2 * i]);
+    out += ' ';
+    append_number(out, m.uvs[2 * i + 1]);
+    out += '\n';
+  }
+  for (std::size_t i = 0; i < m.normal_count(); ++i) {
+    out += "vn ";
+    append_xyz(out, &m.normals[3 * i]);
+    out += '\n';
+  }
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    out += 'f';
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {
+      const std::uint32_t v = m.corner_positions[c];
+      std::uint32_t vt = kNoIndex, vn = kNoIndex;
+      if (m.uv_binding == AttributeBinding::per_corner) vt = m.corner_uvs[c];
+      if (m.uv_binding == AttributeBinding::per_vertex) vt = v;
+      if (m.normal_binding == AttributeBinding::per_corner) vn = m.corner_normals[c];
+      if (m.normal_binding == AttributeBinding::per_vertex) vn = v;
+      out += ' ';
+      out += std::to_string(v + 1ULL);
+      if (vt != kNoIndex || vn != kNoIndex) out += '/';
+      if (vt != kNoIndex) out += std::to_string(vt + 1ULL);
+      if (vn != kNoIndex) out += '/' + std::to_string(vn + 1ULL);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 }  // namespace warpkit::mesh_io_detail

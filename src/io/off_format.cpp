@@ -291,4 +291,23 @@ std::string write_off_lossless(const Mesh& mesh) {
   return out;
 }
 
+std::string write_off_fresh(const Mesh& m) {
+  std::vector<double> normals;
+  const bool has_normals = m.normal_binding != AttributeBinding::none &&
+                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
+  std::string out = has_normals ? "NOFF\n" : "OFF\n";
+  for (const std::string& c : m.comments) out += "# " + c + "\n";
+  out += std::to_string(m.vertex_count()) + " " + std::to_string(m.face_count()) + " 0\n";
+  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+    append_xyz(out, &m.positions[3 * i]);
+    if (has_normals) {
+      out += ' ';
+      append_xyz(out, &normals[3 * i]);
+    }
+    out += '\n';
+  }
+  append_face_lists(out, m);
+  return out;
+}
+
 }  // namespace warpkit::mesh_io_detail

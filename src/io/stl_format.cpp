@@ -249,4 +249,29 @@ std::string write_stl_lossless(const Mesh& mesh) {
   return out;
 }
 
+std::string write_stl_fresh(const Mesh& m) {
+  std::string out = "solid warpkit\n";
+  double n[3];
+  for (std::size_t f = 0; f < m.face_count(); ++f) {
+    const std::uint32_t first = m.face_offsets[f];
+    for (std::uint32_t c = first + 1; c + 1 < m.face_offsets[f + 1]; ++c) {
+      // Fan triangulation (corner 0, k, k+1), as triangulate() does.
+      const double* p[3] = {&m.positions[3 * m.corner_positions[first]], &m.positions[3 * m.corner_positions[c]],
+                            &m.positions[3 * m.corner_positions[c + 1]]};
+      triangle_normal(p[0], p[1], p[2], n);
+      out += "facet normal ";
+      append_xyz(out, n);
+      out += "\n outer loop\n";
+      for (const double* q : p) {
+        out += "  vertex ";
+        append_xyz(out, q);
+        out += '\n';
+      }
+      out += " endloop\nendfacet\n";
+    }
+  }
+  out += "endsolid warpkit\n";
+  return out;
+}
+
 }  // namespace warpkit::mesh_io_detail
