@@ -9,7 +9,8 @@ namespace warpkit::cli {
 
 void add_info_command(CLI::App& app, const GlobalOptions& global) {
   auto input = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("info", "Counts of vertices, faces, attributes and the bounding box");
+  CLI::App* cmd =
+      app.add_subcommand("info", "Counts of vertices, faces, attributes and the bounding box");
   cmd->add_option("IN", *input, "Mesh file: .obj .ply .stl .off")->required();
   cmd->callback([input, &global]() {
     const Mesh mesh = read_mesh(*input);

@@ -58,8 +58,8 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
   if (!absolute && !relative) {
     if (stats) {
       const RefineStats s = measure_deviation(mesh, warp);
-      std::cout << "added vertices: 0\nmax deviation: " << number_text(s.max_deviation) << " (edges "
-                << number_text(s.max_edge_deviation) << ", triangle centroids "
+      std::cout << "added vertices: 0\nmax deviation: " << number_text(s.max_deviation)
+                << " (edges " << number_text(s.max_edge_deviation) << ", triangle centroids "
                 << number_text(s.max_centroid_deviation) << ")\n";
     }
     return;
@@ -86,7 +86,8 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
   }
   if (s.depth_limited)
     warn(global, mesh.source_name + ": refinement stopped at its depth limit; max deviation " +
-                     number_text(s.max_deviation) + " > tolerance " + number_text(options.tolerance));
+                     number_text(s.max_deviation) + " > tolerance " +
+                     number_text(options.tolerance));
   if (!global.quiet)
     std::cerr << "warpkit: refine " << mesh.source_name << ": " << s.added_vertices
               << " vertices added, max deviation " << number_text(s.max_deviation) << " (tolerance "

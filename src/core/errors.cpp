@@ -30,13 +30,16 @@ std::string InputError::format(Kind kind, const std::string& file, const std::st
   return file + ": " + message;
 }
 
-InputError InputError::at_line(const std::string& file, std::size_t line, const std::string& message) {
+InputError InputError::at_line(const std::string& file, std::size_t line,
+                               const std::string& message) {
   return InputError(Kind::line, file, std::to_string(line), message);
 }
-InputError InputError::at_byte(const std::string& file, std::size_t offset, const std::string& message) {
+InputError InputError::at_byte(const std::string& file, std::size_t offset,
+                               const std::string& message) {
   return InputError(Kind::byte, file, "byte " + std::to_string(offset), message);
 }
-InputError InputError::at_path(const std::string& file, const std::string& path, const std::string& message) {
+InputError InputError::at_path(const std::string& file, const std::string& path,
+                               const std::string& message) {
   return InputError(Kind::path, file, path, message);
 }
 InputError InputError::in_file(const std::string& file, const std::string& message) {

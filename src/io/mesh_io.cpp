@@ -2,8 +2,8 @@
 // source format, or a fresh file (with loss checks) for conversions. See docs/mesh-formats.md.
 #include "warpkit/io/mesh_io.h"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 
@@ -50,8 +50,9 @@ void triangle_normal(const double* a, const double* b, const double* c, double* 
   n[2] = unit.z();
 }
 
-bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, AttributeBinding binding,
-                       const std::vector<std::uint32_t>& corner_index, int width, std::vector<double>& out) {
+bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values,
+                       AttributeBinding binding, const std::vector<std::uint32_t>& corner_index,
+                       int width, std::vector<double>& out) {
   const std::size_t n = mesh.vertex_count();
   if (binding == AttributeBinding::per_vertex) {
     out = values;
@@ -86,7 +87,8 @@ void append_xyz(std::string& out, const double* v) {
 void append_face_lists(std::string& out, const Mesh& m) {
   for (std::size_t f = 0; f < m.face_count(); ++f) {
     out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) out += ' ' + std::to_string(m.corner_positions[c]);
+    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c)
+      out += ' ' + std::to_string(m.corner_positions[c]);
     out += '\n';
   }
 }
@@ -95,10 +97,14 @@ namespace {
 
 const char* upper_name(MeshFormat f) {
   switch (f) {
-    case MeshFormat::obj: return "OBJ";
-    case MeshFormat::ply: return "PLY";
-    case MeshFormat::stl: return "STL";
-    case MeshFormat::off: return "OFF";
+    case MeshFormat::obj:
+      return "OBJ";
+    case MeshFormat::ply:
+      return "PLY";
+    case MeshFormat::stl:
+      return "STL";
+    case MeshFormat::off:
+      return "OFF";
   }
   return "?";
 }
@@ -127,7 +133,8 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
       break;
     case MeshFormat::stl: {
       add(mesh.uv_binding != AttributeBinding::none, uv_name);
-      add(mesh.normal_binding != AttributeBinding::none, normal_name + " (STL has only facet normals)");
+      add(mesh.normal_binding != AttributeBinding::none,
+          normal_name + " (STL has only facet normals)");
       std::vector<std::uint8_t> used(mesh.vertex_count(), 0);
       for (std::uint32_t v : mesh.corner_positions) used[v] = 1;
       add(std::find(used.begin(), used.end(), 0) != used.end(), "vertices used by no face");
@@ -136,7 +143,8 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
     case MeshFormat::off:
       add(mesh.uv_binding != AttributeBinding::none, uv_name);
       add(mesh.normal_binding != AttributeBinding::none &&
-              !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3, scratch),
+              !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3,
+                                 scratch),
           "per-corner " + normal_name);
       break;
     case MeshFormat::ply:
@@ -144,7 +152,8 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
               !per_vertex_values(mesh, mesh.uvs, mesh.uv_binding, mesh.corner_uvs, 2, scratch),
           "per-corner " + uv_name);
       add(mesh.normal_binding != AttributeBinding::none &&
-              !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3, scratch),
+              !per_vertex_values(mesh, mesh.normals, mesh.normal_binding, mesh.corner_normals, 3,
+                                 scratch),
           "per-corner " + normal_name);
       break;
   }
@@ -161,8 +170,9 @@ bool lossless_path(const Mesh& mesh, MeshFormat target) {
     if (target == MeshFormat::stl || mesh.face_origin.size() != mesh.face_count()) return false;
     if (target == MeshFormat::ply && !ply_refinable(mesh)) return false;
     if (target == MeshFormat::off &&
-        (mesh.colored_vertices > 0 ||
-         (mesh.normal_binding == AttributeBinding::per_vertex ? mesh.normals.size() != mesh.positions.size() : !mesh.normals.empty())))
+        (mesh.colored_vertices > 0 || (mesh.normal_binding == AttributeBinding::per_vertex
+                                           ? mesh.normals.size() != mesh.positions.size()
+                                           : !mesh.normals.empty())))
       return false;
     for (std::size_t f = 0; f < mesh.face_count(); ++f)
       if (mesh.face_origin[f] != (f == 0 ? 0 : mesh.face_origin[f - 1]) &&
@@ -173,12 +183,14 @@ bool lossless_path(const Mesh& mesh, MeshFormat target) {
            mesh.uv_count() >= s.uv_count;
   }
   // OBJ may have gained split normals (appended, with the corners re-pointed to them).
-  const bool normals_ok = target == MeshFormat::obj
-                              ? mesh.normals.size() == s.normal_values ||
-                                    (mesh.normals.size() > s.normal_values && mesh.corner_normals.size() == s.corner_count)
-                              : mesh.normals.size() == s.normal_values;
-  return mesh.positions.size() == s.position_values && normals_ok && mesh.face_count() == s.face_count &&
-         mesh.corner_count() == s.corner_count && mesh.uv_count() == s.uv_count;
+  const bool normals_ok =
+      target == MeshFormat::obj
+          ? mesh.normals.size() == s.normal_values || (mesh.normals.size() > s.normal_values &&
+                                                       mesh.corner_normals.size() == s.corner_count)
+          : mesh.normals.size() == s.normal_values;
+  return mesh.positions.size() == s.position_values && normals_ok &&
+         mesh.face_count() == s.face_count && mesh.corner_count() == s.corner_count &&
+         mesh.uv_count() == s.uv_count;
 }
 
 }  // namespace
@@ -188,10 +200,14 @@ using namespace mesh_io_detail;
 
 const char* format_name(MeshFormat format) {
   switch (format) {
-    case MeshFormat::obj: return "obj";
-    case MeshFormat::ply: return "ply";
-    case MeshFormat::stl: return "stl";
-    case MeshFormat::off: return "off";
+    case MeshFormat::obj:
+      return "obj";
+    case MeshFormat::ply:
+      return "ply";
+    case MeshFormat::stl:
+      return "stl";
+    case MeshFormat::off:
+      return "off";
   }
   return "?";
 }
@@ -200,13 +216,16 @@ MeshFormat format_from_path(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   const std::size_t dot = path.find_last_of('.');
   std::string ext;
-  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (dot != std::string::npos && (slash == std::string::npos || dot > slash))
+    ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == "obj") return MeshFormat::obj;
   if (ext == "ply") return MeshFormat::ply;
   if (ext == "stl") return MeshFormat::stl;
   if (ext == "off") return MeshFormat::off;
-  throw InputError::in_file(path, "unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
+  throw InputError::in_file(path,
+                            "unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
 }
 
 namespace {
@@ -219,12 +238,22 @@ Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source
   mesh.format = format;
   mesh.source_name = source_name;
   switch (format) {
-    case MeshFormat::obj: parse_obj(mesh, *source); break;
-    case MeshFormat::ply: parse_ply(mesh, *source); break;
-    case MeshFormat::stl: parse_stl(mesh, *source); break;
-    case MeshFormat::off: parse_off(mesh, *source); break;
+    case MeshFormat::obj:
+      parse_obj(mesh, *source);
+      break;
+    case MeshFormat::ply:
+      parse_ply(mesh, *source);
+      break;
+    case MeshFormat::stl:
+      parse_stl(mesh, *source);
+      break;
+    case MeshFormat::off:
+      parse_off(mesh, *source);
+      break;
   }
-  mesh.encoding = !source->binary ? "ascii" : source->big_endian ? "binary_big_endian" : "binary_little_endian";
+  mesh.encoding = !source->binary      ? "ascii"
+                  : source->big_endian ? "binary_big_endian"
+                                       : "binary_little_endian";
   if (!source->binary) {
     source->positions = mesh.positions;
     source->normals = mesh.normals;
@@ -258,7 +287,8 @@ void check_finite(const Mesh& mesh) {
       if (!std::isfinite(values[k])) {
         std::string text;
         append_number(text, values[k]);
-        throw Error("cannot write " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) + ": " +
+        throw Error("cannot write " +
+                    (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) + ": " +
                     what + " " + std::to_string(k / width) + " is not finite (" + text + ")");
       }
   };
@@ -273,10 +303,14 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
   check_finite(mesh);
   if (lossless_path(mesh, format)) {
     switch (format) {
-      case MeshFormat::obj: return write_obj_lossless(mesh);
-      case MeshFormat::ply: return write_ply_lossless(mesh);
-      case MeshFormat::stl: return write_stl_lossless(mesh);
-      case MeshFormat::off: return write_off_lossless(mesh);
+      case MeshFormat::obj:
+        return write_obj_lossless(mesh);
+      case MeshFormat::ply:
+        return write_ply_lossless(mesh);
+      case MeshFormat::stl:
+        return write_stl_lossless(mesh);
+      case MeshFormat::off:
+        return write_off_lossless(mesh);
     }
   }
   const std::vector<std::string> lost = losses(mesh, format);
@@ -287,19 +321,25 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
     // Suggest the formats that can: the source's own, and any other that loses nothing.
     std::vector<std::string> can;
     for (MeshFormat f : {MeshFormat::obj, MeshFormat::ply, MeshFormat::off, MeshFormat::stl})
-      if (f != format && ((mesh.source && mesh.source->format == f && lossless_path(mesh, f)) || losses(mesh, f).empty()))
+      if (f != format && ((mesh.source && mesh.source->format == f && lossless_path(mesh, f)) ||
+                          losses(mesh, f).empty()))
         can.push_back(std::string(".") + format_name(f));
     if (!can.empty()) {
       message += "; write ";
-      for (std::size_t i = 0; i < can.size(); ++i) message += (i == 0 ? "" : i + 1 == can.size() ? " or " : ", ") + can[i];
+      for (std::size_t i = 0; i < can.size(); ++i)
+        message += (i == 0 ? "" : i + 1 == can.size() ? " or " : ", ") + can[i];
     }
     throw LossError(message);
   }
   switch (format) {
-    case MeshFormat::obj: return write_obj_fresh(mesh);
-    case MeshFormat::ply: return write_ply_fresh(mesh);
-    case MeshFormat::stl: return write_stl_fresh(mesh);
-    case MeshFormat::off: return write_off_fresh(mesh);
+    case MeshFormat::obj:
+      return write_obj_fresh(mesh);
+    case MeshFormat::ply:
+      return write_ply_fresh(mesh);
+    case MeshFormat::stl:
+      return write_stl_fresh(mesh);
+    case MeshFormat::off:
+      return write_off_fresh(mesh);
   }
   return {};
 }

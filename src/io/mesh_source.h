@@ -26,16 +26,16 @@ enum class PlyType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, f
 
 struct PlyProperty {
   std::string name;
-  PlyType type = PlyType::float32;        ///< value type (of the items, for a list)
+  PlyType type = PlyType::float32;  ///< value type (of the items, for a list)
   bool is_list = false;
-  PlyType count_type = PlyType::uint8;    ///< type of a list's length
+  PlyType count_type = PlyType::uint8;  ///< type of a list's length
 };
 
 struct PlyElement {
   std::string name;
   std::uint64_t count = 0;
   std::vector<PlyProperty> properties;
-  std::size_t line = 0;                   ///< header line of the `element` statement
+  std::size_t line = 0;  ///< header line of the `element` statement
 };
 
 /// Which vertex properties warpkit reads, by slot: x y z nx ny nz u v.
@@ -47,12 +47,12 @@ struct MeshSource {
   MeshFormat format = MeshFormat::obj;
   bool binary = false;
   bool big_endian = false;
-  std::string bytes;                   ///< the file exactly as read
+  std::string bytes;  ///< the file exactly as read
 
   // The geometry as parsed, to tell what changed. Binary files keep no copy (the writers decode
   // the original values from `bytes`), which saves a third of the memory traffic of parsing.
-  std::vector<double> positions;  ///< text formats only
-  std::vector<double> normals;    ///< text formats only
+  std::vector<double> positions;                       ///< text formats only
+  std::vector<double> normals;                         ///< text formats only
   std::size_t position_values = 0, normal_values = 0;  ///< 3·V and 3·M as parsed
   std::size_t face_count = 0, corner_count = 0, uv_count = 0;
 
@@ -61,47 +61,53 @@ struct MeshSource {
   /// record's offset. Empty for binary STL and fixed-size binary PLY records.
   std::vector<std::size_t> vertex_record;
   std::vector<std::size_t> normal_record;  ///< OBJ: where each `vn` line starts
-  std::vector<std::size_t> face_record;    ///< OBJ: `f` line starts; ascii STL: `facet` line starts; OFF: face lines
-  std::size_t counts_at = 0;               ///< OFF: where the vertex count token starts
+  std::vector<std::size_t>
+      face_record;  ///< OBJ: `f` line starts; ascii STL: `facet` line starts; OFF: face lines
+  std::size_t counts_at = 0;  ///< OFF: where the vertex count token starts
 
   // OBJ: where split normals are inserted (after the last vn line), the line ending to use,
   // and the faces that name normals by relative (negative) index after that point.
   std::size_t normal_insert_at = 0;
-  std::size_t vertex_insert_at = 0;  ///< OBJ: after the last `v` line (refined meshes' new vertices)
-  std::size_t uv_insert_at = 0;      ///< OBJ: after the last `vt` line (refined meshes' new uvs)
+  std::size_t vertex_insert_at =
+      0;                         ///< OBJ: after the last `v` line (refined meshes' new vertices)
+  std::size_t uv_insert_at = 0;  ///< OBJ: after the last `vt` line (refined meshes' new uvs)
   std::string eol = "\n";
   std::vector<std::uint32_t> relative_normal_faces;
 
   // PLY
   std::vector<mesh_io_detail::PlyElement> elements;
-  std::size_t vertex_element = 0;          ///< index into elements
+  std::size_t vertex_element = 0;  ///< index into elements
   int slot_property[mesh_io_detail::kSlotCount] = {-1, -1, -1, -1, -1, -1, -1, -1};
-  std::size_t vertex_data_begin = 0;       ///< binary: offset of the first vertex record
-  std::size_t vertex_stride = 0;           ///< binary: fixed vertex record size, 0 if variable
+  std::size_t vertex_data_begin = 0;  ///< binary: offset of the first vertex record
+  std::size_t vertex_stride = 0;      ///< binary: fixed vertex record size, 0 if variable
 };
 
 namespace mesh_io_detail {
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 inline bool is_blank(char c) { return is_space(c) || c == '\n'; }
 
 /// One line of a text file, without its line ending.
 struct Line {
   const char* begin = nullptr;
   const char* end = nullptr;
-  std::size_t number = 0;    ///< 1-based
+  std::size_t number = 0;  ///< 1-based
 };
 
 /// Walks a buffer line by line ('\n' or "\r\n"; a lone '\r' stays part of the line).
 class LineReader {
  public:
   /// A UTF-8 byte order mark before the first line is skipped (it stays in the file's bytes).
-  explicit LineReader(std::string_view text) : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {
+  explicit LineReader(std::string_view text)
+      : base_(text.data()), p_(text.data()), end_(text.data() + text.size()) {
     if (text.substr(0, 3) == "\xEF\xBB\xBF") p_ += 3;
   }
   bool next(Line& line) {
     if (p_ >= end_) return false;
-    const char* nl = static_cast<const char*>(std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_)));
+    const char* nl =
+        static_cast<const char*>(std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_)));
     const char* stop = nl ? nl : end_;
     line.begin = p_;
     line.end = (stop > p_ && stop[-1] == '\r') ? stop - 1 : stop;
@@ -132,16 +138,20 @@ inline const char* token_end(const char* p, const char* e) {
 /// The token text for messages, shortened to 32 bytes (not inside a UTF-8 character), in double
 /// quotes. (InputError escapes what is not printable UTF-8.)
 inline std::string quoted(std::string_view token) {
-  if (token.size() > 32) return "\"" + std::string(token.substr(0, utf8_prefix_length(token, 32))) + "…\"";
+  if (token.size() > 32)
+    return "\"" + std::string(token.substr(0, utf8_prefix_length(token, 32))) + "…\"";
   return "\"" + std::string(token) + "\"";
 }
 
 /// A NUL byte is never text: \throw InputError `FILE:LINE: NUL byte: not a text FORMAT` at the
 /// first one in bytes[from, end) (lines counted from the start of the file).
-inline void check_no_nul(std::string_view bytes, std::size_t from, const std::string& file, const char* format) {
+inline void check_no_nul(std::string_view bytes, std::size_t from, const std::string& file,
+                         const char* format) {
   const std::size_t nul = bytes.find('\0', from);
   if (nul == std::string_view::npos) return;
-  const std::size_t line = 1 + static_cast<std::size_t>(std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+  const std::size_t line =
+      1 + static_cast<std::size_t>(
+              std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
   throw InputError::at_line(file, line, std::string("NUL byte: not a text ") + format);
 }
 
@@ -164,7 +174,8 @@ inline bool parse_int(const char* b, const char* e, long long& out) {
 /// `max` in `out`; returns how many there are. A token that is not a number, or (when `what` is
 /// not null) a value that is not finite, goes to `fail` with the message (fail must throw).
 template <class Fail>
-int read_numbers(const char* p, const char* e, double* out, int max, const char* what, const Fail& fail) {
+int read_numbers(const char* p, const char* e, double* out, int max, const char* what,
+                 const Fail& fail) {
   int n = 0;
   for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
     const char* te = token_end(p, e);
@@ -181,12 +192,14 @@ int read_numbers(const char* p, const char* e, double* out, int max, const char*
 
 /// `v` rounded to float. \throw LossError when it is beyond the float range (it would become
 /// infinite); `where` + `name` (may be null) name the file format's field for the message.
-inline float checked_float(double v, const Mesh& mesh, const char* where, const std::string* name = nullptr) {
+inline float checked_float(double v, const Mesh& mesh, const char* where,
+                           const std::string* name = nullptr) {
   const float f = static_cast<float>(v);
   if (std::isinf(f) && !std::isinf(v)) [[unlikely]] {
     std::string text;
     append_number(text, v);
-    throw LossError(std::string(where) + (name ? *name : std::string()) + " of " + (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
+    throw LossError(std::string(where) + (name ? *name : std::string()) + " of " +
+                    (mesh.source_name.empty() ? std::string("the mesh") : mesh.source_name) +
                     " cannot hold " + text + " (beyond the float range); write .obj");
   }
   return f;
@@ -194,7 +207,9 @@ inline float checked_float(double v, const Mesh& mesh, const char* where, const 
 
 /// Bitwise equality (so 0.0 and -0.0 differ and the empty rig changes nothing).
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-inline bool same_point(const double* a, const double* b) { return std::memcmp(a, b, 3 * sizeof(double)) == 0; }
+inline bool same_point(const double* a, const double* b) {
+  return std::memcmp(a, b, 3 * sizeof(double)) == 0;
+}
 
 /// Replaces whitespace-separated tokens of one record: `replacements[k]` (if non-empty) for
 /// token `indices[k]` (increasing) of the record starting at `record`. Appends the bytes from
@@ -224,8 +239,9 @@ std::string write_off_fresh(const Mesh& mesh);
 
 /// The attribute (normals or uvs, `width` numbers each) of each vertex when every corner at a
 /// vertex carries the same values and every vertex has one; false otherwise.
-bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values, AttributeBinding binding,
-                       const std::vector<std::uint32_t>& corner_index, int width, std::vector<double>& out);
+bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values,
+                       AttributeBinding binding, const std::vector<std::uint32_t>& corner_index,
+                       int width, std::vector<double>& out);
 /// Appends `x y z` (shortest round-trip numbers).
 void append_xyz(std::string& out, const double* v);
 /// PLY and OFF faces: `n i0 … in-1` per line, 0-based.

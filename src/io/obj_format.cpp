@@ -12,8 +12,8 @@ namespace {
 
 /// What an index in a face, line or point statement refers to, for messages.
 struct IndexKind {
-  const char* what;    ///< "face index", "face texture index", …
-  const char* counted; ///< "vertices", "texture coordinates", "normals"
+  const char* what;     ///< "face index", "face texture index", …
+  const char* counted;  ///< "vertices", "texture coordinates", "normals"
 };
 
 /// The largest positive index seen beyond what was defined at that point (OBJ allows forward
@@ -26,7 +26,8 @@ struct ForwardReference {
 
 class ObjParser {
  public:
-  ObjParser(Mesh& mesh, MeshSource& source) : mesh_(mesh), source_(source), file_(mesh.source_name) {}
+  ObjParser(Mesh& mesh, MeshSource& source)
+      : mesh_(mesh), source_(source), file_(mesh.source_name) {}
 
   void run() {
     const std::string_view text = source_.bytes;
@@ -98,7 +99,7 @@ class ObjParser {
   /// they are not regrown (and copied) a dozen times on a big file.
   void reserve(std::string_view text) {
     std::size_t vertices = 0, faces = 0;
-    for (const char* p = text.data(), *e = text.data() + text.size(); p < e;) {
+    for (const char *p = text.data(), *e = text.data() + text.size(); p < e;) {
       if (e - p > 1 && p[1] == ' ') {
         vertices += p[0] == 'v';
         faces += p[0] == 'f';
@@ -111,7 +112,8 @@ class ObjParser {
     source_.vertex_record.reserve(vertices);
     mesh_.face_offsets.reserve(faces + 1);
     source_.face_record.reserve(faces);
-    for (auto* corners : {&mesh_.corner_positions, &mesh_.corner_uvs, &mesh_.corner_normals}) corners->reserve(3 * faces);
+    for (auto* corners : {&mesh_.corner_positions, &mesh_.corner_uvs, &mesh_.corner_normals})
+      corners->reserve(3 * faces);
   }
 
   /// The text after the keyword, without surrounding whitespace.
@@ -120,15 +122,21 @@ class ObjParser {
     while (e > b && is_space(e[-1])) --e;
     return std::string(b, e);
   }
-  static void name_once(std::string name, std::vector<std::string>& names, std::unordered_set<std::string>& seen) {
+  static void name_once(std::string name, std::vector<std::string>& names,
+                        std::unordered_set<std::string>& seen) {
     if (seen.insert(name).second) names.push_back(std::move(name));
   }
-  [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError::at_line(file_, line_, message);
+  }
 
   /// The numbers of a `v`/`vt`/`vn` line; more than `max` is an error naming `line_kind`.
-  int numbers(const char* p, const char* e, double* out, int max, const char* what, const char* line_kind) {
+  int numbers(const char* p, const char* e, double* out, int max, const char* what,
+              const char* line_kind) {
     const int n = read_numbers(p, e, out, max, what, [this](const std::string& m) { fail(m); });
-    if (n > max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
+    if (n > max)
+      fail(std::string("too many numbers on a ") + line_kind + " line (at most " +
+           std::to_string(max) + ")");
     return n;
   }
 
@@ -137,7 +145,8 @@ class ObjParser {
     const int n = numbers(p, e, v, 7, "vertex coordinate", "vertex");
     if (n < 3) fail("vertex needs 3 coordinates, got " + std::to_string(n));
     if (n == 5) fail("vertex needs 3, 4 (x y z w) or 6-7 (x y z r g b [a]) numbers, got 5");
-    if (n == 4 && extra_.insert("vertex weights (v x y z w)").second) mesh_.extra_data.push_back("vertex weights (v x y z w)");
+    if (n == 4 && extra_.insert("vertex weights (v x y z w)").second)
+      mesh_.extra_data.push_back("vertex weights (v x y z w)");
     if (n >= 6) ++mesh_.colored_vertices;
     if (mesh_.vertex_count() >= kNoIndex - 1) fail("more than 4294967294 vertices");
     mesh_.positions.insert(mesh_.positions.end(), v, v + 3);
@@ -179,31 +188,35 @@ class ObjParser {
   }
 
   /// 0-based index of a 1-based or relative OBJ index, checked against `count` defined so far.
-  std::uint32_t resolve(long long index, std::size_t count, const IndexKind& kind, ForwardReference& forward) {
+  std::uint32_t resolve(long long index, std::size_t count, const IndexKind& kind,
+                        ForwardReference& forward) {
     if (index > 0) {
       if (static_cast<unsigned long long>(index) > count) {
         if (index >= static_cast<long long>(kNoIndex))
-          fail(std::string(kind.what) + " " + std::to_string(index) + " out of range (" + std::to_string(count) + " " + kind.counted + ")");
+          fail(std::string(kind.what) + " " + std::to_string(index) + " out of range (" +
+               std::to_string(count) + " " + kind.counted + ")");
         if (index > forward.index) forward = {index, line_, kind};
       }
       return static_cast<std::uint32_t>(index - 1);
     }
     if (index == 0) fail(std::string(kind.what) + " 0 is invalid (OBJ indices start at 1)");
     if (static_cast<unsigned long long>(-index) > count)
-      fail(std::string(kind.what) + " " + std::to_string(index) + " out of range (" + std::to_string(count) + " " + kind.counted + ")");
+      fail(std::string(kind.what) + " " + std::to_string(index) + " out of range (" +
+           std::to_string(count) + " " + kind.counted + ")");
     return static_cast<std::uint32_t>(static_cast<long long>(count) + index);
   }
 
   void check_forward(const ForwardReference& f, std::size_t count) {
     if (f.index > 0 && static_cast<unsigned long long>(f.index) > count) {
       line_ = f.line;
-      fail(std::string(f.kind.what) + " " + std::to_string(f.index) + " out of range (" + std::to_string(count) + " " + f.kind.counted + ")");
+      fail(std::string(f.kind.what) + " " + std::to_string(f.index) + " out of range (" +
+           std::to_string(count) + " " + f.kind.counted + ")");
     }
   }
 
   /// One `v`, `v/vt`, `v//vn` or `v/vt/vn` corner; `element` names the statement for messages.
-  void corner(const char* p, const char* te, const char* element, bool allow_normal, std::uint32_t& v,
-              std::uint32_t& vt, std::uint32_t& vn, bool& relative_normal) {
+  void corner(const char* p, const char* te, const char* element, bool allow_normal,
+              std::uint32_t& v, std::uint32_t& vt, std::uint32_t& vn, bool& relative_normal) {
     long long index = 0;
     const char* q = parse_index(p, te, index);
     if (!q) bad_corner(p, te, element);
@@ -215,7 +228,8 @@ class ObjParser {
     if (q < te && *q != '/') {
       q = parse_index(q, te, index);
       if (!q) bad_corner(p, te, element);
-      vt = resolve(index, mesh_.uv_count(), {element_kind(element, 1), "texture coordinates"}, forward_vt_);
+      vt = resolve(index, mesh_.uv_count(), {element_kind(element, 1), "texture coordinates"},
+                   forward_vt_);
       if (q == te) return;
       if (*q != '/') bad_corner(p, te, element);
     } else if (q == te) {
@@ -230,15 +244,17 @@ class ObjParser {
   }
 
   static const char* element_kind(const char* element, int which) {
-    static const char* const names[3][3] = {{"face index", "face texture index", "face normal index"},
-                                            {"line index", "line texture index", "line normal index"},
-                                            {"point index", "point texture index", "point normal index"}};
+    static const char* const names[3][3] = {
+        {"face index", "face texture index", "face normal index"},
+        {"line index", "line texture index", "line normal index"},
+        {"point index", "point texture index", "point normal index"}};
     const int e = element[0] == 'f' ? 0 : element[0] == 'l' ? 1 : 2;
     return names[e][which];
   }
 
   [[noreturn]] void bad_corner(const char* p, const char* te, const char* element) const {
-    fail(std::string("bad ") + element + " vertex " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+    fail(std::string("bad ") + element + " vertex " +
+         quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
   }
 
   void face(const char* p, const char* e, std::size_t record) {
@@ -246,7 +262,8 @@ class ObjParser {
     bool relative = false;
     for (p = skip_space(p, e); p < e && *p != '#'; p = skip_space(p, e)) {
       const char* te = token_end(p, e);
-      if (n == kMaxFaceCorners) fail("face has more than " + std::to_string(kMaxFaceCorners) + " vertices");
+      if (n == kMaxFaceCorners)
+        fail("face has more than " + std::to_string(kMaxFaceCorners) + " vertices");
       std::uint32_t v, vt, vn;
       bool rel = false;
       corner(p, te, "face", true, v, vt, vn, rel);
@@ -262,7 +279,8 @@ class ObjParser {
       fail("face needs at least 3 vertices, got " + std::to_string(n));
     }
     if (mesh_.corner_positions.size() >= kNoIndex) fail("more than 4294967294 face corners");
-    if (relative) source_.relative_normal_faces.push_back(static_cast<std::uint32_t>(mesh_.face_count()));
+    if (relative)
+      source_.relative_normal_faces.push_back(static_cast<std::uint32_t>(mesh_.face_count()));
     mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
     source_.face_record.push_back(record);
   }
@@ -301,10 +319,13 @@ class ObjParser {
     const auto has_any = [](const std::vector<std::uint32_t>& c) {
       return std::any_of(c.begin(), c.end(), [](std::uint32_t i) { return i != kNoIndex; });
     };
-    mesh_.normal_binding = mesh_.normals.empty() ? AttributeBinding::none : AttributeBinding::per_corner;
-    if (mesh_.normal_binding == AttributeBinding::none && !has_any(mesh_.corner_normals)) mesh_.corner_normals.clear();
+    mesh_.normal_binding =
+        mesh_.normals.empty() ? AttributeBinding::none : AttributeBinding::per_corner;
+    if (mesh_.normal_binding == AttributeBinding::none && !has_any(mesh_.corner_normals))
+      mesh_.corner_normals.clear();
     mesh_.uv_binding = mesh_.uvs.empty() ? AttributeBinding::none : AttributeBinding::per_corner;
-    if (mesh_.uv_binding == AttributeBinding::none && !has_any(mesh_.corner_uvs)) mesh_.corner_uvs.clear();
+    if (mesh_.uv_binding == AttributeBinding::none && !has_any(mesh_.corner_uvs))
+      mesh_.corner_uvs.clear();
   }
 
   Mesh& mesh_;
@@ -317,11 +338,21 @@ class ObjParser {
 
 /// A place in the file where the writer changes something, in file order.
 struct Edit {
-  enum Kind : std::uint8_t { insert_vertices, insert_uvs, insert_normals, vertex, normal, face, face_replace };
+  enum Kind : std::uint8_t {
+    insert_vertices,
+    insert_uvs,
+    insert_normals,
+    vertex,
+    normal,
+    face,
+    face_replace
+  };
   std::size_t offset;
   Kind kind;
   std::uint32_t index;  ///< vertex, normal, or file face
-  bool operator<(const Edit& o) const { return offset != o.offset ? offset < o.offset : kind < o.kind; }
+  bool operator<(const Edit& o) const {
+    return offset != o.offset ? offset < o.offset : kind < o.kind;
+  }
 };
 
 /// Appends face `f` of `mesh` as an `f` statement with absolute 1-based indices.
@@ -366,7 +397,9 @@ std::string write_obj_lossless(const Mesh& mesh) {
     for (std::uint32_t origin : mesh.face_origin) ++first[origin + 1];
     for (std::size_t f = 0; f < s.face_count; ++f) first[f + 1] += first[f];
   }
-  const auto output_face = [&](std::size_t f) { return refined ? first[f] : static_cast<std::uint32_t>(f); };
+  const auto output_face = [&](std::size_t f) {
+    return refined ? first[f] : static_cast<std::uint32_t>(f);
+  };
   const auto pieces = [&](std::size_t f) { return refined ? first[f + 1] - first[f] : 1u; };
 
   std::vector<Edit> vertex_edits, normal_edits, face_edits;
@@ -391,8 +424,10 @@ std::string write_obj_lossless(const Mesh& mesh) {
       const char* ke = token_end(p, line.end);
       if ((ke - p == 1 && (*p == 'l' || *p == 'p')) &&
           has_relative_index(bytes, static_cast<std::size_t>(p - bytes.data())))
-        throw Error("cannot write the refined " + (mesh.source_name.empty() ? std::string("mesh") : mesh.source_name) +
-                    ": a polyline or point statement after the new vertices names vertices by relative index");
+        throw Error("cannot write the refined " +
+                    (mesh.source_name.empty() ? std::string("mesh") : mesh.source_name) +
+                    ": a polyline or point statement after the new vertices names vertices by "
+                    "relative index");
     }
   }
 
@@ -402,9 +437,10 @@ std::string write_obj_lossless(const Mesh& mesh) {
   std::vector<std::uint8_t> replaced(refined ? s.face_count : 0, 0);
   for (std::size_t f = 0; f < s.face_count; ++f) {
     const std::size_t record = s.face_record[f];
-    if (pieces(f) != 1 ||
-        (refined && ((added_vertices > 0 && record >= s.vertex_insert_at) || (added_uvs > 0 && record >= s.uv_insert_at)) &&
-         has_relative_index(bytes, record))) {
+    if (pieces(f) != 1 || (refined &&
+                           ((added_vertices > 0 && record >= s.vertex_insert_at) ||
+                            (added_uvs > 0 && record >= s.uv_insert_at)) &&
+                           has_relative_index(bytes, record))) {
       face_edits.push_back({record, Edit::face_replace, static_cast<std::uint32_t>(f)});
       replaced[f] = 1;
       continue;
@@ -413,21 +449,26 @@ std::string write_obj_lossless(const Mesh& mesh) {
     bool rewrite = false;
     const std::uint32_t g = output_face(f);
     for (std::uint32_t c = mesh.face_offsets[g]; c < mesh.face_offsets[g + 1]; ++c)
-      if (mesh.corner_normals[c] != kNoIndex && mesh.corner_normals[c] >= original_normals) rewrite = true;
+      if (mesh.corner_normals[c] != kNoIndex && mesh.corner_normals[c] >= original_normals)
+        rewrite = true;
     if (rewrite) face_edits.push_back({record, Edit::face, static_cast<std::uint32_t>(f)});
   }
   if (added > 0)
     for (std::uint32_t f : s.relative_normal_faces)
-      if (s.face_record[f] >= s.normal_insert_at && !(refined && replaced[f])) face_edits.push_back({s.face_record[f], Edit::face, f});
+      if (s.face_record[f] >= s.normal_insert_at && !(refined && replaced[f]))
+        face_edits.push_back({s.face_record[f], Edit::face, f});
   if (added > 0) face_edits.push_back(Edit{s.normal_insert_at, Edit::insert_normals, 0});
   if (added_vertices > 0) face_edits.push_back(Edit{s.vertex_insert_at, Edit::insert_vertices, 0});
   if (added_uvs > 0) face_edits.push_back(Edit{s.uv_insert_at, Edit::insert_uvs, 0});
   std::sort(face_edits.begin(), face_edits.end());
   face_edits.erase(std::unique(face_edits.begin(), face_edits.end(),
-                               [](const Edit& a, const Edit& b) { return a.offset == b.offset && a.kind == b.kind; }),
+                               [](const Edit& a, const Edit& b) {
+                                 return a.offset == b.offset && a.kind == b.kind;
+                               }),
                    face_edits.end());
   std::vector<Edit> edits(vertex_edits.size() + normal_edits.size());
-  std::merge(vertex_edits.begin(), vertex_edits.end(), normal_edits.begin(), normal_edits.end(), edits.begin());
+  std::merge(vertex_edits.begin(), vertex_edits.end(), normal_edits.begin(), normal_edits.end(),
+             edits.begin());
   {
     std::vector<Edit> all(edits.size() + face_edits.size());
     std::merge(edits.begin(), edits.end(), face_edits.begin(), face_edits.end(), all.begin());
@@ -451,8 +492,10 @@ std::string write_obj_lossless(const Mesh& mesh) {
     switch (edit.kind) {
       case Edit::vertex:
       case Edit::normal: {
-        const double* v = edit.kind == Edit::vertex ? &mesh.positions[3 * edit.index] : &mesh.normals[3 * edit.index];
-        const double* old = edit.kind == Edit::vertex ? &s.positions[3 * edit.index] : &s.normals[3 * edit.index];
+        const double* v = edit.kind == Edit::vertex ? &mesh.positions[3 * edit.index]
+                                                    : &mesh.normals[3 * edit.index];
+        const double* old =
+            edit.kind == Edit::vertex ? &s.positions[3 * edit.index] : &s.normals[3 * edit.index];
         int idx[3], n = 0;
         for (int a = 0; a < 3; ++a) {
           if (same_bits(v[a], old[a])) continue;  // unchanged numbers keep their text
@@ -469,7 +512,8 @@ std::string write_obj_lossless(const Mesh& mesh) {
         reach(edit.offset);
         const bool vertices = edit.kind == Edit::insert_vertices;
         const std::vector<double>& values = vertices ? mesh.positions : mesh.normals;
-        for (std::size_t i = vertices ? original_vertices : original_normals; i < values.size() / 3; ++i) {
+        for (std::size_t i = vertices ? original_vertices : original_normals; i < values.size() / 3;
+             ++i) {
           out += vertices ? "v " : "vn ";
           append_number(out, values[3 * i]);
           out += ' ';

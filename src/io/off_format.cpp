@@ -23,12 +23,14 @@ class OffParser {
     const char* te = token_end(p, e);
     std::string_view key(p, static_cast<std::size_t>(te - p));
     std::string_view prefix = key;
-    if (prefix.size() < 3 || prefix.substr(prefix.size() - 3) != "OFF") fail("expected \"OFF\", got " + quoted(key));
+    if (prefix.size() < 3 || prefix.substr(prefix.size() - 3) != "OFF")
+      fail("expected \"OFF\", got " + quoted(key));
     prefix.remove_suffix(3);
     if (prefix.substr(0, 2) == "ST") uvs_ = true, prefix.remove_prefix(2);
     if (!prefix.empty() && prefix[0] == 'C') colours_ = true, prefix.remove_prefix(1);
     if (!prefix.empty() && prefix[0] == 'N') normals_ = true, prefix.remove_prefix(1);
-    if (!prefix.empty()) fail("unsupported OFF variant " + quoted(key) + " (supported: [ST][C][N]OFF, 3D)");
+    if (!prefix.empty())
+      fail("unsupported OFF variant " + quoted(key) + " (supported: [ST][C][N]OFF, 3D)");
     p = skip_space(te, e);
     if (p < e && std::string_view(p, static_cast<std::size_t>(token_end(p, e) - p)) == "BINARY")
       fail("binary OFF is not supported");
@@ -39,7 +41,8 @@ class OffParser {
     for (; p < e; p = skip_space(p, e)) {
       te = token_end(p, e);
       if (n == 3 || !parse_int(p, te, counts[n]) || counts[n] < 0)
-        fail("expected vertex, face and edge counts, got " + quoted(std::string_view(p, static_cast<std::size_t>(e - p))));
+        fail("expected vertex, face and edge counts, got " +
+             quoted(std::string_view(p, static_cast<std::size_t>(e - p))));
       ++n;
       p = te;
     }
@@ -50,22 +53,26 @@ class OffParser {
     // a face line at least 8 ("3 0 1 2\n"); the last line may lack its '\n'.
     const std::size_t left = source_.bytes.size() - reader_.offset(reader_.position());
     if (vertices > left || faces > left || vertices * 6 + faces * 8 > left + 1)
-      fail("header declares " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-           " faces, more than the " + std::to_string(left) + " bytes that follow can hold");
+      fail("header declares " + std::to_string(vertices) + " vertices and " +
+           std::to_string(faces) + " faces, more than the " + std::to_string(left) +
+           " bytes that follow can hold");
     if (vertices >= kNoIndex) fail("more than 4294967294 vertices");
     mesh_.positions.reserve(3 * vertices);
     source_.vertex_record.reserve(vertices);
     if (normals_) mesh_.normals.reserve(3 * vertices);
     for (std::size_t i = 0; i < vertices; ++i) {
       if (!content_line(p, e))
-        fail_at_end("file ends after " + std::to_string(i) + " of " + std::to_string(vertices) + " vertices");
+        fail_at_end("file ends after " + std::to_string(i) + " of " + std::to_string(vertices) +
+                    " vertices");
       vertex(p, e);
     }
     mesh_.face_offsets.reserve(faces + 1);
     source_.face_record.reserve(faces);
     mesh_.face_offsets.push_back(0);
     for (std::size_t f = 0; f < faces; ++f) {
-      if (!content_line(p, e)) fail_at_end("file ends after " + std::to_string(f) + " of " + std::to_string(faces) + " faces");
+      if (!content_line(p, e))
+        fail_at_end("file ends after " + std::to_string(f) + " of " + std::to_string(faces) +
+                    " faces");
       face(p, e);
     }
     if (mesh_.face_offsets.size() == 1) mesh_.face_offsets.clear();
@@ -75,7 +82,9 @@ class OffParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError::at_line(file_, line_, message);
+  }
   [[noreturn]] void fail_at_end(const std::string& message) const {
     throw InputError::at_line(file_, reader_.line_number(), message);
   }
@@ -84,7 +93,8 @@ class OffParser {
   bool content_line(const char*& p, const char*& e) {
     Line line;
     while (reader_.next(line)) {
-      const char* hash = static_cast<const char*>(std::memchr(line.begin, '#', static_cast<std::size_t>(line.end - line.begin)));
+      const char* hash = static_cast<const char*>(
+          std::memchr(line.begin, '#', static_cast<std::size_t>(line.end - line.begin)));
       if (hash) mesh_.comments.emplace_back(skip_space(hash + 1, line.end), line.end);
       e = hash ? hash : line.end;
       while (e > line.begin && is_space(e[-1])) --e;
@@ -98,9 +108,12 @@ class OffParser {
   }
 
   /// The numbers of a vertex or face-colour part of a line; more than `max` is an error.
-  int numbers(const char* p, const char* e, double* out, int max, const char* what, const char* line_kind) {
+  int numbers(const char* p, const char* e, double* out, int max, const char* what,
+              const char* line_kind) {
     const int n = read_numbers(p, e, out, max, what, [this](const std::string& m) { fail(m); });
-    if (n > max) fail(std::string("too many numbers on a ") + line_kind + " line (at most " + std::to_string(max) + ")");
+    if (n > max)
+      fail(std::string("too many numbers on a ") + line_kind + " line (at most " +
+           std::to_string(max) + ")");
     return n;
   }
 
@@ -109,8 +122,8 @@ class OffParser {
     const int n = numbers(p, e, v, 16, "vertex coordinate", "vertex");
     const int needed = 3 + (normals_ ? 3 : 0) + (uvs_ ? 2 : 0) + (colours_ ? 3 : 0);
     if (n < needed)
-      fail("vertex needs " + std::to_string(needed) + " numbers" + (needed > 3 ? " for this OFF variant" : "") +
-           ", got " + std::to_string(n));
+      fail("vertex needs " + std::to_string(needed) + " numbers" +
+           (needed > 3 ? " for this OFF variant" : "") + ", got " + std::to_string(n));
     mesh_.positions.insert(mesh_.positions.end(), v, v + 3);
     if (normals_) mesh_.normals.insert(mesh_.normals.end(), v + 3, v + 6);
     if (uvs_) mesh_.uvs.insert(mesh_.uvs.end(), v + n - 2, v + n);
@@ -122,10 +135,13 @@ class OffParser {
   void face(const char* p, const char* e) {
     const char* te = token_end(p, e);
     long long n = 0;
-    if (!parse_int(p, te, n)) fail("expected a face vertex count, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+    if (!parse_int(p, te, n))
+      fail("expected a face vertex count, got " +
+           quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
     if (n < 3) fail("face needs at least 3 vertices, got " + std::to_string(n));
     if (static_cast<unsigned long long>(n) > kMaxFaceCorners)
-      fail("face has " + std::to_string(n) + " vertices (at most " + std::to_string(kMaxFaceCorners) + ")");
+      fail("face has " + std::to_string(n) + " vertices (at most " +
+           std::to_string(kMaxFaceCorners) + ")");
     const std::size_t vertices = mesh_.vertex_count();
     long long k = 0;
     for (p = skip_space(te, e); k < n; p = skip_space(p, e), ++k) {
@@ -135,9 +151,12 @@ class OffParser {
       }
       te = token_end(p, e);
       long long index = 0;
-      if (!parse_int(p, te, index)) fail("expected a vertex index, got " + quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
+      if (!parse_int(p, te, index))
+        fail("expected a vertex index, got " +
+             quoted(std::string_view(p, static_cast<std::size_t>(te - p))));
       if (index < 0 || static_cast<unsigned long long>(index) >= vertices)
-        fail("face index " + std::to_string(index) + " out of range (" + std::to_string(vertices) + " vertices)");
+        fail("face index " + std::to_string(index) + " out of range (" + std::to_string(vertices) +
+             " vertices)");
       mesh_.corner_positions.push_back(static_cast<std::uint32_t>(index));
       p = te;
     }
@@ -168,7 +187,8 @@ namespace {
 
 /// Rewrites the changed numbers of vertices [0, count) (positions, and NOFF normals) after
 /// `cursor`; returns the new cursor (unchanged when nothing changed).
-std::size_t rewrite_vertices(const Mesh& mesh, std::size_t count, std::size_t cursor, std::string& out) {
+std::size_t rewrite_vertices(const Mesh& mesh, std::size_t count, std::size_t cursor,
+                             std::string& out) {
   const MeshSource& s = *mesh.source;
   const bool normals = mesh.normal_binding == AttributeBinding::per_vertex;
   int idx[6];
@@ -221,7 +241,8 @@ std::string write_off_refined(const Mesh& mesh) {
   std::string out;
   out.reserve(bytes.size() + 32 * (mesh.vertex_count() - original) + 16 * mesh.corner_count());
   const int count_tokens[2] = {0, 1};
-  const std::string counts[2] = {std::to_string(mesh.vertex_count()), std::to_string(mesh.face_count())};
+  const std::string counts[2] = {std::to_string(mesh.vertex_count()),
+                                 std::to_string(mesh.face_count())};
   std::size_t cursor = replace_tokens(bytes, 0, s.counts_at, count_tokens, counts, 2, out);
   cursor = rewrite_vertices(mesh, original, cursor, out);
   if (original > 0 && mesh.vertex_count() > original) {
@@ -260,8 +281,10 @@ std::string write_off_refined(const Mesh& mesh) {
     const char* p = skip_space(b + record, b + end);
     long long corners = 0;
     parse_int(p, token_end(p, b + end), corners);  // as read: a valid count
-    for (long long k = 0; k <= corners && p < b + end; ++k) p = skip_space(token_end(p, b + end), b + end);
-    const char* comment = static_cast<const char*>(std::memchr(p, '#', static_cast<std::size_t>(b + end - p)));
+    for (long long k = 0; k <= corners && p < b + end; ++k)
+      p = skip_space(token_end(p, b + end), b + end);
+    const char* comment =
+        static_cast<const char*>(std::memchr(p, '#', static_cast<std::size_t>(b + end - p)));
     const char* colour_end = comment ? comment : b + end;
     while (colour_end > p && is_space(colour_end[-1])) --colour_end;
     const std::string colour(p, colour_end);
@@ -269,7 +292,8 @@ std::string write_off_refined(const Mesh& mesh) {
     for (std::uint32_t g = first[f]; g < first[f + 1]; ++g) {
       if (g > first[f]) out += eol;
       out += std::to_string(mesh.face_offsets[g + 1] - mesh.face_offsets[g]);
-      for (std::uint32_t c = mesh.face_offsets[g]; c < mesh.face_offsets[g + 1]; ++c) out += ' ' + std::to_string(mesh.corner_positions[c]);
+      for (std::uint32_t c = mesh.face_offsets[g]; c < mesh.face_offsets[g + 1]; ++c)
+        out += ' ' + std::to_string(mesh.corner_positions[c]);
       if (!colour.empty()) out += ' ' + colour;
       if (g == first[f] && comment) out += ' ' + std::string(comment, b + end);
     }
@@ -293,8 +317,9 @@ std::string write_off_lossless(const Mesh& mesh) {
 
 std::string write_off_fresh(const Mesh& m) {
   std::vector<double> normals;
-  const bool has_normals = m.normal_binding != AttributeBinding::none &&
-                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
+  const bool has_normals =
+      m.normal_binding != AttributeBinding::none &&
+      per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
   std::string out = has_normals ? "NOFF\n" : "OFF\n";
   for (const std::string& c : m.comments) out += "# " + c + "\n";
   out += std::to_string(m.vertex_count()) + " " + std::to_string(m.face_count()) + " 0\n";

@@ -7,25 +7,36 @@ namespace warpkit::mesh_io_detail {
 
 const char* type_name(PlyType t) {
   switch (t) {
-    case PlyType::int8: return "char";
-    case PlyType::uint8: return "uchar";
-    case PlyType::int16: return "short";
-    case PlyType::uint16: return "ushort";
-    case PlyType::int32: return "int";
-    case PlyType::uint32: return "uint";
-    case PlyType::float32: return "float";
-    case PlyType::float64: return "double";
+    case PlyType::int8:
+      return "char";
+    case PlyType::uint8:
+      return "uchar";
+    case PlyType::int16:
+      return "short";
+    case PlyType::uint16:
+      return "ushort";
+    case PlyType::int32:
+      return "int";
+    case PlyType::uint32:
+      return "uint";
+    case PlyType::float32:
+      return "float";
+    case PlyType::float64:
+      return "double";
   }
   return "?";
 }
 
 bool parse_type(std::string_view s, PlyType& t) {
-  static const struct { const char* name; PlyType type; } kTypes[] = {
-      {"char", PlyType::int8},     {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
-      {"uint8", PlyType::uint8},   {"short", PlyType::int16},     {"int16", PlyType::int16},
-      {"ushort", PlyType::uint16}, {"uint16", PlyType::uint16},   {"int", PlyType::int32},
-      {"int32", PlyType::int32},   {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
-      {"float", PlyType::float32}, {"float32", PlyType::float32}, {"double", PlyType::float64},
+  static const struct {
+    const char* name;
+    PlyType type;
+  } kTypes[] = {
+      {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+      {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
+      {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+      {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+      {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
       {"float64", PlyType::float64}};
   for (const auto& k : kTypes)
     if (s == k.name) {
@@ -40,12 +51,24 @@ namespace {
 /// Range of an integer type, for checking values written into one.
 void integer_range(PlyType t, double& lo, double& hi) {
   switch (t) {
-    case PlyType::int8: lo = -128, hi = 127; break;
-    case PlyType::uint8: lo = 0, hi = 255; break;
-    case PlyType::int16: lo = -32768, hi = 32767; break;
-    case PlyType::uint16: lo = 0, hi = 65535; break;
-    case PlyType::int32: lo = -2147483648.0, hi = 2147483647.0; break;
-    default: lo = 0, hi = 4294967295.0; break;
+    case PlyType::int8:
+      lo = -128, hi = 127;
+      break;
+    case PlyType::uint8:
+      lo = 0, hi = 255;
+      break;
+    case PlyType::int16:
+      lo = -32768, hi = 32767;
+      break;
+    case PlyType::uint16:
+      lo = 0, hi = 65535;
+      break;
+    case PlyType::int32:
+      lo = -2147483648.0, hi = 2147483647.0;
+      break;
+    default:
+      lo = 0, hi = 4294967295.0;
+      break;
   }
 }
 
@@ -57,8 +80,9 @@ void check_integer(const Mesh& mesh, const PlyProperty& prop, double v) {
   if (!(v == std::floor(v)) || v < lo || v > hi) {
     std::string text;
     append_number(text, v);
-    throw LossError("PLY vertex property " + prop.name + " of " + mesh.source_name + " is " + type_name(prop.type) +
-                    " and cannot hold " + text + "; write .obj or convert the file to float properties");
+    throw LossError("PLY vertex property " + prop.name + " of " + mesh.source_name + " is " +
+                    type_name(prop.type) + " and cannot hold " + text +
+                    "; write .obj or convert the file to float properties");
   }
 }
 
@@ -72,7 +96,9 @@ void store_value(const Mesh& mesh, char* p, const PlyProperty& prop, bool big, d
       u = b;
       break;
     }
-    case PlyType::float64: std::memcpy(&u, &v, 8); break;
+    case PlyType::float64:
+      std::memcpy(&u, &v, 8);
+      break;
     default:
       check_integer(mesh, prop, v);
       u = static_cast<std::uint64_t>(static_cast<std::int64_t>(v));
@@ -159,7 +185,8 @@ std::size_t walk_record(const MeshSource& s, const PlyElement& el, std::size_t a
       if (!prop.is_list) {
         at += type_size(prop.type);
       } else {
-        const auto n = static_cast<std::size_t>(load_value(base + at, prop.count_type, s.big_endian));
+        const auto n =
+            static_cast<std::size_t>(load_value(base + at, prop.count_type, s.big_endian));
         at += type_size(prop.count_type) + n * type_size(prop.type);
       }
       if (spans) spans->emplace_back(begin, at);

@@ -16,10 +16,18 @@ namespace warpkit::mesh_io_detail {
 
 inline std::size_t type_size(PlyType t) {
   switch (t) {
-    case PlyType::int8: case PlyType::uint8: return 1;
-    case PlyType::int16: case PlyType::uint16: return 2;
-    case PlyType::int32: case PlyType::uint32: case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::int8:
+    case PlyType::uint8:
+      return 1;
+    case PlyType::int16:
+    case PlyType::uint16:
+      return 2;
+    case PlyType::int32:
+    case PlyType::uint32:
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 1;
 }
@@ -40,7 +48,8 @@ constexpr bool kHostBigEndian = false;
 inline std::uint64_t load_bits(const unsigned char* p, std::size_t n, bool big) {
   const bool swap = big != kHostBigEndian;
   switch (n) {
-    case 1: return p[0];
+    case 1:
+      return p[0];
     case 2: {
       std::uint16_t u;
       std::memcpy(&u, p, 2);
@@ -59,18 +68,25 @@ inline std::uint64_t load_bits(const unsigned char* p, std::size_t n, bool big) 
   }
 }
 inline void store_bits(char* p, std::uint64_t u, std::size_t n, bool big) {
-  for (std::size_t k = 0; k < n; ++k) p[big ? n - 1 - k : k] = static_cast<char>((u >> (8 * k)) & 0xff);
+  for (std::size_t k = 0; k < n; ++k)
+    p[big ? n - 1 - k : k] = static_cast<char>((u >> (8 * k)) & 0xff);
 }
 
 inline double load_value(const unsigned char* p, PlyType t, bool big) {
   const std::uint64_t u = load_bits(p, type_size(t), big);
   switch (t) {
-    case PlyType::int8: return static_cast<std::int8_t>(u);
-    case PlyType::uint8: return static_cast<std::uint8_t>(u);
-    case PlyType::int16: return static_cast<std::int16_t>(u);
-    case PlyType::uint16: return static_cast<std::uint16_t>(u);
-    case PlyType::int32: return static_cast<std::int32_t>(u);
-    case PlyType::uint32: return static_cast<std::uint32_t>(u);
+    case PlyType::int8:
+      return static_cast<std::int8_t>(u);
+    case PlyType::uint8:
+      return static_cast<std::uint8_t>(u);
+    case PlyType::int16:
+      return static_cast<std::int16_t>(u);
+    case PlyType::uint16:
+      return static_cast<std::uint16_t>(u);
+    case PlyType::int32:
+      return static_cast<std::int32_t>(u);
+    case PlyType::uint32:
+      return static_cast<std::uint32_t>(u);
     case PlyType::float32: {
       const auto bits = static_cast<std::uint32_t>(u);
       float f;

@@ -12,7 +12,8 @@ namespace {
 
 class PlyParser {
  public:
-  PlyParser(Mesh& mesh, MeshSource& source) : mesh_(mesh), source_(source), file_(mesh.source_name) {}
+  PlyParser(Mesh& mesh, MeshSource& source)
+      : mesh_(mesh), source_(source), file_(mesh.source_name) {}
 
   void run() {
     const std::string& bytes = source_.bytes;
@@ -29,8 +30,12 @@ class PlyParser {
   }
 
  private:
-  [[noreturn]] void fail_line(std::size_t line, const std::string& m) const { throw InputError::at_line(file_, line, m); }
-  [[noreturn]] void fail_byte(std::size_t offset, const std::string& m) const { throw InputError::at_byte(file_, offset, m); }
+  [[noreturn]] void fail_line(std::size_t line, const std::string& m) const {
+    throw InputError::at_line(file_, line, m);
+  }
+  [[noreturn]] void fail_byte(std::size_t offset, const std::string& m) const {
+    throw InputError::at_byte(file_, offset, m);
+  }
 
   void header() {
     LineReader reader(source_.bytes);
@@ -60,7 +65,8 @@ class PlyParser {
       } else if (key == "comment" || key == "obj_info") {
         mesh_.comments.emplace_back(skip_space(te, e), e);
       } else if (key == "format") {
-        if (words.size() != 2) fail_line(n, "expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
+        if (words.size() != 2)
+          fail_line(n, "expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
         if (words[0] == "ascii") {
           source_.binary = false;
         } else if (words[0] == "binary_little_endian") {
@@ -83,15 +89,20 @@ class PlyParser {
         if (source_.elements.empty()) fail_line(n, "property before any element");
         PlyProperty prop;
         if (!words.empty() && words[0] == "list") {
-          if (words.size() != 4) fail_line(n, "expected \"property list COUNT_TYPE ITEM_TYPE NAME\"");
-          if (!parse_type(words[1], prop.count_type)) fail_line(n, "unknown property type " + quoted(words[1]));
-          if (!parse_type(words[2], prop.type)) fail_line(n, "unknown property type " + quoted(words[2]));
-          if (!is_integer(prop.count_type)) fail_line(n, "list length type " + quoted(words[1]) + " is not an integer type");
+          if (words.size() != 4)
+            fail_line(n, "expected \"property list COUNT_TYPE ITEM_TYPE NAME\"");
+          if (!parse_type(words[1], prop.count_type))
+            fail_line(n, "unknown property type " + quoted(words[1]));
+          if (!parse_type(words[2], prop.type))
+            fail_line(n, "unknown property type " + quoted(words[2]));
+          if (!is_integer(prop.count_type))
+            fail_line(n, "list length type " + quoted(words[1]) + " is not an integer type");
           prop.is_list = true;
           prop.name = std::string(words[3]);
         } else {
           if (words.size() != 2) fail_line(n, "expected \"property TYPE NAME\"");
-          if (!parse_type(words[0], prop.type)) fail_line(n, "unknown property type " + quoted(words[0]));
+          if (!parse_type(words[0], prop.type))
+            fail_line(n, "unknown property type " + quoted(words[0]));
           prop.name = std::string(words[1]);
         }
         source_.elements.back().properties.push_back(std::move(prop));
@@ -113,7 +124,8 @@ class PlyParser {
     bool vertex_found = false;
     for (std::size_t k = 0; k < source_.elements.size(); ++k) {
       PlyElement& el = source_.elements[k];
-      if (el.properties.empty() && el.count > 0) fail_line(el.line, "element " + el.name + " has no properties");
+      if (el.properties.empty() && el.count > 0)
+        fail_line(el.line, "element " + el.name + " has no properties");
       if (el.name == "vertex" && !vertex_found) {
         vertex_found = true;
         source_.vertex_element = k;
@@ -121,14 +133,15 @@ class PlyParser {
         for (std::size_t i = 0; i < el.properties.size(); ++i) {
           const std::string& name = el.properties[i].name;
           static const char* const kSlotNames[kSlotCount][3] = {
-              {"x", "", ""}, {"y", "", ""}, {"z", "", ""}, {"nx", "", ""}, {"ny", "", ""}, {"nz", "", ""},
-              {"u", "s", "texture_u"}, {"v", "t", "texture_v"}};
+              {"x", "", ""},  {"y", "", ""},  {"z", "", ""},           {"nx", "", ""},
+              {"ny", "", ""}, {"nz", "", ""}, {"u", "s", "texture_u"}, {"v", "t", "texture_v"}};
           int slot = -1;
           for (int s = 0; s < kSlotCount && slot < 0; ++s)
             for (const char* alias : kSlotNames[s])
               if (*alias && name == alias) slot = s;
           if (slot >= 0 && source_.slot_property[slot] < 0) {
-            if (el.properties[i].is_list) fail_line(el.line, "vertex property " + name + " must not be a list");
+            if (el.properties[i].is_list)
+              fail_line(el.line, "vertex property " + name + " must not be a list");
             source_.slot_property[slot] = static_cast<int>(i);
           } else if (name == "red" || name == "green" || name == "blue" || name == "alpha" ||
                      name == "diffuse_red" || name == "diffuse_green" || name == "diffuse_blue") {
@@ -148,7 +161,8 @@ class PlyParser {
           if (!all)
             for (int s = group; s <= last; ++s)
               if (source_.slot_property[s] >= 0) {
-                mesh_.extra_data.push_back("PLY property vertex." + el.properties[source_.slot_property[s]].name);
+                mesh_.extra_data.push_back("PLY property vertex." +
+                                           el.properties[source_.slot_property[s]].name);
                 source_.slot_property[s] = -1;
               }
         }
@@ -156,10 +170,13 @@ class PlyParser {
         face_element_ = static_cast<int>(k);
         for (std::size_t i = 0; i < el.properties.size(); ++i) {
           const PlyProperty& prop = el.properties[i];
-          if ((prop.name == "vertex_indices" || prop.name == "vertex_index") && prop.is_list && face_list_ < 0) {
-            if (!is_integer(prop.type)) fail_line(el.line, "face vertex_indices must be an integer list");
+          if ((prop.name == "vertex_indices" || prop.name == "vertex_index") && prop.is_list &&
+              face_list_ < 0) {
+            if (!is_integer(prop.type))
+              fail_line(el.line, "face vertex_indices must be an integer list");
             face_list_ = static_cast<int>(i);
-          } else if (prop.name == "red" || prop.name == "green" || prop.name == "blue" || prop.name == "alpha") {
+          } else if (prop.name == "red" || prop.name == "green" || prop.name == "blue" ||
+                     prop.name == "alpha") {
             face_colours_ = true;
           } else {
             mesh_.extra_data.push_back("PLY property face." + prop.name);
@@ -180,12 +197,17 @@ class PlyParser {
     for (const PlyElement& el : source_.elements) {
       unsigned long long record = 0;
       for (const PlyProperty& p : el.properties)
-        record += source_.binary ? type_size(p.is_list ? p.count_type : p.type) : 2;  // ascii: digit + separator
+        record += source_.binary ? type_size(p.is_list ? p.count_type : p.type)
+                                 : 2;  // ascii: digit + separator
       const unsigned long long total = el.count * record;
-      if ((record && el.count > left) || (record && total / record != el.count) || needed + total > left + 1) {
-        fail_line(el.line, "element " + el.name + " declares " + std::to_string(el.count) + " records (at least " +
-                               (record && total / record == el.count ? std::to_string(total) : std::string("2^64")) +
-                               " bytes) but only " + std::to_string(left) + " bytes follow the header");
+      if ((record && el.count > left) || (record && total / record != el.count) ||
+          needed + total > left + 1) {
+        fail_line(el.line, "element " + el.name + " declares " + std::to_string(el.count) +
+                               " records (at least " +
+                               (record && total / record == el.count ? std::to_string(total)
+                                                                     : std::string("2^64")) +
+                               " bytes) but only " + std::to_string(left) +
+                               " bytes follow the header");
       }
       needed += total;
     }
@@ -209,23 +231,32 @@ class PlyParser {
   /// Stores vertex i's slot value; `where` locates it for messages.
   template <class Fail>
   void vertex_value(std::size_t i, int slot, double v, const Fail& fail) {
-    if (!std::isfinite(v)) fail(std::string("vertex property ") + vertex_props()[source_.slot_property[slot]].name + " is not finite");
-    if (slot <= kZ) mesh_.positions[3 * i + slot] = v;
-    else if (slot <= kNz) mesh_.normals[3 * i + slot - kNx] = v;
-    else mesh_.uvs[2 * i + slot - kU] = v;
+    if (!std::isfinite(v))
+      fail(std::string("vertex property ") + vertex_props()[source_.slot_property[slot]].name +
+           " is not finite");
+    if (slot <= kZ)
+      mesh_.positions[3 * i + slot] = v;
+    else if (slot <= kNz)
+      mesh_.normals[3 * i + slot - kNx] = v;
+    else
+      mesh_.uvs[2 * i + slot - kU] = v;
   }
-  const std::vector<PlyProperty>& vertex_props() const { return source_.elements[source_.vertex_element].properties; }
+  const std::vector<PlyProperty>& vertex_props() const {
+    return source_.elements[source_.vertex_element].properties;
+  }
 
   template <class Fail>
   void face_size_check(long long n, const Fail& fail) const {
     if (n < 3) fail("face needs at least 3 vertices, got " + std::to_string(n));
     if (static_cast<unsigned long long>(n) > kMaxFaceCorners)
-      fail("face has " + std::to_string(n) + " vertices (at most " + std::to_string(kMaxFaceCorners) + ")");
+      fail("face has " + std::to_string(n) + " vertices (at most " +
+           std::to_string(kMaxFaceCorners) + ")");
   }
   template <class Fail>
   void face_index(long long index, const Fail& fail) {
     if (index < 0 || static_cast<unsigned long long>(index) >= vertex_count_) [[unlikely]]
-      fail("face vertex index " + std::to_string(index) + " out of range (" + std::to_string(vertex_count_) + " vertices)");
+      fail("face vertex index " + std::to_string(index) + " out of range (" +
+           std::to_string(vertex_count_) + " vertices)");
     mesh_.corner_positions.push_back(static_cast<std::uint32_t>(index));
   }
 
@@ -255,9 +286,10 @@ class PlyParser {
         source_.vertex_data_begin = at;
         source_.vertex_stride = stride;
         if (el.count * stride > size - at)
-          fail_byte(size, "file ends inside element vertex (" + std::to_string(el.count) + " records of " +
-                              std::to_string(stride) + " bytes need " + std::to_string(el.count * stride) + ", " +
-                              std::to_string(size - at) + " left)");
+          fail_byte(size, "file ends inside element vertex (" + std::to_string(el.count) +
+                              " records of " + std::to_string(stride) + " bytes need " +
+                              std::to_string(el.count * stride) + ", " + std::to_string(size - at) +
+                              " left)");
         std::size_t offset[kSlotCount] = {};
         int slots[kSlotCount], used = 0;
         for (int s = 0; s < kSlotCount; ++s) {
@@ -290,8 +322,8 @@ class PlyParser {
           const PlyProperty& prop = el.properties[pi];
           const auto need = [&](std::size_t bytes) {
             if (bytes > size - at)
-              fail_byte(size, "file ends inside element " + el.name + " record " + std::to_string(i) + " (of " +
-                                  std::to_string(el.count) + ")");
+              fail_byte(size, "file ends inside element " + el.name + " record " +
+                                  std::to_string(i) + " (of " + std::to_string(el.count) + ")");
           };
           if (!prop.is_list) {
             need(type_size(prop.type));
@@ -299,7 +331,8 @@ class PlyParser {
               for (int s = 0; s < kSlotCount; ++s)
                 if (source_.slot_property[s] == static_cast<int>(pi)) {
                   const std::size_t where = at;
-                  vertex_value(i, s, load_value(base + at, prop.type, big), [&](const std::string& m) { fail_byte(where, m); });
+                  vertex_value(i, s, load_value(base + at, prop.type, big),
+                               [&](const std::string& m) { fail_byte(where, m); });
                 }
             }
             at += type_size(prop.type);
@@ -309,19 +342,25 @@ class PlyParser {
           const double count = load_value(base + at, prop.count_type, big);
           const std::size_t count_at = at;
           at += type_size(prop.count_type);
-          if (count < 0) fail_byte(count_at, "negative list length " + std::to_string(static_cast<long long>(count)));
+          if (count < 0)
+            fail_byte(count_at,
+                      "negative list length " + std::to_string(static_cast<long long>(count)));
           const auto n = static_cast<unsigned long long>(count);
           const bool indices = is_face && static_cast<int>(pi) == face_list_;
-          if (indices) face_size_check(static_cast<long long>(n), [&](const std::string& m) { fail_byte(count_at, m); });
+          if (indices)
+            face_size_check(static_cast<long long>(n),
+                            [&](const std::string& m) { fail_byte(count_at, m); });
           if (n > (size - at) / type_size(prop.type))
-            fail_byte(count_at, "list of " + std::to_string(n) + " items runs past the end of the file");
+            fail_byte(count_at,
+                      "list of " + std::to_string(n) + " items runs past the end of the file");
           if (indices) {
             for (unsigned long long q = 0; q < n; ++q) {
               const std::size_t where = at + q * type_size(prop.type);
               face_index(static_cast<long long>(load_value(base + where, prop.type, big)),
                          [&](const std::string& m) { fail_byte(where, m); });
             }
-            if (mesh_.corner_positions.size() >= kNoIndex) fail_byte(count_at, "more than 4294967294 face corners");
+            if (mesh_.corner_positions.size() >= kNoIndex)
+              fail_byte(count_at, "more than 4294967294 face corners");
             mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
           }
           at += n * type_size(prop.type);
@@ -337,18 +376,24 @@ class PlyParser {
     const bool big = source_.big_endian;
     const bool is_signed = el.properties[0].type == PlyType::int32;
     for (std::size_t i = 0; i < el.count; ++i) {
-      if (at >= size) fail_byte(size, "file ends inside element face record " + std::to_string(i) + " (of " + std::to_string(el.count) + ")");
+      if (at >= size)
+        fail_byte(size, "file ends inside element face record " + std::to_string(i) + " (of " +
+                            std::to_string(el.count) + ")");
       const std::size_t count_at = at;
       const unsigned n = base[at++];
       face_size_check(n, [&](const std::string& m) { fail_byte(count_at, m); });
-      if (4 * n > size - at) fail_byte(count_at, "list of " + std::to_string(n) + " items runs past the end of the file");
+      if (4 * n > size - at)
+        fail_byte(count_at,
+                  "list of " + std::to_string(n) + " items runs past the end of the file");
       for (unsigned q = 0; q < n; ++q, at += 4) {
         const auto bits = static_cast<std::uint32_t>(load_bits(base + at, 4, big));
-        const long long index = is_signed ? static_cast<long long>(static_cast<std::int32_t>(bits)) : static_cast<long long>(bits);
+        const long long index = is_signed ? static_cast<long long>(static_cast<std::int32_t>(bits))
+                                          : static_cast<long long>(bits);
         const std::size_t where = at;
         face_index(index, [&](const std::string& m) { fail_byte(where, m); });
       }
-      if (mesh_.corner_positions.size() >= kNoIndex) fail_byte(count_at, "more than 4294967294 face corners");
+      if (mesh_.corner_positions.size() >= kNoIndex)
+        fail_byte(count_at, "more than 4294967294 face corners");
       mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
     }
   }
@@ -388,17 +433,23 @@ class PlyParser {
           const char *b, *e;
           const auto token = [&]() {
             if (!next_token(b, e))
-              fail_line(token_line_, "file ends inside element " + el.name + " record " + std::to_string(i) + " (of " + std::to_string(el.count) + ")");
+              fail_line(token_line_, "file ends inside element " + el.name + " record " +
+                                         std::to_string(i) + " (of " + std::to_string(el.count) +
+                                         ")");
           };
           const auto number = [&](PlyType type) {
             token();
             if (is_integer(type)) {
               long long v;
-              if (!parse_int(b, e, v)) fail("expected an integer, got " + quoted(std::string_view(b, static_cast<std::size_t>(e - b))));
+              if (!parse_int(b, e, v))
+                fail("expected an integer, got " +
+                     quoted(std::string_view(b, static_cast<std::size_t>(e - b))));
               return static_cast<double>(v);
             }
             double v;
-            if (!parse_double(b, e, v)) fail("expected a number, got " + quoted(std::string_view(b, static_cast<std::size_t>(e - b))));
+            if (!parse_double(b, e, v))
+              fail("expected a number, got " +
+                   quoted(std::string_view(b, static_cast<std::size_t>(e - b))));
             // A float property holds a float, whatever digits the text has (as in binary files).
             if (type == PlyType::float32 && std::isfinite(v)) v = static_cast<float>(v);
             return v;
@@ -406,26 +457,32 @@ class PlyParser {
           if (!prop.is_list) {
             const double v = number(prop.type);
             if (is_vertex) {
-              if (pi == 0) source_.vertex_record[i] = static_cast<std::size_t>(b - source_.bytes.data());
+              if (pi == 0)
+                source_.vertex_record[i] = static_cast<std::size_t>(b - source_.bytes.data());
               for (int s = 0; s < kSlotCount; ++s)
                 if (source_.slot_property[s] == static_cast<int>(pi)) vertex_value(i, s, v, fail);
             }
             continue;
           }
           const double count = number(prop.count_type);
-          if (is_vertex && pi == 0) source_.vertex_record[i] = static_cast<std::size_t>(b - source_.bytes.data());
-          if (count < 0) fail("negative list length " + std::to_string(static_cast<long long>(count)));
+          if (is_vertex && pi == 0)
+            source_.vertex_record[i] = static_cast<std::size_t>(b - source_.bytes.data());
+          if (count < 0)
+            fail("negative list length " + std::to_string(static_cast<long long>(count)));
           const bool indices = is_face && static_cast<int>(pi) == face_list_;
           if (indices) face_size_check(static_cast<long long>(count), fail);
           const auto n = static_cast<unsigned long long>(count);
-          const std::size_t left = source_.bytes.size() - static_cast<std::size_t>(p_ - source_.bytes.data());
-          if (n > left) fail("list of " + std::to_string(n) + " items runs past the end of the file");
+          const std::size_t left =
+              source_.bytes.size() - static_cast<std::size_t>(p_ - source_.bytes.data());
+          if (n > left)
+            fail("list of " + std::to_string(n) + " items runs past the end of the file");
           for (unsigned long long q = 0; q < n; ++q) {
             const double v = number(prop.type);
             if (indices) face_index(static_cast<long long>(v), fail);
           }
           if (indices) {
-            if (mesh_.corner_positions.size() >= kNoIndex) fail("more than 4294967294 face corners");
+            if (mesh_.corner_positions.size() >= kNoIndex)
+              fail("more than 4294967294 face corners");
             mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
           }
         }

@@ -21,14 +21,16 @@ std::string write_ply_refined(const Mesh& mesh) {
   while (s.elements[face_el].name != "face") ++face_el;
   const PlyElement& faces = s.elements[face_el];
   std::size_t list = 0;
-  while (!(faces.properties[list].is_list &&
-           (faces.properties[list].name == "vertex_indices" || faces.properties[list].name == "vertex_index")))
+  while (!(faces.properties[list].is_list && (faces.properties[list].name == "vertex_indices" ||
+                                              faces.properties[list].name == "vertex_index")))
     ++list;
   std::vector<std::uint32_t> first(s.face_count + 1, 0);
   for (std::uint32_t origin : mesh.face_origin) ++first[origin + 1];
   for (std::size_t f = 0; f < s.face_count; ++f) first[f + 1] += first[f];
   const auto slot_value = [&](std::size_t i, int slot) {
-    return slot <= kZ ? mesh.positions[3 * i + slot] : slot <= kNz ? mesh.normals[3 * i + slot - kNx] : mesh.uvs[2 * i + slot - kU];
+    return slot <= kZ    ? mesh.positions[3 * i + slot]
+           : slot <= kNz ? mesh.normals[3 * i + slot - kNx]
+                         : mesh.uvs[2 * i + slot - kU];
   };
   int slot_of[64];
   const PlyElement& vertices = s.elements[s.vertex_element];
@@ -48,11 +50,13 @@ std::string write_ply_refined(const Mesh& mesh) {
     std::size_t cursor = 0, element = 0;
     while (reader.next(line)) {
       const char* p = skip_space(line.begin, line.end);
-      if (std::string_view(p, static_cast<std::size_t>(token_end(p, line.end) - p)) != "element") continue;
+      if (std::string_view(p, static_cast<std::size_t>(token_end(p, line.end) - p)) != "element")
+        continue;
       const std::size_t k = element++;
       if (k != s.vertex_element && k != face_el) continue;
       static const int kCountToken[1] = {2};
-      const std::string count[1] = {std::to_string(k == face_el ? mesh.face_count() : mesh.vertex_count())};
+      const std::string count[1] = {
+          std::to_string(k == face_el ? mesh.face_count() : mesh.vertex_count())};
       cursor = replace_tokens(bytes, cursor, reader.offset(line.begin), kCountToken, count, 1, out);
     }
     out.append(bytes, cursor, header_end - cursor);
@@ -72,9 +76,13 @@ std::string write_ply_refined(const Mesh& mesh) {
         std::size_t cursor = at;
         for (std::size_t pi = 0; pi < el.properties.size(); ++pi) {
           const int slot = slot_of[pi];
-          const double old = s.binary ? load_value(reinterpret_cast<const unsigned char*>(bytes.data()) + spans[pi].first,
-                                                   el.properties[pi].type, s.big_endian)
-                                      : (slot <= kZ ? s.positions[3 * i + slot] : slot <= kNz ? s.normals[3 * i + slot - kNx] : 0.0);
+          const double old = s.binary
+                                 ? load_value(reinterpret_cast<const unsigned char*>(bytes.data()) +
+                                                  spans[pi].first,
+                                              el.properties[pi].type, s.big_endian)
+                                 : (slot <= kZ    ? s.positions[3 * i + slot]
+                                    : slot <= kNz ? s.normals[3 * i + slot - kNx]
+                                                  : 0.0);
           if (slot >= kU && !s.binary) continue;  // uvs are never changed by a warp
           if (same_bits(slot_value(i, slot), old)) continue;
           out.append(bytes, cursor, spans[pi].first - cursor);
@@ -94,7 +102,8 @@ std::string write_ply_refined(const Mesh& mesh) {
             for (std::size_t pi = 0; pi < el.properties.size(); ++pi) {
               if (s.binary) {
                 buffer.assign(type_size(el.properties[pi].type), '\0');
-                store_value(mesh, buffer.data(), el.properties[pi], s.big_endian, slot_value(v, slot_of[pi]));
+                store_value(mesh, buffer.data(), el.properties[pi], s.big_endian,
+                            slot_value(v, slot_of[pi]));
                 out += buffer;
               } else {
                 if (pi) out += ' ';
@@ -120,13 +129,15 @@ std::string write_ply_refined(const Mesh& mesh) {
               buffer.assign(type_size(prop.count_type) + corners * type_size(prop.type), '\0');
               store_value(mesh, buffer.data(), count_prop, s.big_endian, corners);
               for (std::uint32_t c = 0; c < corners; ++c)
-                store_value(mesh, buffer.data() + type_size(prop.count_type) + c * type_size(prop.type), prop, s.big_endian,
-                            mesh.corner_positions[mesh.face_offsets[g] + c]);
+                store_value(mesh,
+                            buffer.data() + type_size(prop.count_type) + c * type_size(prop.type),
+                            prop, s.big_endian, mesh.corner_positions[mesh.face_offsets[g] + c]);
               out += buffer;
             } else {
               if (pi) out += ' ';
               out += std::to_string(corners);
-              for (std::uint32_t c = 0; c < corners; ++c) out += ' ' + std::to_string(mesh.corner_positions[mesh.face_offsets[g] + c]);
+              for (std::uint32_t c = 0; c < corners; ++c)
+                out += ' ' + std::to_string(mesh.corner_positions[mesh.face_offsets[g] + c]);
             }
           }
           if (!s.binary) out += g + 1 < first[i + 1] ? eol : bytes.substr(end, next - end);
@@ -150,18 +161,27 @@ bool ply_refinable(const Mesh& mesh) {
   for (std::size_t pi = 0; pi < vertices.properties.size(); ++pi) {
     bool slot = false;
     for (int k = 0; k < kSlotCount; ++k) slot |= s.slot_property[k] == static_cast<int>(pi);
-    if (!slot || vertices.properties[pi].is_list) return false;  // a property refinement cannot interpolate
+    if (!slot || vertices.properties[pi].is_list)
+      return false;  // a property refinement cannot interpolate
   }
   const std::size_t n = mesh.vertex_count();
-  if (mesh.normal_binding == AttributeBinding::per_vertex ? mesh.normals.size() != 3 * n : !mesh.normals.empty()) return false;
-  if (mesh.uv_binding == AttributeBinding::per_vertex ? mesh.uvs.size() != 2 * n : !mesh.uvs.empty()) return false;
+  if (mesh.normal_binding == AttributeBinding::per_vertex ? mesh.normals.size() != 3 * n
+                                                          : !mesh.normals.empty())
+    return false;
+  if (mesh.uv_binding == AttributeBinding::per_vertex ? mesh.uvs.size() != 2 * n
+                                                      : !mesh.uvs.empty())
+    return false;
   for (const PlyElement& el : s.elements) {
     if (el.name != "face") continue;
     for (const PlyProperty& prop : el.properties)
       if (prop.is_list && (prop.name == "vertex_indices" || prop.name == "vertex_index")) {
         // The index type must hold the new vertex indices.
-        const double largest = prop.type == PlyType::int8 ? 127 : prop.type == PlyType::uint8 ? 255 : prop.type == PlyType::int16 ? 32767
-                               : prop.type == PlyType::uint16 ? 65535 : prop.type == PlyType::int32 ? 2147483647.0 : 4294967295.0;
+        const double largest = prop.type == PlyType::int8     ? 127
+                               : prop.type == PlyType::uint8  ? 255
+                               : prop.type == PlyType::int16  ? 32767
+                               : prop.type == PlyType::uint16 ? 65535
+                               : prop.type == PlyType::int32  ? 2147483647.0
+                                                              : 4294967295.0;
         return n == 0 || static_cast<double>(n - 1) <= largest;
       }
     return false;
@@ -207,17 +227,20 @@ std::string write_ply_lossless(const Mesh& mesh) {
       if (variable) {
         walk_binary_record(s, s.vertex_record[i], offset);
       } else {
-        for (int slot = kX; slot <= last_slot; ++slot) offset[slot] = s.vertex_data_begin + i * s.vertex_stride + fixed_offset[slot];
+        for (int slot = kX; slot <= last_slot; ++slot)
+          offset[slot] = s.vertex_data_begin + i * s.vertex_stride + fixed_offset[slot];
       }
       int count = 0;
       for (int slot = kX; slot <= last_slot; ++slot) {
-        const double old = load_value(base + offset[slot], el.properties[s.slot_property[slot]].type, s.big_endian);
+        const double old = load_value(base + offset[slot],
+                                      el.properties[s.slot_property[slot]].type, s.big_endian);
         if (!same_bits(value(i, slot), old)) slots[count++] = slot;
       }
       if (!count) continue;
       if (out.empty()) out = s.bytes;
       for (int k = 0; k < count; ++k)
-        store_value(mesh, &out[offset[slots[k]]], el.properties[s.slot_property[slots[k]]], s.big_endian, value(i, slots[k]));
+        store_value(mesh, &out[offset[slots[k]]], el.properties[s.slot_property[slots[k]]],
+                    s.big_endian, value(i, slots[k]));
     }
     return out.empty() ? s.bytes : out;
   }
@@ -232,13 +255,16 @@ std::string write_ply_lossless(const Mesh& mesh) {
     if (!count) continue;
     if (out.empty()) out.reserve(s.bytes.size() + 16 * n);
     int token_of[kSlotCount];
-    if (variable) walk_ascii_record(s, s.vertex_record[i], token_of);
-    else std::copy(fixed_token, fixed_token + kSlotCount, token_of);
+    if (variable)
+      walk_ascii_record(s, s.vertex_record[i], token_of);
+    else
+      std::copy(fixed_token, fixed_token + kSlotCount, token_of);
     // replace_tokens wants increasing token indices: order the changed slots by token.
     int order[6];
     for (int k = 0; k < count; ++k) order[k] = slots[k];
     for (int k = 1; k < count; ++k)  // insertion sort of at most 6
-      for (int q = k; q > 0 && token_of[order[q]] < token_of[order[q - 1]]; --q) std::swap(order[q], order[q - 1]);
+      for (int q = k; q > 0 && token_of[order[q]] < token_of[order[q - 1]]; --q)
+        std::swap(order[q], order[q - 1]);
     for (int k = 0; k < count; ++k) {
       tokens[k] = token_of[order[k]];
       text[k] = value_text(mesh, el.properties[s.slot_property[order[k]]], value(i, order[k]));
@@ -252,11 +278,14 @@ std::string write_ply_lossless(const Mesh& mesh) {
 
 std::string write_ply_fresh(const Mesh& m) {
   std::vector<double> normals, uvs;
-  const bool has_normals = m.normal_binding != AttributeBinding::none &&
-                           per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
-  const bool has_uvs = m.uv_binding != AttributeBinding::none && per_vertex_values(m, m.uvs, m.uv_binding, m.corner_uvs, 2, uvs);
+  const bool has_normals =
+      m.normal_binding != AttributeBinding::none &&
+      per_vertex_values(m, m.normals, m.normal_binding, m.corner_normals, 3, normals);
+  const bool has_uvs = m.uv_binding != AttributeBinding::none &&
+                       per_vertex_values(m, m.uvs, m.uv_binding, m.corner_uvs, 2, uvs);
   std::uint32_t largest = 0;
-  for (std::size_t f = 0; f < m.face_count(); ++f) largest = std::max(largest, m.face_offsets[f + 1] - m.face_offsets[f]);
+  for (std::size_t f = 0; f < m.face_count(); ++f)
+    largest = std::max(largest, m.face_offsets[f + 1] - m.face_offsets[f]);
   std::string out = "ply\nformat ascii 1.0\n";
   for (const std::string& c : m.comments) out += "comment " + c + "\n";
   out += "element vertex " + std::to_string(m.vertex_count()) + "\n";
@@ -264,7 +293,8 @@ std::string write_ply_fresh(const Mesh& m) {
   if (has_normals) out += "property double nx\nproperty double ny\nproperty double nz\n";
   if (has_uvs) out += "property double u\nproperty double v\n";
   out += "element face " + std::to_string(m.face_count()) + "\n";
-  out += largest > 255 ? "property list uint uint vertex_indices\n" : "property list uchar uint vertex_indices\n";
+  out += largest > 255 ? "property list uint uint vertex_indices\n"
+                       : "property list uchar uint vertex_indices\n";
   out += "end_header\n";
   for (std::size_t i = 0; i < m.vertex_count(); ++i) {
     append_xyz(out, &m.positions[3 * i]);

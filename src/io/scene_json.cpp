@@ -55,7 +55,8 @@ FieldPtr parse_primitive(const std::string& type, json::Object& o) {
       rounding = non_negative(*r);
       const double most = 0.5 * size.minCoeff();
       if (rounding > most)
-        r->fail("must be at most half the smallest size (" + number_text(most) + "), got " + json::describe(r->raw()));
+        r->fail("must be at most half the smallest size (" + number_text(most) + "), got " +
+                json::describe(r->raw()));
     }
     o.finish();
     return std::make_shared<Box>(center, size, rounding);
@@ -99,8 +100,8 @@ FieldPtr parse_primitive(const std::string& type, json::Object& o) {
     std::vector<double> radii;
     for (const json::Value& r : radii_value.array()) radii.push_back(r.positive_number());
     if (radii.size() != centers.size())
-      radii_value.fail("expected " + std::to_string(centers.size()) + " radii (one per centre), got " +
-                       std::to_string(radii.size()));
+      radii_value.fail("expected " + std::to_string(centers.size()) +
+                       " radii (one per centre), got " + std::to_string(radii.size()));
     double iso = 0.5;
     if (std::optional<json::Value> v = o.get("iso")) iso = v->positive_number();
     o.finish();
@@ -144,9 +145,10 @@ FieldPtr parse_node(const json::Value& value) {
   if (type == "intersection") return parse_csg(CsgOperation::intersection, o);
   if (type == "difference") return parse_csg(CsgOperation::difference, o);
   if (type == "transform") return parse_transform(o);
-  type_value.fail("unknown field type " + json::describe(type_value.raw()) +
-                  " (expected sphere, ellipsoid, box, torus, cylinder, capsule, plane, blob, union, "
-                  "intersection, difference or transform)");
+  type_value.fail(
+      "unknown field type " + json::describe(type_value.raw()) +
+      " (expected sphere, ellipsoid, box, torus, cylinder, capsule, plane, blob, union, "
+      "intersection, difference or transform)");
 }
 
 Scene scene_from_json(const nlohmann::json& j, const std::string& file) {

@@ -9,8 +9,8 @@
 namespace warpkit::mesh_io_detail {
 namespace {
 
-constexpr std::size_t kHeader = 84;   // 80-byte header + uint32 triangle count
-constexpr std::size_t kFacet = 50;    // normal, 3 vertices (12 floats), uint16 attribute
+constexpr std::size_t kHeader = 84;  // 80-byte header + uint32 triangle count
+constexpr std::size_t kFacet = 50;   // normal, 3 vertices (12 floats), uint16 attribute
 
 std::uint32_t load_u32(const unsigned char* p) {
   return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
@@ -48,12 +48,14 @@ void parse_binary(Mesh& mesh, MeshSource& source) {
     for (int k = 0; k < 9; ++k) {
       const float v = load_float(facet + 12 + 4 * k);
       if (!std::isfinite(v))
-        throw InputError::at_byte(file, kHeader + kFacet * f + 12 + 4 * k, "vertex coordinate is not finite");
+        throw InputError::at_byte(file, kHeader + kFacet * f + 12 + 4 * k,
+                                  "vertex coordinate is not finite");
       mesh.positions[9 * f + k] = v;
     }
     attributes |= facet[48] != 0 || facet[49] != 0;
     mesh.face_offsets[f] = static_cast<std::uint32_t>(3 * f);
-    for (int k = 0; k < 3; ++k) mesh.corner_positions[3 * f + k] = static_cast<std::uint32_t>(3 * f + k);
+    for (int k = 0; k < 3; ++k)
+      mesh.corner_positions[3 * f + k] = static_cast<std::uint32_t>(3 * f + k);
   }
   if (n) mesh.face_offsets[n] = static_cast<std::uint32_t>(3 * n);
   if (attributes) mesh.extra_data.push_back("STL attribute bytes (often colours)");
@@ -105,7 +107,8 @@ class AsciiStlParser {
           vertices = 0;
           break;
         case State::loop: {
-          if (key == "endloop") fail("facet has " + std::to_string(vertices) + " vertices, STL needs 3");
+          if (key == "endloop")
+            fail("facet has " + std::to_string(vertices) + " vertices, STL needs 3");
           if (key != "vertex") expected("\"vertex\"", key);
           double v[3];
           numbers(te, line.end, v, true, "vertex");
@@ -132,7 +135,9 @@ class AsciiStlParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& message) const { throw InputError::at_line(file_, line_, message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError::at_line(file_, line_, message);
+  }
   [[noreturn]] void fail_at_end(const std::string& message) const {
     throw InputError::at_line(file_, reader_.line_number(), message);
   }
@@ -143,8 +148,11 @@ class AsciiStlParser {
   /// Exactly three numbers; `finite` checks them (vertices), facet normals are not checked.
   void numbers(const char* p, const char* e, double* out, bool finite, const char* what) {
     double v[3];
-    const int n = read_numbers(p, e, v, 3, finite ? "vertex coordinate" : nullptr, [this](const std::string& m) { fail(m); });
-    if (n != 3) fail(std::string(what) + " needs 3 " + (finite ? "coordinates" : "numbers") + ", got " + std::to_string(n));
+    const int n = read_numbers(p, e, v, 3, finite ? "vertex coordinate" : nullptr,
+                               [this](const std::string& m) { fail(m); });
+    if (n != 3)
+      fail(std::string(what) + " needs 3 " + (finite ? "coordinates" : "numbers") + ", got " +
+           std::to_string(n));
     std::copy(v, v + 3, out);
   }
 
@@ -175,12 +183,14 @@ void parse_stl(Mesh& mesh, MeshSource& source) {
     if (!starts_with_solid(bytes))
       throw InputError::at_byte(file, 80,
                                 "binary STL declares " + std::to_string(n) + " triangles (" +
-                                    std::to_string(kHeader + kFacet * n) + " bytes) but the file has " +
-                                    std::to_string(bytes.size()) + " bytes");
+                                    std::to_string(kHeader + kFacet * n) +
+                                    " bytes) but the file has " + std::to_string(bytes.size()) +
+                                    " bytes");
   } else if (!starts_with_solid(bytes)) {
-    throw InputError::at_byte(file, 0,
-                              "binary STL needs 84 bytes (80-byte header and triangle count), the file has " +
-                                  std::to_string(bytes.size()));
+    throw InputError::at_byte(
+        file, 0,
+        "binary STL needs 84 bytes (80-byte header and triangle count), the file has " +
+            std::to_string(bytes.size()));
   }
   check_no_nul(bytes, 0, file, "STL");
   AsciiStlParser(mesh, source).run();
@@ -195,9 +205,11 @@ std::string write_stl_lossless(const Mesh& mesh) {
   for (std::size_t f = 0; f < facets; ++f) {
     if (s.binary) {
       for (int k = 0; k < 9; ++k)
-        changed[f] |= !same_bits(mesh.positions[9 * f + k], load_float(data + kHeader + kFacet * f + 12 + 4 * k));
+        changed[f] |= !same_bits(mesh.positions[9 * f + k],
+                                 load_float(data + kHeader + kFacet * f + 12 + 4 * k));
     } else {
-      for (int k = 0; k < 3; ++k) changed[f] |= !same_point(&mesh.positions[9 * f + 3 * k], &s.positions[9 * f + 3 * k]);
+      for (int k = 0; k < 3; ++k)
+        changed[f] |= !same_point(&mesh.positions[9 * f + 3 * k], &s.positions[9 * f + 3 * k]);
     }
     any |= changed[f] != 0;
   }
@@ -213,7 +225,8 @@ std::string write_stl_lossless(const Mesh& mesh) {
       triangle_normal(p, p + 3, p + 6, normal);
       char* facet = &out[kHeader + kFacet * f];
       for (int k = 0; k < 3; ++k) store_float(facet + 4 * k, static_cast<float>(normal[k]));
-      for (int k = 0; k < 9; ++k) store_float(facet + 12 + 4 * k, checked_float(p[k], mesh, "binary STL"));
+      for (int k = 0; k < 9; ++k)
+        store_float(facet + 12 + 4 * k, checked_float(p[k], mesh, "binary STL"));
     }
     return out;
   }
@@ -242,7 +255,8 @@ std::string write_stl_lossless(const Mesh& mesh) {
         append_number(text[n], v[a]);
         idx[n++] = kVertexTokens[a];
       }
-      if (n) cursor = replace_tokens(s.bytes, cursor, s.vertex_record[3 * f + c], idx, text, n, out);
+      if (n)
+        cursor = replace_tokens(s.bytes, cursor, s.vertex_record[3 * f + c], idx, text, n, out);
     }
   }
   out.append(s.bytes, cursor, std::string::npos);
@@ -256,7 +270,8 @@ std::string write_stl_fresh(const Mesh& m) {
     const std::uint32_t first = m.face_offsets[f];
     for (std::uint32_t c = first + 1; c + 1 < m.face_offsets[f + 1]; ++c) {
       // Fan triangulation (corner 0, k, k+1), as triangulate() does.
-      const double* p[3] = {&m.positions[3 * m.corner_positions[first]], &m.positions[3 * m.corner_positions[c]],
+      const double* p[3] = {&m.positions[3 * m.corner_positions[first]],
+                            &m.positions[3 * m.corner_positions[c]],
                             &m.positions[3 * m.corner_positions[c + 1]]};
       triangle_normal(p[0], p[1], p[2], n);
       out += "facet normal ";

@@ -2,8 +2,8 @@
 #include "warpkit/io/surface_file.h"
 
 #include "core/number_text.h"
-#include "io/json_reader.h"
 #include "io/curve_json.h"
+#include "io/json_reader.h"
 #include "warpkit/io/atomic_file.h"
 
 namespace warpkit {

@@ -1,14 +1,13 @@
+#include "support/cli.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
-
 #include <nlohmann/json.hpp>
-
-#include "support/cli.h"
+#include <random>
 
 namespace warpkit {
 namespace {
@@ -44,7 +43,8 @@ using test::write_text;
 
 const char* kCube =
     "# a cube\nmtllib cube.mtl\nv -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\n"
-    "v 1 1 1\nv -1 1 1\nvt 0 0\nvn 0 0 -1\ng cube\nusemtl red\nf 1/1/1 4/1/1 3/1/1 2/1/1\nf 5 6 7 8\n"
+    "v 1 1 1\nv -1 1 1\nvt 0 0\nvn 0 0 -1\ng cube\nusemtl red\nf 1/1/1 4/1/1 3/1/1 2/1/1\nf 5 6 7 "
+    "8\n"
     "f 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
 
 using test::q;
@@ -53,7 +53,8 @@ TEST(CliDeformTest, empty_rig_returns_the_file_byte_for_byte) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
   write_text(dir / "rig.json", R"({"deformers": []})");
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out.obj"));
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
+                         q(dir / "out.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(read_text(dir / "out.obj"), kCube);
@@ -63,7 +64,8 @@ TEST(CliDeformTest, twist_moves_vertices_and_keeps_everything_else) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
   write_text(dir / "rig.json", R"({"deformers": [{"type": "twist", "axis": "z", "rate": 0.5}]})");
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out.obj"));
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
+                         q(dir / "out.obj"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string out = read_text(dir / "out.obj");
   EXPECT_NE(out.find("\nusemtl red\nf 1/1/1 4/1/1 3/1/1 2/1/1\n"), std::string::npos) << out;
@@ -94,10 +96,12 @@ TEST_P(CliErrorTest, one_line_exit_1_and_no_output_file) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
   write_text(dir / "rig.json", GetParam().rig);
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out.obj"));
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
+                         q(dir / "out.obj"));
   EXPECT_EQ(r.exit_code, 1);
   std::string expected = GetParam().error;
-  for (std::size_t at; (at = expected.find("DIR")) != std::string::npos;) expected.replace(at, 3, dir.path().string());
+  for (std::size_t at; (at = expected.find("DIR")) != std::string::npos;)
+    expected.replace(at, 3, dir.path().string());
   EXPECT_EQ(r.err, expected + "\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
   EXPECT_EQ(read_text(dir / "cube.obj"), kCube);
@@ -109,22 +113,29 @@ INSTANTIATE_TEST_SUITE_P(
         BadRun{R"({"deformers": [{"type": "twist", "axis": "z", "rate": "fast"}]})",
                "DIR/rig.json: deformers[0].rate: expected a number, got \"fast\""},
         BadRun{R"({"deformers": [{"type": "taper", "axis": "z", "rate": -2}]})",
-               "DIR/rig.json: deformers[0]: taper scale 1 + k*a is negative (the taper would turn the object "
+               "DIR/rig.json: deformers[0]: taper scale 1 + k*a is negative (the taper would turn "
+               "the object "
                "inside out) at 4 of 8 vertices of DIR/cube.obj (first: vertex 5)"},
-        BadRun{"{", "DIR/rig.json:1: invalid JSON: syntax error while parsing object key - unexpected "
-                    "end of input; expected string literal"}));
+        BadRun{"{",
+               "DIR/rig.json:1: invalid JSON: syntax error while parsing object key - unexpected "
+               "end of input; expected string literal"}));
 
 TEST(CliDeformTest, bend_fold_warns_and_still_writes) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
-  write_text(dir / "rig.json", R"({"deformers": [{"type": "bend", "axis": "z", "toward": "x", "rate": 1}]})");
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out.obj"));
+  write_text(dir / "rig.json",
+             R"({"deformers": [{"type": "bend", "axis": "z", "toward": "x", "rate": 1}]})");
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
+                         q(dir / "out.obj"));
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.err, "warpkit: warning: " + (dir / "rig.json").string() +
-                       ": deformers[0]: bend folds the object where k*z >= 1 (points beyond the centre of "
-                       "curvature) at 4 of 8 vertices of " + (dir / "cube.obj").string() + " (first: vertex 2)\n");
+  EXPECT_EQ(r.err,
+            "warpkit: warning: " + (dir / "rig.json").string() +
+                ": deformers[0]: bend folds the object where k*z >= 1 (points beyond the centre of "
+                "curvature) at 4 of 8 vertices of " +
+                (dir / "cube.obj").string() + " (first: vertex 2)\n");
   EXPECT_TRUE(std::filesystem::exists(dir / "out.obj"));
-  const auto quiet = run_cli("--quiet deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out2.obj"));
+  const auto quiet = run_cli("--quiet deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") +
+                             " " + q(dir / "out2.obj"));
   EXPECT_EQ(quiet.err, "");
 }
 
@@ -132,9 +143,11 @@ TEST(CliDeformTest, refuses_to_overwrite_its_input) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
   write_text(dir / "rig.json", R"({"deformers": [{"type": "twist", "axis": "z", "rate": 0.5}]})");
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "cube.obj"));
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
+                         q(dir / "cube.obj"));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, (dir / "cube.obj").string() + ": is also an input (" + (dir / "cube.obj").string() +
+  EXPECT_EQ(r.err, (dir / "cube.obj").string() + ": is also an input (" +
+                       (dir / "cube.obj").string() +
                        "); warpkit never overwrites its inputs, write to another file\n");
   EXPECT_EQ(read_text(dir / "cube.obj"), kCube);
 }
@@ -145,7 +158,8 @@ TEST(CliDeformTest, refused_conversion_keeps_previous_output) {
   write_text(dir / "rig.json", R"({"deformers": []})");
   write_text(dir / "out.stl", "previous");
   // OBJ groups, materials and UVs cannot go to STL: a clear error, and the old out.stl stays.
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " + q(dir / "out.stl"));
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
+                         q(dir / "out.stl"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("STL cannot hold"), std::string::npos) << r.err;
   EXPECT_EQ(read_text(dir / "out.stl"), "previous");
@@ -171,12 +185,15 @@ TEST(CliBadInputTest, random_bytes_are_not_an_obj) {
   for (char& c : garbage) c = static_cast<char>(rng() & 0xff);
   const std::size_t nul = garbage.find('\0');
   ASSERT_NE(nul, std::string::npos);
-  const auto line = 1 + std::count(garbage.begin(), garbage.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  const auto line =
+      1 + std::count(garbage.begin(), garbage.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
   write_text(dir / "garbage.obj", garbage);
   write_text(dir / "rig.json", kTwistRig);
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "garbage.obj") + " " + q(dir / "out.obj"));
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "garbage.obj") + " " +
+                         q(dir / "out.obj"));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, (dir / "garbage.obj").string() + ":" + std::to_string(line) + ": NUL byte: not a text OBJ\n");
+  EXPECT_EQ(r.err, (dir / "garbage.obj").string() + ":" + std::to_string(line) +
+                       ": NUL byte: not a text OBJ\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
   EXPECT_EQ(read_text(dir / "garbage.obj"), garbage);
 }
@@ -185,8 +202,10 @@ TEST(CliBadInputTest, a_mesh_without_vertices_warns) {
   TempDir dir;
   write_text(dir / "empty.obj", "# nothing here\n");
   write_text(dir / "rig.json", kTwistRig);
-  const std::string warning = "warpkit: warning: " + (dir / "empty.obj").string() + ": the mesh has no vertices\n";
-  const std::string deform = "deform " + q(dir / "rig.json") + " " + q(dir / "empty.obj") + " " + q(dir / "out.obj");
+  const std::string warning =
+      "warpkit: warning: " + (dir / "empty.obj").string() + ": the mesh has no vertices\n";
+  const std::string deform =
+      "deform " + q(dir / "rig.json") + " " + q(dir / "empty.obj") + " " + q(dir / "out.obj");
   auto r = run_cli(deform);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.err, warning);
@@ -205,17 +224,20 @@ TEST(CliBadInputTest, a_mesh_without_vertices_warns) {
 TEST(CliBadInputTest, names_that_are_not_utf8_are_escaped) {
   TempDir dir;
   // A PLY property named "qu\xf6lity" (Latin-1): kept as other data, named escaped.
-  write_text(dir / "q.ply",
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-             "property float z\nproperty float qu\xf6lity\nelement face 1\n"
-             "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
+  write_text(
+      dir / "q.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float qu\xf6lity\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
   auto r = run_cli("info " + q(dir / "q.ply"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("\nother data: PLY property vertex.qu\\xf6lity\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nother data: PLY property vertex.qu\\xf6lity\n"), std::string::npos)
+      << r.out;
   write_text(dir / "rig.json", R"({"deformers": []})");
   r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "q.ply") + " " + q(dir / "q.stl"));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, (dir / "q.stl").string() + ": STL cannot hold PLY property vertex.qu\\xf6lity of " +
+  EXPECT_EQ(r.err, (dir / "q.stl").string() +
+                       ": STL cannot hold PLY property vertex.qu\\xf6lity of " +
                        (dir / "q.ply").string() + "; write .ply\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "q.stl"));
   // A token that is not UTF-8, with a control character, in a parse error: one line.
@@ -225,7 +247,8 @@ TEST(CliBadInputTest, names_that_are_not_utf8_are_escaped) {
   EXPECT_EQ(r.err, (dir / "bad.obj").string() + ":2: expected a number, got \"\\xf6\\x1b[2J\"\n");
 }
 
-// `warpkit bench`: the fields, their order and their relations (no assertion on how long anything took).
+// `warpkit bench`: the fields, their order and their relations (no assertion on how long anything
+// took).
 TEST(CliBenchTest, prints_the_documented_fields_and_their_relations) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
@@ -235,7 +258,8 @@ TEST(CliBenchTest, prints_the_documented_fields_and_their_relations) {
                  "reference": {"type": "polyline", "points": [[-1, 0, 0], [1, 0, 0]]},
                  "deformed": {"type": "polyline", "points": [[-1, 0, 0.5], [1, 0, 0.5]]}}]}]})");
   const auto bench = [&](const std::string& rig, int repeat) {
-    const auto r = run_cli("bench " + q(dir / rig) + " " + q(dir / "cube.obj") + " --repeat " + std::to_string(repeat));
+    const auto r = run_cli("bench " + q(dir / rig) + " " + q(dir / "cube.obj") + " --repeat " +
+                           std::to_string(repeat));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.out.back(), '\n');
     return nlohmann::ordered_json::parse(r.out);
@@ -244,17 +268,21 @@ TEST(CliBenchTest, prints_the_documented_fields_and_their_relations) {
     const nlohmann::ordered_json j = bench(rig, 3);
     std::vector<std::string> keys;
     for (const auto& item : j.items()) keys.push_back(item.key());
-    EXPECT_EQ(keys, (std::vector<std::string>{"vertices", "repeat", "bind_ms", "deform_ms", "median_ms"})) << rig;
+    EXPECT_EQ(keys,
+              (std::vector<std::string>{"vertices", "repeat", "bind_ms", "deform_ms", "median_ms"}))
+        << rig;
     EXPECT_EQ(j["vertices"].get<int>(), 8) << rig;
     EXPECT_EQ(j["repeat"].get<int>(), 3) << rig;
   }
   // One repeat: each median is that repeat's time, and the total their sum (printed exactly).
   const nlohmann::ordered_json wire = bench("wire.json", 1);
-  EXPECT_EQ(wire["median_ms"].get<double>(), wire["bind_ms"].get<double>() + wire["deform_ms"].get<double>());
+  EXPECT_EQ(wire["median_ms"].get<double>(),
+            wire["bind_ms"].get<double>() + wire["deform_ms"].get<double>());
   // Two repeats: the median of two is their mean, so the same holds up to the rounding of the sums.
   constexpr double kRounding = 8 * std::numeric_limits<double>::epsilon();
   const nlohmann::ordered_json two = bench("wire.json", 2);
-  EXPECT_NEAR(two["median_ms"].get<double>(), two["bind_ms"].get<double>() + two["deform_ms"].get<double>(),
+  EXPECT_NEAR(two["median_ms"].get<double>(),
+              two["bind_ms"].get<double>() + two["deform_ms"].get<double>(),
               kRounding * two["median_ms"].get<double>());
 }
 

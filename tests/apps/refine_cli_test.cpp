@@ -53,7 +53,9 @@ struct Deviation {
 };
 Deviation deviation_of_twisted(const Mesh& out) {
   const Twist twist({Axis::z, Vec3::Zero(), 2.0, {}}), untwist({Axis::z, Vec3::Zero(), -2.0, {}});
-  const auto deformed = [&](std::uint32_t v) { return Vec3(out.positions[3 * v], out.positions[3 * v + 1], out.positions[3 * v + 2]); };
+  const auto deformed = [&](std::uint32_t v) {
+    return Vec3(out.positions[3 * v], out.positions[3 * v + 1], out.positions[3 * v + 2]);
+  };
   Deviation d;
   for (std::size_t f = 0; f < out.face_count(); ++f) {
     const std::uint32_t first = out.face_offsets[f], end = out.face_offsets[f + 1];
@@ -66,7 +68,8 @@ Deviation deviation_of_twisted(const Mesh& out) {
     const Vec3 p0 = deformed(out.corner_positions[first]);
     for (std::uint32_t c = first + 1; c + 1 < end; ++c) {
       const Vec3 p1 = deformed(out.corner_positions[c]), p2 = deformed(out.corner_positions[c + 1]);
-      const Vec3 centroid = twist.apply((untwist.apply(p0) + untwist.apply(p1) + untwist.apply(p2)) / 3.0);
+      const Vec3 centroid =
+          twist.apply((untwist.apply(p0) + untwist.apply(p1) + untwist.apply(p2)) / 3.0);
       d.centroids = std::max(d.centroids, (centroid - (p0 + p1 + p2) / 3.0).norm());
     }
   }
@@ -104,7 +107,8 @@ TEST(RefineCliTest, printed_deviation_is_the_deviation_of_the_written_mesh) {
   const double printed = printed_number(r.out, "max deviation: ");
   const double edges = printed_number(r.out, "(edges ");
   const double centroids = printed_number(r.out, ", triangle centroids ");
-  const Deviation d = deviation_of_twisted(parse_mesh(read_text(f.dir / "out.obj"), MeshFormat::obj, "out.obj"));
+  const Deviation d =
+      deviation_of_twisted(parse_mesh(read_text(f.dir / "out.obj"), MeshFormat::obj, "out.obj"));
   EXPECT_NEAR(edges, d.edges, kRebuildError) << r.out;
   EXPECT_NEAR(centroids, d.centroids, kRebuildError) << r.out;
   EXPECT_EQ(printed, std::max(edges, centroids)) << r.out;
@@ -113,8 +117,11 @@ TEST(RefineCliTest, printed_deviation_is_the_deviation_of_the_written_mesh) {
   // Without --refine, --stats measures the input as it is: far above the tolerance.
   const auto unrefined = run_cli(f.args("--stats"));
   ASSERT_EQ(unrefined.exit_code, 0) << unrefined.err;
-  const Deviation u = deviation_of_twisted(parse_mesh(read_text(f.dir / "out.obj"), MeshFormat::obj, "out.obj"));
-  EXPECT_NEAR(printed_number(unrefined.out, "max deviation: "), std::max(u.edges, u.centroids), kRebuildError) << unrefined.out;
+  const Deviation u =
+      deviation_of_twisted(parse_mesh(read_text(f.dir / "out.obj"), MeshFormat::obj, "out.obj"));
+  EXPECT_NEAR(printed_number(unrefined.out, "max deviation: "), std::max(u.edges, u.centroids),
+              kRebuildError)
+      << unrefined.out;
   EXPECT_GT(printed_number(unrefined.out, "max deviation: "), kTolerance) << unrefined.out;
 }
 

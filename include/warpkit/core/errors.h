@@ -25,9 +25,12 @@ class InputError : public std::invalid_argument {
   /// `FILE:LINE: message` (line ≥ 1).
   static InputError at_line(const std::string& file, std::size_t line, const std::string& message);
   /// `FILE: byte OFFSET: message`, for binary formats.
-  static InputError at_byte(const std::string& file, std::size_t offset, const std::string& message);
-  /// `FILE: PATH: message`, PATH a JSON path such as `deformers[1].rate`; an empty path is the root.
-  static InputError at_path(const std::string& file, const std::string& path, const std::string& message);
+  static InputError at_byte(const std::string& file, std::size_t offset,
+                            const std::string& message);
+  /// `FILE: PATH: message`, PATH a JSON path such as `deformers[1].rate`; an empty path is the
+  /// root.
+  static InputError at_path(const std::string& file, const std::string& path,
+                            const std::string& message);
   /// `FILE: message`, when no finer location exists.
   static InputError in_file(const std::string& file, const std::string& message);
 
