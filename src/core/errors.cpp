@@ -1,13 +1,19 @@
 #include "warpkit/core/errors.h"
 
+#include "core/printable_text.h"
+
 namespace warpkit {
 
+// What a file said (tokens, names, JSON keys) reaches the message and the location through here:
+// whatever is not printable UTF-8 is escaped, so the message stays one readable line.
 InputError::InputError(Kind kind, std::string file, std::string location, std::string message)
-    : std::invalid_argument(format(kind, file, location, message)),
+    : std::invalid_argument(format(kind, file, printable_text(location), printable_text(message))),
       kind_(kind),
       file_(std::move(file)),
-      location_(std::move(location)),
-      message_(std::move(message)) {}
+      location_(printable_text(location)),
+      message_(printable_text(message)) {}
+
+LossError::LossError(const std::string& message) : Error(printable_text(message)) {}
 
 std::string InputError::format(Kind kind, const std::string& file, const std::string& location,
                                const std::string& message) {
@@ -24,13 +30,16 @@ std::string InputError::format(Kind kind, const std::string& file, const std::st
   return file + ": " + message;
 }
 
-InputError InputError::at_line(const std::string& file, std::size_t line, const std::string& message) {
+InputError InputError::at_line(const std::string& file, std::size_t line,
+                               const std::string& message) {
   return InputError(Kind::line, file, std::to_string(line), message);
 }
-InputError InputError::at_byte(const std::string& file, std::size_t offset, const std::string& message) {
+InputError InputError::at_byte(const std::string& file, std::size_t offset,
+                               const std::string& message) {
   return InputError(Kind::byte, file, "byte " + std::to_string(offset), message);
 }
-InputError InputError::at_path(const std::string& file, const std::string& path, const std::string& message) {
+InputError InputError::at_path(const std::string& file, const std::string& path,
+                               const std::string& message) {
   return InputError(Kind::path, file, path, message);
 }
 InputError InputError::in_file(const std::string& file, const std::string& message) {

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "core/number_text.h"
+#include "core/printable_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/core/warp.h"
@@ -39,12 +41,6 @@ void store(std::vector<double>& a, std::size_t i, const Vec3& v) {
   a[3 * i] = v.x();
   a[3 * i + 1] = v.y();
   a[3 * i + 2] = v.z();
-}
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
 }
 
 /// Normals n ← cof(J)·n / |cof(J)·n| with J the Jacobian at each using vertex (mesh.h).
@@ -180,7 +176,7 @@ std::string describe(const MeshInfo& info) {
   line("groups", info.groups);
   line("materials", info.materials);
   line("comments", info.comments);
-  for (const std::string& e : info.extra_data) out += "other data: " + e + "\n";
+  for (const std::string& e : info.extra_data) out += "other data: " + printable_text(e) + "\n";
   if (info.vertices == 0) {
     out += "bounding box: none (no vertices)\n";
   } else {
