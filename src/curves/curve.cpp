@@ -7,6 +7,7 @@
 #include "core/number_text.h"
 #include "curves/curve_errors.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/core/geometry.h"
 
 namespace warpkit {
 
@@ -123,13 +124,7 @@ void Curve::build() {
     corners_[k] = count >= p;
   }
   if (closed_ && p == 1) corners_[0] = true;
-  Vec3 lo = points_[0], hi = points_[0];
-  for (const Vec3& q : points_) {
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
-  scale_ = (hi - lo).norm();
-  if (!(scale_ > 0)) scale_ = 1;
+  scale_ = control_point_scale(points_);
 }
 
 std::size_t Curve::span_index(double u, Side side) const {

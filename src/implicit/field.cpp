@@ -630,14 +630,6 @@ Bounds Transform::bounds() const {
 
 // --- WarpedField ---------------------------------------------------------------------------
 
-Mat3 cofactor(const Mat3& j) {
-  Mat3 c;
-  c.col(0) = j.col(1).cross(j.col(2));
-  c.col(1) = j.col(2).cross(j.col(0));
-  c.col(2) = j.col(0).cross(j.col(1));
-  return c;
-}
-
 WarpedField::WarpedField(FieldPtr field, std::shared_ptr<const Warp> warp)
     : field_(std::move(field)), warp_(std::move(warp)) {
   require(field_ != nullptr, "warped field: null field");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "warpkit/core/errors.h"
+#include "warpkit/core/geometry.h"
 
 namespace warpkit::implicit {
 
@@ -530,12 +531,10 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
     std::vector<Mat3> jacobians(static_cast<std::size_t>(n));
     warp->jacobian(ConstPointsView(mesh.positions.data(), n, 3), jacobians.data());
     warp->apply(ConstPointsView(mesh.positions.data(), n, 3), PointsView(mesh.positions.data(), n, 3));
-    for (Eigen::Index i = 0; i < n; ++i) {
-      // Normals transform by the cofactor matrix, n' ∝ det(J)·J⁻ᵀ·n (Barr 1984).
-      const Vec3 nn = cofactor(jacobians[static_cast<std::size_t>(i)]) * mesh.normals.row(i).transpose();
-      const double len = nn.norm();
-      if (len > 0 && std::isfinite(len)) mesh.normals.row(i) = (nn / len).transpose();
-    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      mesh.normals.row(i) =
+          transform_normal(jacobians[static_cast<std::size_t>(i)], mesh.normals.row(i).transpose())
+              .transpose();
     finish_stats(r, warped, start);
     return r;
   }

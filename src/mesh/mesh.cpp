@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "warpkit/core/errors.h"
+#include "warpkit/core/geometry.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/core/warp.h"
 
@@ -15,21 +16,6 @@ namespace {
 
 bool same_bits(const Vec3& a, const Vec3& b) {
   return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
-}
-
-/// n' = cof(J)·n, renormalised (Barr 1984). cof(J) = det(J)·J⁻ᵀ has the columns
-/// (j1×j2, j2×j0, j0×j1), which needs no inverse and stays defined where J is singular.
-/// The identity keeps n's bits; a zero or non-finite result becomes the zero vector.
-Vec3 transform_normal(const Mat3& j, const Vec3& n) {
-  if (j == Mat3::Identity()) return n;
-  Mat3 cof;
-  cof.col(0) = j.col(1).cross(j.col(2));
-  cof.col(1) = j.col(2).cross(j.col(0));
-  cof.col(2) = j.col(0).cross(j.col(1));
-  const Vec3 r = cof * n;
-  const double length = r.norm();
-  if (!(length > 0.0) || !std::isfinite(length)) return Vec3::Zero();
-  return r / length;
 }
 
 Vec3 load(const std::vector<double>& a, std::size_t i) {

@@ -7,6 +7,7 @@
 
 #include "core/number_text.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/core/geometry.h"
 
 namespace warpkit {
 
@@ -238,13 +239,7 @@ void Surface::build() {
   breaks_v_.clear();
   for (std::size_t a = 0; a < spans_u; ++a) breaks_u_.push_back(patches_[a * spans_v].u0);
   for (std::size_t b = 0; b < spans_v; ++b) breaks_v_.push_back(patches_[b].v0);
-  Vec3 lo = points_[0], hi = lo;
-  for (const Vec3& q : points_) {
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
-  scale_ = (hi - lo).norm();
-  if (!(scale_ > 0)) scale_ = 1;
+  scale_ = control_point_scale(points_);
 }
 
 std::size_t Surface::patch_index(double u, double v) const {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "warpkit/core/geometry.h"
+
 namespace warpkit {
 
 namespace {
@@ -58,10 +60,6 @@ PointMatrix warped(const Warp& warp, const PointMatrix& points) {
 
 double max_distance(const PointMatrix& a, const PointMatrix& b) {
   return a.rows() == 0 ? 0.0 : (a - b).rowwise().norm().maxCoeff();
-}
-
-double bbox_diagonal(const PointMatrix& p) {
-  return p.rows() == 0 ? 0.0 : (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
 }
 
 /// Index i of the knot span with knots[i] ≤ u < knots[i+1] (non-empty), degree ≤ i < count;
@@ -222,7 +220,8 @@ Refit refit(const Surface& s, const Warp& warp, const SurfaceDeformOptions& o) {
     const std::vector<double> gu = span_grid(f.knots_u, s.degree_u(), f.count_u, o.check_samples);
     const std::vector<double> gv = span_grid(f.knots_v, s.degree_v(), f.count_v, o.check_samples);
     const PointMatrix exact = warped(warp, sample(s, gu, gv));
-    if (round == 0 && !(tolerance > 0)) tolerance = o.relative_tolerance * bbox_diagonal(exact);
+    if (round == 0 && !(tolerance > 0))
+      tolerance = o.relative_tolerance * bounding_box_diagonal(exact);
     const double deviation = max_distance(sample(r, gu, gv), exact);
     if (deviation <= tolerance) return Refit{std::move(r), round, tolerance, deviation, true};
     const std::size_t spans_u = span_breaks(f.knots_u, s.degree_u(), f.count_u).size() - 1;
@@ -333,15 +332,9 @@ TriangleMesh tessellate_warped(const Surface& surface, const Warp& warp, int n) 
   mesh.positions = std::move(moved);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(count); ++i) {
-    const Mat3& j = jacobians[static_cast<std::size_t>(i)];
-    Mat3 cof;  // det(J)·J⁻ᵀ = [J₁ × J₂ | J₂ × J₀ | J₀ × J₁] (columns), no division
-    cof.col(0) = j.col(1).cross(j.col(2));
-    cof.col(1) = j.col(2).cross(j.col(0));
-    cof.col(2) = j.col(0).cross(j.col(1));
-    const Vec3 normal = cof * mesh.normals.row(i).transpose();
-    const double length = normal.norm();
-    const Vec3 unit = length > 0 ? Vec3(normal / length) : Vec3::Zero();
-    mesh.normals.row(i) = unit.transpose();
+    mesh.normals.row(i) =
+        transform_normal(jacobians[static_cast<std::size_t>(i)], mesh.normals.row(i).transpose())
+            .transpose();
   }
   return mesh;
 }
@@ -408,7 +401,7 @@ SurfaceDeformResult deform_surface(const Surface& surface, const Warp& warp,
   if (!o.measure_deviation) return result;
   const Clock::time_point measure = Clock::now();
   const PointMatrix exact = warped(warp, sample(surface, gu, gv));
-  stats.diagonal = bbox_diagonal(exact);
+  stats.diagonal = bounding_box_diagonal(exact);
   if (result.surface) {
     stats.max_deviation = max_distance(sample(*result.surface, gu, gv), exact);
   } else {

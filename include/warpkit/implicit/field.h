@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "warpkit/core/geometry.h"
 #include "warpkit/core/types.h"
 #include "warpkit/core/warp.h"
 
@@ -287,8 +288,7 @@ class WarpedField final : public Field {
   std::shared_ptr<const Warp> warp_;
 };
 
-/// The cofactor matrix cof(J) = det(J)·J⁻ᵀ (columns j₁×j₂, j₂×j₀, j₀×j₁), defined for singular J
-/// too: normals transform as n' ∝ cof(J)·n (Barr 1984).
-Mat3 cofactor(const Mat3& j);
+/// The cofactor matrix cof(J) = det(J)·J⁻ᵀ; its one home is core/geometry.h.
+using warpkit::cofactor;
 
 }  // namespace warpkit::implicit
