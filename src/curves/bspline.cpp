@@ -91,18 +91,40 @@ std::vector<double> clamped_uniform_knots(std::size_t point_count, int degree) {
 }
 
 std::size_t find_knot_span(const BSpline& s, double u) {
-  const std::size_t p = static_cast<std::size_t>(s.degree);
-  const std::size_t n = s.points.size();
-  u = std::clamp(u, s.domain_begin(), s.domain_end());
-  if (u >= s.knots[n]) {
+  return find_knot_span(s.knots, s.degree, s.points.size(), u);
+}
+
+std::size_t find_knot_span(const std::vector<double>& knots, int degree, std::size_t n, double u) {
+  const std::size_t p = static_cast<std::size_t>(degree);
+  u = std::clamp(u, knots[p], knots[n]);
+  if (u >= knots[n]) {
     std::size_t k = n - 1;
-    while (k > p && !(s.knots[k] < s.knots[k + 1])) --k;
+    while (k > p && !(knots[k] < knots[k + 1])) --k;
     return k;
   }
   // Largest k in [p, n−1] with knots[k] ≤ u.
-  auto it = std::upper_bound(s.knots.begin() + static_cast<long>(p),
-                             s.knots.begin() + static_cast<long>(n), u);
-  return static_cast<std::size_t>(it - s.knots.begin()) - 1;
+  auto it = std::upper_bound(knots.begin() + static_cast<long>(p),
+                             knots.begin() + static_cast<long>(n), u);
+  return static_cast<std::size_t>(it - knots.begin()) - 1;
+}
+
+void basis_functions(const std::vector<double>& knots, int degree, std::size_t span, double u,
+                     double* basis) {
+  const std::size_t p = static_cast<std::size_t>(degree), i = span;
+  std::array<double, max_spline_degree + 1> left{}, right{};
+  basis[0] = 1;
+  for (std::size_t j = 1; j <= p; ++j) {
+    left[j] = u - knots[i + 1 - j];
+    right[j] = knots[i + j] - u;
+    double saved = 0;
+    for (std::size_t k = 0; k < j; ++k) {
+      // right[k+1] + left[j-k] = knots[i+k+1] − knots[i+k+1−j] > 0: the span is not empty.
+      const double t = basis[k] / (right[k + 1] + left[j - k]);
+      basis[k] = saved + right[k + 1] * t;
+      saved = left[j - k] * t;
+    }
+    basis[j] = saved;
+  }
 }
 
 Vec3 de_boor(const BSpline& s, double u) {
@@ -194,35 +216,39 @@ std::vector<BezierSpan> bezier_spans(const BSpline& s) {
   return spans;
 }
 
-void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) {
-  const int p = span.degree;
-  const double h = span.end - span.begin;
-  // Homogeneous derivatives A^(k), w^(k) in local t: forward differences then de Casteljau.
-  std::array<H, max_spline_degree + 1> a{};
-  std::array<H, max_spline_degree + 1> work{};
+void homogeneous_bezier_derivatives(const std::array<double, 4>* control, int p, double t,
+                                    int order, double length, std::array<double, 4>* out) {
+  std::array<double, 4> w[max_spline_degree + 1];
   for (int k = 0; k <= order; ++k) {
     if (k > p) {
-      a[static_cast<std::size_t>(k)] = H::Zero();
+      out[k] = {0, 0, 0, 0};
       continue;
     }
-    for (int i = 0; i <= p; ++i)
-      work[static_cast<std::size_t>(i)] = H(span.control[static_cast<std::size_t>(i)][0],
-                                            span.control[static_cast<std::size_t>(i)][1],
-                                            span.control[static_cast<std::size_t>(i)][2],
-                                            span.control[static_cast<std::size_t>(i)][3]);
+    std::copy(control, control + p + 1, w);
+    // The k-th forward differences, then de Casteljau on them: d^k/dt^k = p!/(p−k)!·Δ^k.
     for (int r = 0; r < k; ++r)
       for (int i = 0; i < p - r; ++i)
-        work[static_cast<std::size_t>(i)] =
-            work[static_cast<std::size_t>(i + 1)] - work[static_cast<std::size_t>(i)];
+        for (std::size_t e = 0; e < 4; ++e) w[i][e] = w[i + 1][e] - w[i][e];
     const int m = p - k;
     for (int r = 1; r <= m; ++r)
       for (int i = 0; i <= m - r; ++i)
-        work[static_cast<std::size_t>(i)] =
-            (1 - t) * work[static_cast<std::size_t>(i)] + t * work[static_cast<std::size_t>(i + 1)];
+        for (std::size_t e = 0; e < 4; ++e) w[i][e] = (1 - t) * w[i][e] + t * w[i + 1][e];
     double factor = 1;
-    for (int i = 0; i < k; ++i) factor *= static_cast<double>(p - i) / h;
-    a[static_cast<std::size_t>(k)] = factor * work[0];
+    for (int i = 0; i < k; ++i) factor *= static_cast<double>(p - i) / length;
+    for (std::size_t e = 0; e < 4; ++e) out[k][e] = factor * w[0][e];
   }
+}
+
+void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) {
+  // Homogeneous derivatives A^(k), w^(k) with respect to u.
+  std::array<std::array<double, 4>, max_spline_degree + 1> h{};
+  homogeneous_bezier_derivatives(span.control.data(), span.degree, t, order, span.end - span.begin,
+                                 h.data());
+  std::array<H, max_spline_degree + 1> a{};
+  for (int k = 0; k <= order; ++k)
+    a[static_cast<std::size_t>(k)] =
+        H(h[static_cast<std::size_t>(k)][0], h[static_cast<std::size_t>(k)][1],
+          h[static_cast<std::size_t>(k)][2], h[static_cast<std::size_t>(k)][3]);
   // Quotient rule (The NURBS Book eq. 4.8): C^(k) = (A^(k) − Σ_{i=1..k} C(k,i) w^(i) C^(k−i)) / w.
   const double w = a[0][3];
   for (int k = 0; k <= order; ++k) {

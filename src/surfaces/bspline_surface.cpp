@@ -19,34 +19,6 @@ namespace {
 
 using H = std::array<double, 4>;
 
-/// Homogeneous derivatives 0..order (≤ 2) of a Bézier curve with control c[0..p] at t, local
-/// parameter.
-void curve_derivatives(const H* c, int p, double t, int order, H* out) {
-  H w[max_spline_degree + 1];
-  for (int k = 0; k <= order; ++k) {
-    if (k > p) {
-      out[k] = H{0, 0, 0, 0};
-      continue;
-    }
-    std::copy(c, c + p + 1, w);
-    for (int r = 0; r < k; ++r)
-      for (int i = 0; i < p - r; ++i)
-        for (int e = 0; e < 4; ++e)
-          w[i][static_cast<std::size_t>(e)] =
-              w[i + 1][static_cast<std::size_t>(e)] - w[i][static_cast<std::size_t>(e)];
-    const int m = p - k;
-    for (int r = 1; r <= m; ++r)
-      for (int i = 0; i <= m - r; ++i)
-        for (int e = 0; e < 4; ++e)
-          w[i][static_cast<std::size_t>(e)] = (1 - t) * w[i][static_cast<std::size_t>(e)] +
-                                              t * w[i + 1][static_cast<std::size_t>(e)];
-    double factor = 1;
-    for (int i = 0; i < k; ++i) factor *= p - i;
-    for (int e = 0; e < 4; ++e)
-      out[k][static_cast<std::size_t>(e)] = factor * w[0][static_cast<std::size_t>(e)];
-  }
-}
-
 /// Validates one direction's knots through the curve validation, reporting at `field`.
 void validate_direction(int degree, std::size_t count, const std::vector<double>& knots,
                         const char* field, const char* degree_field) {
@@ -72,12 +44,13 @@ void patch_derivatives(const BezierPatch& patch, double s, double t, Vec3 d[3][3
   H rows[3][max_spline_degree + 1];
   H tmp[3];
   for (int a = 0; a <= pu; ++a) {
-    curve_derivatives(&patch.control[static_cast<std::size_t>(a * (pv + 1))], pv, t, 2, tmp);
+    homogeneous_bezier_derivatives(&patch.control[static_cast<std::size_t>(a * (pv + 1))], pv, t, 2,
+                                   1.0, tmp);
     for (int l = 0; l <= 2; ++l) rows[l][a] = tmp[l];
   }
   H A[3][3];
   for (int l = 0; l <= 2; ++l) {
-    curve_derivatives(rows[l], pu, s, 2, tmp);
+    homogeneous_bezier_derivatives(rows[l], pu, s, 2, 1.0, tmp);
     for (int k = 0; k <= 2; ++k) A[k][l] = tmp[k];
   }
   const double hu = 1.0 / (patch.u1 - patch.u0), hv = 1.0 / (patch.v1 - patch.v0);

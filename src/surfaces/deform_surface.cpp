@@ -8,6 +8,7 @@
 #include <string>
 
 #include "warpkit/core/geometry.h"
+#include "warpkit/curves/bspline.h"
 
 namespace warpkit {
 
@@ -62,43 +63,17 @@ double max_distance(const PointMatrix& a, const PointMatrix& b) {
   return a.rows() == 0 ? 0.0 : (a - b).rowwise().norm().maxCoeff();
 }
 
-/// Index i of the knot span with knots[i] ≤ u < knots[i+1] (non-empty), degree ≤ i < count;
-/// u at or beyond the domain end gives the last span.
-std::size_t knot_span(const std::vector<double>& knots, int degree, std::size_t count, double u) {
-  const std::size_t p = static_cast<std::size_t>(degree);
-  if (u >= knots[count]) {
-    std::size_t i = count - 1;
-    while (i > p && knots[i] == knots[i + 1]) --i;
-    return i;
-  }
-  const auto it = std::upper_bound(knots.begin() + static_cast<std::ptrdiff_t>(p),
-                                   knots.begin() + static_cast<std::ptrdiff_t>(count), u);
-  return std::max(p, static_cast<std::size_t>(it - knots.begin()) - 1);
-}
-
 /// Rows: the B-spline basis N_{i,p}(params[r]) of all `count` functions (The NURBS Book A2.2).
 Eigen::MatrixXd basis_matrix(const std::vector<double>& knots, int degree, std::size_t count,
                              const std::vector<double>& params) {
   const std::size_t p = static_cast<std::size_t>(degree);
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(params.size()),
                                             static_cast<Eigen::Index>(count));
-  std::vector<double> n(p + 1), left(p + 1), right(p + 1);
+  std::vector<double> n(p + 1);
   for (std::size_t r = 0; r < params.size(); ++r) {
     const double u = params[r];
-    const std::size_t i = knot_span(knots, degree, count, u);
-    n[0] = 1;
-    for (std::size_t j = 1; j <= p; ++j) {
-      left[j] = u - knots[i + 1 - j];
-      right[j] = knots[i + j] - u;
-      double saved = 0;
-      for (std::size_t k = 0; k < j; ++k) {
-        // right[k+1] + left[j-k] = knots[i+k+1] − knots[i+k+1−j] > 0: the span is not empty.
-        const double t = n[k] / (right[k + 1] + left[j - k]);
-        n[k] = saved + right[k + 1] * t;
-        saved = left[j - k] * t;
-      }
-      n[j] = saved;
-    }
+    const std::size_t i = find_knot_span(knots, degree, count, u);
+    basis_functions(knots, degree, i, u, n.data());
     for (std::size_t k = 0; k <= p; ++k)
       m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(i - p + k)) = n[k];
   }

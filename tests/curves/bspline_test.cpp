@@ -63,6 +63,44 @@ TEST(BSplineTest, de_boor_matches_bezier_spans_and_knot_insertion) {
   }
 }
 
+TEST(BSplineTest, basis_functions_sum_to_one_and_evaluate_the_curve_as_de_boor) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int degree = 1; degree <= 5; ++degree) {
+    const BSpline s = random_spline(rng, degree, static_cast<std::size_t>(degree) + 4, false);
+    const std::size_t p = static_cast<std::size_t>(degree);
+    for (int k = 0; k <= 40; ++k) {
+      // Both domain ends, and interior parameters (the double knot among them).
+      const double u = k == 0 ? s.domain_begin() : k == 40 ? s.domain_end() : unit(rng);
+      const std::size_t span = find_knot_span(s.knots, degree, s.points.size(), u);
+      EXPECT_EQ(span, find_knot_span(s, u)) << "degree " << degree << " u " << u;
+      ASSERT_LT(s.knots[span], s.knots[span + 1]) << "empty span, degree " << degree;
+      double basis[max_spline_degree + 1];
+      basis_functions(s.knots, degree, span, u, basis);
+      double sum = 0;
+      Vec3 point = Vec3::Zero();
+      for (std::size_t i = 0; i <= p; ++i) {
+        EXPECT_GE(basis[i], 0.0) << "degree " << degree << " u " << u << " i " << i;
+        sum += basis[i];
+        point += basis[i] * s.points[span - p + i];
+      }
+      EXPECT_NEAR(sum, 1.0, kEvalTol) << "degree " << degree << " u " << u;
+      EXPECT_NEAR((point - de_boor(s, u)).norm(), 0.0, kEvalTol)
+          << "degree " << degree << " u " << u;
+    }
+  }
+}
+
+TEST(BSplineTest, knot_span_clamps_to_the_domain_and_skips_empty_spans) {
+  // Degree 2, domain [0, 3], an interior double knot at 1: spans 2 ([0, 1)), 4 ([1, 3)).
+  const std::vector<double> knots = {0, 0, 0, 1, 1, 3, 3, 3};
+  EXPECT_EQ(find_knot_span(knots, 2, 5, -1.0), 2u);
+  EXPECT_EQ(find_knot_span(knots, 2, 5, 0.5), 2u);
+  EXPECT_EQ(find_knot_span(knots, 2, 5, 1.0), 4u);
+  EXPECT_EQ(find_knot_span(knots, 2, 5, 3.0), 4u);
+  EXPECT_EQ(find_knot_span(knots, 2, 5, 7.0), 4u);
+}
+
 TEST(BSplineTest, bezier_matches_power_basis) {
   // C(t) = Σ_k a_k t^k with a_k = C(n,k) Σ_{i≤k} (−1)^{k−i} C(k,i) P_i.
   std::mt19937 rng(3);

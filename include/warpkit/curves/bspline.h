@@ -45,6 +45,17 @@ std::vector<double> clamped_uniform_knots(std::size_t point_count, int degree);
 /// knots[k] < knots[k+1]; u is clamped to the domain, and u = domain end gives the last span.
 std::size_t find_knot_span(const BSpline& spline, double u);
 
+/// find_knot_span on a bare knot vector (one direction of a surface): `knots` holds
+/// count + degree + 1 non-decreasing values with a non-empty domain [knots[degree], knots[count]].
+std::size_t find_knot_span(const std::vector<double>& knots, int degree, std::size_t count,
+                           double u);
+
+/// The degree + 1 B-spline basis functions that can be non-zero on knot span `span`,
+/// N_{span−p+k, p}(u) in basis[k] for k = 0..p (The NURBS Book A2.2; they sum to 1).
+/// \pre span from find_knot_span(knots, degree, count, u); basis holds degree + 1 values.
+void basis_functions(const std::vector<double>& knots, int degree, std::size_t span, double u,
+                     double* basis);
+
 /// The curve point at u by de Boor's algorithm on homogeneous points (The NURBS Book A4.1);
 /// u is clamped to the domain. The reference evaluation, independent of bezier_spans().
 Vec3 de_boor(const BSpline& spline, double u);
@@ -71,6 +82,14 @@ struct BezierSpan {
 /// Computed by blossoming (each Bézier point is the blossom at (begin^(p−i), end^i)), which
 /// is knot insertion to full multiplicity without building the intermediate splines.
 std::vector<BezierSpan> bezier_spans(const BSpline& spline);
+
+/// Derivatives 0..order (order ≤ max_spline_degree) of the homogeneous Bézier curve with control
+/// points control[0..degree] (w·x, w·y, w·z, w) at t ∈ [0, 1], with respect to u = t·length (so
+/// length = 1 gives derivatives in t): forward differences, then de Casteljau on the differences
+/// (The NURBS Book eq. 1.9, A1.5). out has order + 1 entries; orders above the degree are zero.
+/// The one de Casteljau evaluation behind curve and surface derivatives.
+void homogeneous_bezier_derivatives(const std::array<double, 4>* control, int degree, double t,
+                                    int order, double length, std::array<double, 4>* out);
 
 /// Derivatives 0..order (order ≤ max_spline_degree) of a Bézier span at local t ∈ [0,1], with
 /// respect to the spline parameter u = begin + t·(end − begin); rational spans by the quotient rule
