@@ -241,21 +241,34 @@ TriangleMesh cylinder(const CylinderOptions& options) {
   return mesh;
 }
 
-PointMatrix vertex_normals(const TriangleMesh& mesh) {
+FaceNormals face_normals(const TriangleMesh& mesh) {
   const auto& p = mesh.positions;
-  PointMatrix normals = PointMatrix::Zero(p.rows(), 3);
-  for (const Triangle& t : mesh.triangles) {
+  FaceNormals faces;
+  faces.normals.resize(mesh.triangles.size());
+  faces.angles.resize(mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
     const Vec3 x[3] = {p.row(t[0]).transpose(), p.row(t[1]).transpose(), p.row(t[2]).transpose()};
     const Vec3 cross = (x[1] - x[0]).cross(x[2] - x[0]);
     const double twice_area = cross.norm();
-    if (!(twice_area > 0.0)) continue;  // degenerate: no direction to contribute
-    const Vec3 unit = cross / twice_area;
+    faces.normals[f] = twice_area > 0.0 ? Vec3(cross / twice_area) : Vec3::Zero();
     for (int c = 0; c < 3; ++c) {
       const Vec3 e1 = x[(c + 1) % 3] - x[c], e2 = x[(c + 2) % 3] - x[c];
       // Interior angle at corner c; atan2 stays accurate for angles near 0 and π.
-      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
-      normals.row(t[c]) += angle * unit.transpose();
+      faces.angles[f][static_cast<std::size_t>(c)] = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
     }
+  }
+  return faces;
+}
+
+PointMatrix vertex_normals(const TriangleMesh& mesh) {
+  const FaceNormals faces = face_normals(mesh);
+  PointMatrix normals = PointMatrix::Zero(mesh.positions.rows(), 3);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Vec3& unit = faces.normals[f];
+    if (unit == Vec3::Zero()) continue;  // degenerate: no direction to contribute
+    for (std::size_t c = 0; c < 3; ++c)
+      normals.row(mesh.triangles[f][c]) += faces.angles[f][c] * unit.transpose();
   }
   for (Eigen::Index v = 0; v < normals.rows(); ++v) {
     const double length = normals.row(v).norm();

@@ -390,23 +390,12 @@ GlMesh gl_mesh(const TriangleMesh& mesh, const Vec3& origin) {
 GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crease_angle) {
   check_indices(mesh);
   const std::size_t count = mesh.vertex_count(), triangles = mesh.triangles.size();
-  std::vector<Vec3> face(triangles);
-  std::vector<std::array<double, 3>> angle(triangles);
+  const FaceNormals faces = face_normals(mesh);
+  const std::vector<Vec3>& face = faces.normals;
+  const std::vector<std::array<double, 3>>& angle = faces.angles;
   std::vector<std::size_t> start(count + 1, 0);
-  for (std::size_t t = 0; t < triangles; ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Vec3 x[3] = {mesh.positions.row(tri[0]).transpose(),
-                       mesh.positions.row(tri[1]).transpose(),
-                       mesh.positions.row(tri[2]).transpose()};
-    const Vec3 cross = (x[1] - x[0]).cross(x[2] - x[0]);
-    const double length = cross.norm();
-    face[t] = length > 0.0 ? Vec3(cross / length) : Vec3::Zero();
-    for (int c = 0; c < 3; ++c) {
-      const Vec3 e1 = x[(c + 1) % 3] - x[c], e2 = x[(c + 2) % 3] - x[c];
-      angle[t][c] = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
-      ++start[tri[c] + 1];
-    }
-  }
+  for (const auto& tri : mesh.triangles)
+    for (int c = 0; c < 3; ++c) ++start[tri[c] + 1];
   for (std::size_t v = 0; v < count; ++v) start[v + 1] += start[v];
   // incident[start[v] .. start[v+1]) = (triangle, corner) pairs around vertex v.
   std::vector<std::pair<std::size_t, int>> incident(start[count]);

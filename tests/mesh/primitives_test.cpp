@@ -212,5 +212,24 @@ TEST(PrimitivesTest, bad_options_are_rejected) {
   EXPECT_THROW(cylinder(tube), std::invalid_argument);
 }
 
+TEST(PrimitivesTest, face_normals_give_unit_normals_and_corner_angles) {
+  TriangleMesh mesh;
+  mesh.positions.resize(5, 3);
+  mesh.positions << 0, 0, 0, 2, 0, 0, 0, 2, 0, 1, 0, 0, 3, 0, 0;
+  mesh.triangles = {{0, 1, 2}, {0, 3, 1}};  // a right isosceles triangle and a degenerate one
+  const FaceNormals faces = face_normals(mesh);
+  ASSERT_EQ(faces.normals.size(), 2u);
+  EXPECT_EQ(faces.normals[0], Vec3::UnitZ());
+  EXPECT_NEAR(faces.angles[0][0], kPi / 2, kUnitTolerance);
+  EXPECT_NEAR(faces.angles[0][1], kPi / 4, kUnitTolerance);
+  EXPECT_NEAR(faces.angles[0][2], kPi / 4, kUnitTolerance);
+  EXPECT_EQ(faces.normals[1], Vec3::Zero());
+  // The angle-weighted sum: the degenerate triangle contributes nothing, vertex 3 has no normal.
+  const PointMatrix normals = vertex_normals(mesh);
+  for (Eigen::Index v : {0, 1, 2})
+    EXPECT_EQ(Vec3(normals.row(v).transpose()), Vec3::UnitZ()) << "vertex " << v;
+  EXPECT_EQ(Vec3(normals.row(3).transpose()), Vec3::Zero());
+}
+
 }  // namespace
 }  // namespace warpkit

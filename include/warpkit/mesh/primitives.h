@@ -7,6 +7,9 @@
 /// subdivided along their length because a warp moves vertices only: a twisted or bent bar
 /// needs many vertices along its axis to look twisted or bent (\cite barr1984global).
 
+#include <array>
+#include <vector>
+
 #include "warpkit/core/types.h"
 #include "warpkit/mesh/triangle_mesh.h"
 
@@ -63,5 +66,17 @@ TriangleMesh cylinder(const CylinderOptions& options);
 /// normals after a warp moved the positions, or for meshes read without normals. A vertex no
 /// triangle uses, or whose triangles are all degenerate, gets the zero vector.
 PointMatrix vertex_normals(const TriangleMesh& mesh);
+
+/// What angle-weighted normals are made of, per triangle of a mesh.
+struct FaceNormals {
+  std::vector<Vec3> normals;                  ///< unit normal (zero for a degenerate triangle)
+  std::vector<std::array<double, 3>> angles;  ///< interior angle at each corner, radians
+};
+
+/// Unit normals and corner angles of every triangle of `mesh`: vertex_normals sums
+/// angle × normal over the triangles around a vertex (Thürmer & Wüthrich 1998); the renderer's
+/// creased normals sum it over those that meet at no more than the crease angle.
+/// \pre the triangle indices are < mesh.vertex_count().
+FaceNormals face_normals(const TriangleMesh& mesh);
 
 }  // namespace warpkit
