@@ -10,7 +10,9 @@
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/io/mesh_io.h"
+#include "warpkit/io/object_kind.h"
 #include "warpkit/io/rig.h"
+#include "warpkit/mesh/domain_check.h"
 #include "warpkit/mesh/mesh.h"
 
 namespace warpkit::cli {
@@ -25,36 +27,18 @@ struct DeformArgs {
 
 }  // namespace
 
-void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::string& rig_path,
-                      const GlobalOptions& global) {
-  const auto at = [&](std::size_t count, std::size_t first) {
-    std::string text = " at " + std::to_string(count) + " of " +
-                       std::to_string(checked.points.rows()) + " " + checked.plural + " of " +
-                       checked.source;
-    if (!checked.singular.empty())
-      text += " (first: " + checked.singular + " " + std::to_string(first + 1) + ")";
-    return text;
-  };
-  const std::vector<StageReport> reports = checked.binding
-                                               ? check_domain_stages(rig, *checked.binding)
-                                               : rig.check_domain_stages(checked.points);
-  for (const StageReport& s : reports) {
-    const std::string where = "deformers[" + std::to_string(s.stage) + "]";
-    if (s.report.invalid)
-      throw InputError::at_path(rig_path, where,
-                                s.report.what + at(s.report.invalid, s.report.first));
-    if (s.report.folded)
-      warn(global,
-           rig_path + ": " + where + ": " + s.report.what + at(s.report.folded, s.report.first));
+void check_rig_domain(const std::vector<DomainFinding>& findings, const PointSetName& points,
+                      const std::string& rig_path, const GlobalOptions& global) {
+  for (const DomainFinding& f : findings) {
+    if (f.invalid) throw InputError::at_path(rig_path, f.path(), describe(f, points));
+    warn(global, rig_path + ": " + f.path() + ": " + describe(f, points));
   }
 }
 
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global, RigBinding* binding) {
-  check_rig_domain(rig,
-                   {points_view(mesh.positions.data(), mesh.vertex_count()), "vertices", "vertex",
-                    mesh.source_name, binding},
-                   rig_path, global);
+  check_rig_domain(binding ? check_domain(rig, *binding) : check_domain(rig, mesh),
+                   {"vertices", "vertex", mesh.source_name}, rig_path, global);
 }
 
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs) {
@@ -85,7 +69,7 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   add_refine_options(cmd, *refine);  // after --stats, which it shares
   cmd->callback([args, refine, &global]() {
     refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
-    if (is_surface_file(args->input)) {
+    if (is_json_path(args->input)) {
       refuse_refine_options(*refine);
       return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats,
                                  global);

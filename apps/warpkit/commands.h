@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "warpkit/core/types.h"
+#include "warpkit/mesh/domain_check.h"
 
 namespace warpkit {
 class Rig;
@@ -36,21 +37,11 @@ void add_render_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit demo [DIR]` (cmd_demo.cpp): the built-in demo pictures, meshes and rigs (make run).
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
 
-/// The points a rig is checked on, as messages name them:
-/// "<count> <plural> of <source>[ (first: <singular> K)]" (K 1-based; omitted when singular is empty).
-struct CheckedPoints {
-  ConstPointsView points;
-  std::string plural;    ///< "vertices", "control points", "surface samples"
-  std::string singular;  ///< "vertex", or "" when indices mean nothing to the user
-  std::string source;    ///< "mesh.obj", "surf.json surfaces[0]"
-  /// The rig's binding to `points`, if the caller made one: checking then binds nothing.
-  RigBinding* binding = nullptr;
-};
-
-/// What every command checks before deforming (cmd_deform.cpp): InputError naming the rig file
-/// and `deformers[i]` where a stage is undefined on the points, a warning where it folds.
-void check_rig_domain(const Rig& rig, const CheckedPoints& checked, const std::string& rig_path,
-                      const GlobalOptions& global);
+/// What every command does with a rig's domain check (cmd_deform.cpp, mesh/domain_check.h):
+/// InputError naming the rig file and `deformers[i]` at the first stage undefined on the points,
+/// a warning line for each stage before it that folds them.
+void check_rig_domain(const std::vector<DomainFinding>& findings, const PointSetName& points,
+                      const std::string& rig_path, const GlobalOptions& global);
 /// check_rig_domain on a mesh's vertices (through `binding`, bind(rig, vertices), if given).
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global, RigBinding* binding = nullptr);

@@ -2,12 +2,13 @@
 #include "deform_surfaces.h"
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cstdio>
 
 #include "warpkit/core/errors.h"
+#include "warpkit/io/mesh_conversion.h"
 #include "warpkit/io/mesh_io.h"
+#include "warpkit/io/object_kind.h"
 #include "warpkit/io/rig.h"
 #include "warpkit/io/surface_file.h"
 #include "warpkit/mesh/mesh.h"
@@ -36,25 +37,11 @@ void check_surface_domain(const Rig& rig, const Surface& surface, std::size_t in
   } else {
     points = sample_grid(surface, intervals);
   }
-  check_rig_domain(rig,
-                   {points_view(static_cast<const double*>(points.data()), static_cast<std::size_t>(points.rows())),
-                    mode == SurfaceMode::control ? "control points" : "surface samples", "",
+  check_rig_domain(check_domain(rig, points_view(static_cast<const double*>(points.data()),
+                                                 static_cast<std::size_t>(points.rows()))),
+                   {mode == SurfaceMode::control ? "control points" : "surface samples", "",
                     input + " surfaces[" + std::to_string(index) + "]"},
                    rig_path, global);
-}
-
-void append(TriangleMesh& all, const TriangleMesh& part) {
-  const Eigen::Index base = all.positions.rows(), n = part.positions.rows();
-  all.positions.conservativeResize(base + n, 3);
-  all.positions.bottomRows(n) = part.positions;
-  all.normals.conservativeResize(base + n, 3);
-  all.normals.bottomRows(n) = part.normals;
-  all.uvs.conservativeResize(base + n, 2);
-  all.uvs.bottomRows(n) = part.uvs;
-  for (const auto& t : part.triangles)
-    all.triangles.push_back({t[0] + static_cast<std::uint32_t>(base),
-                             t[1] + static_cast<std::uint32_t>(base),
-                             t[2] + static_cast<std::uint32_t>(base)});
 }
 
 void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args) {
@@ -80,14 +67,6 @@ void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args) {
                                        ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
 }
 
-bool is_surface_file(const std::string& path) {
-  if (path.size() < 5) return false;
-  std::string ext = path.substr(path.size() - 5);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".json";
-}
-
 void refuse_surface_options(const SurfaceDeformArgs& args) {
   for (const CLI::Option* o : {args.mode_option, args.tessellate_option, args.tolerance_option,
                                args.max_control_points_option})
@@ -99,7 +78,7 @@ void refuse_surface_options(const SurfaceDeformArgs& args) {
 void deform_surface_file(const std::string& rig_path, const std::string& input,
                          const std::string& output, const SurfaceDeformArgs& args, bool stats,
                          const GlobalOptions& global) {
-  const bool surface_out = is_surface_file(output);
+  const bool surface_out = is_json_path(output);
   const std::string mode_name = !args.mode.empty() ? args.mode : surface_out ? "refit" : "exact";
   const SurfaceMode mode = mode_of(mode_name);
   if (mode == SurfaceMode::exact && surface_out)
@@ -167,10 +146,7 @@ void deform_surface_file(const std::string& rig_path, const std::string& input,
   if (surface_out) {
     write_surfaces(deformed, output);
   } else {
-    // OBJ and PLY hold the tessellation's UVs and normals, OFF its normals, STL neither.
-    const MeshFormat format = format_from_path(output);
-    if (format == MeshFormat::off || format == MeshFormat::stl) mesh.uvs.resize(0, 2);
-    if (format == MeshFormat::stl) mesh.normals.resize(0, 3);
+    drop_unsupported_attributes(mesh, format_from_path(output));
     write_mesh(mesh_from_triangles(mesh), output);
   }
   if (!stats) return;

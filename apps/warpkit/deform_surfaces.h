@@ -24,9 +24,6 @@ struct SurfaceDeformArgs {
 /// Registers --mode, --tessellate, --tolerance and --max-control-points on the deform command.
 void add_surface_deform_options(CLI::App& cmd, SurfaceDeformArgs& args);
 
-/// Whether a path names a surface file (ends in .json, any case).
-bool is_surface_file(const std::string& path);
-
 /// \throw CLI::ValidationError (usage, exit 2) if a surface-only option was given.
 void refuse_surface_options(const SurfaceDeformArgs& args);
 
@@ -36,9 +33,6 @@ void refuse_surface_options(const SurfaceDeformArgs& args);
 void check_surface_domain(const Rig& rig, const Surface& surface, std::size_t index,
                           SurfaceMode mode, int intervals, const std::string& rig_path,
                           const std::string& input, const GlobalOptions& global);
-
-/// Appends `part`'s vertices (positions, normals, uvs) and triangles to `all`.
-void append(TriangleMesh& all, const TriangleMesh& part);
 
 /// Reads the rig and the surfaces, checks the rig's domain, deforms every surface, writes OUT
 /// (surfaces for .json, else the tessellation) atomically and prints --stats on stdout.

@@ -1,7 +1,6 @@
 #if WARPKIT_HAS_RENDER
 #include "picture.h"
 
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
 
@@ -10,6 +9,7 @@
 #include "warpkit/implicit/polygonize.h"
 #include "warpkit/io/atomic_file.h"
 #include "warpkit/io/mesh_io.h"
+#include "warpkit/io/object_kind.h"
 #include "warpkit/io/scene_json.h"
 #include "warpkit/io/surface_file.h"
 #include "warpkit/mesh/mesh.h"
@@ -23,43 +23,6 @@ constexpr std::size_t kLongDeform = 200000;
 
 /// Quads per patch side of a parametric surface's tessellation: smooth shading at picture sizes.
 constexpr int kSurfaceTessellation = 24;
-
-/// Finds whether a JSON text's top-level object has a "field" key (an implicit scene) without
-/// building the document: a SAX pass that stops at the first top-level key named "field".
-/// Malformed text answers false; the surface reader then reports the error with its line.
-class TopLevelFieldKey final : public nlohmann::json_sax<nlohmann::json> {
- public:
-  bool found = false;
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override { return ++depth_ <= json_depth_limit; }
-  bool key(string_t& name) override {
-    if (depth_ == 1 && name == "field") found = true;
-    return !found;  // stop as soon as it is known
-  }
-  bool end_object() override { return --depth_, true; }
-  bool start_array(std::size_t) override { return ++depth_ <= json_depth_limit; }
-  bool end_array() override { return --depth_, true; }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
-    return false;
-  }
-
- private:
-  /// Deeper documents are left to the readers, which refuse them with a message.
-  static constexpr int json_depth_limit = 64;
-  int depth_ = 0;
-};
-
-bool is_implicit_scene(const std::string& text) {
-  TopLevelFieldKey sax;
-  nlohmann::json::sax_parse(text, &sax);
-  return sax.found;
-}
 
 TriangleMesh polygonize_scene(const Scene& scene, const std::shared_ptr<const Rig>& rig,
                               int resolution, ProgressPrinter& progress) {
@@ -98,9 +61,9 @@ PictureObject load_picture_object(const Rig& rig, const std::string& rig_path,
                                   const std::string& input, int resolution, bool with_undeformed,
                                   const GlobalOptions& global, ProgressPrinter& progress) {
   PictureObject object;
-  if (is_surface_file(input)) {  // any .json: an implicit scene or a parametric-surface file
+  if (is_json_path(input)) {  // any .json: an implicit scene or a parametric-surface file
     const std::string text = read_file(input);
-    if (is_implicit_scene(text)) {
+    if (json_object_kind(text) == ObjectKind::scene) {
       const Scene scene = parse_scene(text, input);
       const auto shared = std::make_shared<const Rig>(rig);
       object.deformed = polygonize_scene(scene, shared, resolution, progress);

@@ -73,32 +73,33 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
     return;
   }
   RefineOptions options;
-  options.tolerance = args.tolerance;
-  if (relative) {
-    const MeshInfo info = mesh_info(mesh);
-    const double diagonal = (info.bbox_max - info.bbox_min).norm();
-    if (!(diagonal > 0.0) || !std::isfinite(diagonal))
-      throw InputError::in_file(
-          mesh.source_name,
-          "--refine-rel needs a mesh with a bounding box of non-zero size; use --refine TOL");
-    options.tolerance = args.relative * diagonal;
+  if (relative)
+    options.relative_tolerance = args.relative;
+  else
+    options.tolerance = args.tolerance;
+  RefineStats s;
+  try {
+    s = refine_for_warp(mesh, warp, options);
+  } catch (const InputError&) {  // refine_for_warp's only InputError: a zero-size bounding box
+    throw InputError::in_file(
+        mesh.source_name,
+        "--refine-rel needs a mesh with a bounding box of non-zero size; use --refine TOL");
   }
-  const RefineStats s = refine_for_warp(mesh, warp, options);
   if (stats) {
-    std::cout << "tolerance: " << number(options.tolerance)
-              << "\nadded vertices: " << s.added_vertices << "\nsplit edges: " << s.split_edges
-              << "\nrefined faces: " << s.triangulated_faces << " (faces " << s.faces_before
-              << " -> " << s.faces_after << ")\nmax deviation: " << number(s.max_deviation)
-              << " (edges " << number(s.max_edge_deviation) << ", triangle centroids "
+    std::cout << "tolerance: " << number(s.tolerance) << "\nadded vertices: " << s.added_vertices
+              << "\nsplit edges: " << s.split_edges << "\nrefined faces: " << s.triangulated_faces
+              << " (faces " << s.faces_before << " -> " << s.faces_after
+              << ")\nmax deviation: " << number(s.max_deviation) << " (edges "
+              << number(s.max_edge_deviation) << ", triangle centroids "
               << number(s.max_centroid_deviation) << ")\n";
   }
   if (s.depth_limited)
     warn(global, mesh.source_name + ": refinement stopped at its depth limit; max deviation " +
-                     number(s.max_deviation) + " > tolerance " + number(options.tolerance));
+                     number(s.max_deviation) + " > tolerance " + number(s.tolerance));
   if (!global.quiet)
     std::cerr << "warpkit: refine " << mesh.source_name << ": " << s.added_vertices
               << " vertices added, max deviation " << number(s.max_deviation) << " (tolerance "
-              << number(options.tolerance) << ")\n";
+              << number(s.tolerance) << ")\n";
 }
 
 }  // namespace warpkit::cli

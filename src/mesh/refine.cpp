@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "warpkit/core/errors.h"
+#include "warpkit/core/geometry.h"
 #include "warpkit/core/warp.h"
 
 namespace warpkit {
@@ -521,9 +522,29 @@ class Refiner {
 
 }  // namespace
 
-RefineStats refine_for_warp(Mesh& mesh, const Warp& warp, const RefineOptions& options) {
-  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
-    throw std::invalid_argument("refinement tolerance must be positive and finite");
+double refine_tolerance(const Mesh& mesh, const RefineOptions& options) {
+  if (options.relative_tolerance == 0.0) {
+    if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
+      throw std::invalid_argument("refinement tolerance must be positive and finite");
+    return options.tolerance;
+  }
+  if (options.tolerance != 0.0)
+    throw std::invalid_argument("refinement takes tolerance or relative_tolerance, not both");
+  if (!(options.relative_tolerance > 0.0) || !std::isfinite(options.relative_tolerance))
+    throw std::invalid_argument("refinement relative_tolerance must be positive and finite");
+  const double diagonal =
+      bounding_box_diagonal(points_view(mesh.positions.data(), mesh.vertex_count()));
+  if (!(diagonal > 0.0) || !std::isfinite(diagonal))
+    throw InputError::in_file(mesh.source_name.empty() ? std::string("<mesh>") : mesh.source_name,
+                              "a relative tolerance needs a mesh with a bounding box of non-zero "
+                              "size; give an absolute tolerance");
+  return options.relative_tolerance * diagonal;
+}
+
+RefineStats refine_for_warp(Mesh& mesh, const Warp& warp, const RefineOptions& given) {
+  RefineOptions options = given;
+  options.tolerance = refine_tolerance(mesh, given);
+  options.relative_tolerance = 0.0;
   if (options.max_depth < 0) throw std::invalid_argument("refinement max_depth must be >= 0");
   if (mesh.colored_vertices > 0)
     throw Error(
@@ -531,6 +552,7 @@ RefineStats refine_for_warp(Mesh& mesh, const Warp& warp, const RefineOptions& o
         ": it has vertex colours, which warpkit does not hold in memory and so cannot interpolate");
   Mesh refined = mesh;
   RefineStats stats = Refiner(mesh, warp, options).run(refined);
+  stats.tolerance = options.tolerance;
   // Every change adds a vertex or a face.
   if (stats.added_vertices > 0 || stats.faces_after != stats.faces_before)
     mesh = std::move(refined);

@@ -10,6 +10,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "error_of.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/core/warp.h"
@@ -289,6 +290,39 @@ TEST(RefineTest, refuses_bad_tolerances_colours_and_too_many_vertices) {
               "cannot refine c.obj: it has vertex colours, which warpkit does not hold in memory "
               "and so cannot interpolate");
   }
+}
+
+TEST(RefineTest, relative_tolerance_is_a_fraction_of_the_bounding_box_diagonal) {
+  const Mesh mesh = coarse_sphere();
+  const Rig rig = bend_and_twist();
+  RefineOptions relative;
+  relative.relative_tolerance = 1e-3;
+  const double diagonal = (mesh_info(mesh).bbox_max - mesh_info(mesh).bbox_min).norm();
+  EXPECT_EQ(refine_tolerance(mesh, relative), 1e-3 * diagonal);
+  RefineOptions absolute;
+  absolute.tolerance = 1e-3 * diagonal;
+  // The same refinement as the absolute tolerance it stands for.
+  Mesh a = mesh, b = mesh;
+  const RefineStats sa = refine_for_warp(a, rig, relative), sb = refine_for_warp(b, rig, absolute);
+  EXPECT_EQ(sa.tolerance, absolute.tolerance);
+  EXPECT_EQ(sa.added_vertices, sb.added_vertices);
+  EXPECT_EQ(a.positions, b.positions);
+
+  RefineOptions both = relative;
+  both.tolerance = 1.0;
+  EXPECT_THROW(refine_tolerance(mesh, both), std::invalid_argument);
+  RefineOptions negative;
+  negative.relative_tolerance = -1.0;
+  EXPECT_THROW(refine_tolerance(mesh, negative), std::invalid_argument);
+  const Mesh point = parse_mesh("v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n", MeshFormat::obj, "p.obj");
+  EXPECT_EQ(
+      test::error_of([&] { refine_tolerance(point, relative); }),
+      "p.obj: a relative tolerance needs a mesh with a bounding box of non-zero size; give an "
+      "absolute tolerance");
+  EXPECT_EQ(
+      test::error_of([&] { refine_tolerance(Mesh(), relative); }),
+      "<mesh>: a relative tolerance needs a mesh with a bounding box of non-zero size; give an "
+      "absolute tolerance");
 }
 
 }  // namespace

@@ -15,6 +15,9 @@ class Warp;
 
 struct RefineOptions {
   double tolerance = 0.0;  ///< TOL, model units (of the deformed space), > 0 and finite
+  /// T: when > 0 (tolerance then left 0), TOL = T × the diagonal of the mesh's bounding box,
+  /// a fraction (the CLI's --refine-rel).
+  double relative_tolerance = 0.0;
   /// Rounds of splitting (each halves the edges it splits). When reached, refinement stops with
   /// the deviations left and the stats say so (depth_limited).
   int max_depth = 16;
@@ -23,6 +26,7 @@ struct RefineOptions {
 };
 
 struct RefineStats {
+  double tolerance = 0.0;              ///< the TOL refined to, model units (refine_tolerance)
   std::size_t added_vertices = 0;      ///< new vertices, appended after the original ones
   std::size_t split_edges = 0;         ///< edges split at their midpoint (all rounds)
   std::size_t triangulated_faces = 0;  ///< original faces replaced by several faces
@@ -60,12 +64,20 @@ struct RefineStats {
 /// mesh again keeps naming the file's faces). When nothing needs
 /// refining the mesh is left untouched (face_origin stays empty).
 /// \pre mesh indices valid (as read_mesh leaves them).
-/// \throw std::invalid_argument if options.tolerance is not > 0 and finite or max_depth < 0;
-///        Error if the mesh has vertex colours (not held in memory, so they cannot be
-///        interpolated) or if refinement would add more than options.max_added_vertices; in
-///        both cases the mesh is left unchanged.
+/// \throw std::invalid_argument and InputError as refine_tolerance, std::invalid_argument if
+///        max_depth < 0; Error if the mesh has vertex colours (not held in memory, so they cannot
+///        be interpolated) or if refinement would add more than options.max_added_vertices; in
+///        every case the mesh is left unchanged.
 /// \cite barr1984global (vertex-only deformation loses the surface where the warp bends).
 RefineStats refine_for_warp(Mesh& mesh, const Warp& warp, const RefineOptions& options);
+
+/// The TOL refine_for_warp refines `mesh` to: options.tolerance, or options.relative_tolerance
+/// × the diagonal of the mesh's bounding box.
+/// \throw std::invalid_argument unless exactly one of tolerance and relative_tolerance is given,
+///        > 0 and finite; InputError (the mesh's source_name, or "<mesh>") when
+///        relative_tolerance is given and the bounding box has zero size (no vertices, or all at
+///        one point).
+double refine_tolerance(const Mesh& mesh, const RefineOptions& options);
 
 /// The deviation measure of RefineStats on `mesh` (undeformed) for `warp`, without refining:
 /// fills max_deviation, max_edge_deviation and max_centroid_deviation only.

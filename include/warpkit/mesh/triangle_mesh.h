@@ -20,4 +20,10 @@ struct TriangleMesh {
   std::size_t vertex_count() const { return static_cast<std::size_t>(positions.rows()); }
 };
 
+/// Appends `part`'s vertices and triangles to `all` (its triangle indices shifted past `all`'s
+/// vertices): several tessellated surfaces become one mesh. Normals and uvs are kept where both
+/// meshes have one per vertex (an empty `all` has whatever `part` has) and dropped (0 rows)
+/// otherwise.
+void append(TriangleMesh& all, const TriangleMesh& part);
+
 }  // namespace warpkit
