@@ -8,6 +8,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "warpkit/core/errors.h"
+
 namespace warpkit::implicit {
 
 namespace {
@@ -38,8 +40,12 @@ void loop_gradients(ConstPointsView points, double* values, PointsView gradients
   }
 }
 
+/// `message` is "node: what is wrong"; thrown as the library's constructor error (docs/errors.md),
+/// InputError with the file "<node>": `<sphere>: radius must be > 0`.
 void require(bool condition, const std::string& message) {
-  if (!condition) throw std::invalid_argument(message);
+  if (condition) return;
+  const std::size_t colon = message.find(": ");
+  throw InputError::in_file("<" + message.substr(0, colon) + ">", message.substr(colon + 2));
 }
 
 Vec3 unit_axis(const Vec3& axis, const char* node) {

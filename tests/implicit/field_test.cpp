@@ -7,6 +7,7 @@
 #include <random>
 
 #include "implicit/test_warps.h"
+#include "warpkit/core/errors.h"
 
 namespace warpkit::implicit {
 namespace {
@@ -301,6 +302,14 @@ TEST(FieldTest, cofactor_is_det_times_inverse_transpose) {
 
 TEST(FieldTest, constructors_reject_bad_parameters) {
   EXPECT_THROW(Sphere(Vec3::Zero(), 0.0), std::invalid_argument);
+  // The library's constructor error: InputError naming the node as its file (docs/errors.md).
+  try {
+    Sphere(Vec3::Zero(), -1.0);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "<sphere>: radius must be > 0");
+  }
+  EXPECT_THROW(Torus(Vec3::Zero(), Vec3::Zero(), 1, 0.2), InputError);
   EXPECT_THROW(Ellipsoid(Vec3::Zero(), Vec3(1, 0, 1)), std::invalid_argument);
   EXPECT_THROW(Box(Vec3::Zero(), Vec3(1, 1, 1), 0.6), std::invalid_argument);
   EXPECT_THROW(Torus(Vec3::Zero(), Vec3::Zero(), 1, 0.2), std::invalid_argument);
