@@ -8,6 +8,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "warpkit/core/errors.h"
+
 namespace warpkit::implicit {
 
 namespace {
@@ -38,8 +40,12 @@ void loop_gradients(ConstPointsView points, double* values, PointsView gradients
   }
 }
 
+/// `message` is "node: what is wrong"; thrown as the library's constructor error (docs/errors.md),
+/// InputError with the file "<node>": `<sphere>: radius must be > 0`.
 void require(bool condition, const std::string& message) {
-  if (!condition) throw std::invalid_argument(message);
+  if (condition) return;
+  const std::size_t colon = message.find(": ");
+  throw InputError::in_file("<" + message.substr(0, colon) + ">", message.substr(colon + 2));
 }
 
 Vec3 unit_axis(const Vec3& axis, const char* node) {
@@ -629,14 +635,6 @@ Bounds Transform::bounds() const {
 }
 
 // --- WarpedField ---------------------------------------------------------------------------
-
-Mat3 cofactor(const Mat3& j) {
-  Mat3 c;
-  c.col(0) = j.col(1).cross(j.col(2));
-  c.col(1) = j.col(2).cross(j.col(0));
-  c.col(2) = j.col(0).cross(j.col(1));
-  return c;
-}
 
 WarpedField::WarpedField(FieldPtr field, std::shared_ptr<const Warp> warp)
     : field_(std::move(field)), warp_(std::move(warp)) {
