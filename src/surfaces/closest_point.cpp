@@ -132,6 +132,59 @@ void SurfaceTree::solve_patch(const Vec3& p, std::size_t k, Best& best, double m
     double s0, s1, t0, t1;
     int depth;
   };
+  // The distance test of newton() stalls where |S − p|² stops changing in floating point, i.e. with
+  // parameters still ~√ε ≈ 1e-8 off; polish by Newton on the stationarity condition itself,
+  // g = ((S − p)·S_s, (S − p)·S_t) = 0, while |g| decreases. A parameter at 0 or 1 whose
+  // gradient points out of the patch stays there (a boundary minimum: not orthogonal).
+  auto polish = [&](double& s, double& t) {
+    const double hu = patch.u1 - patch.u0, hv = patch.v1 - patch.v0;
+    auto state = [&](double s1, double t1, Eigen::Vector2d& g, Eigen::Matrix2d& hm) {
+      Vec3 d[3][3];
+      patch_derivatives(patch, s1, t1, d);
+      const Vec3 r = d[0][0] - p, Ss = d[1][0] * hu, St = d[0][1] * hv;
+      g << r.dot(Ss), r.dot(St);
+      const double mixed = Ss.dot(St) + r.dot(d[1][1] * hu * hv);
+      hm << Ss.dot(Ss) + r.dot(d[2][0] * hu * hu), mixed, mixed,
+          St.dot(St) + r.dot(d[0][2] * hv * hv);
+    };
+    auto free_part = [](const Eigen::Vector2d& g, bool fs, bool ft) {
+      return std::hypot(fs ? g[0] : 0.0, ft ? g[1] : 0.0);
+    };
+    Eigen::Vector2d g;
+    Eigen::Matrix2d hm;
+    state(s, t, g, hm);
+    for (int it = 0; it < 8; ++it) {
+      const bool fs = !((s == 0 && g[0] > 0) || (s == 1 && g[0] < 0));
+      const bool ft = !((t == 0 && g[1] > 0) || (t == 1 && g[1] < 0));
+      const double before = free_part(g, fs, ft);
+      if (before == 0) break;
+      Eigen::Vector2d step(0, 0);
+      if (fs && ft) {
+        const double det = hm.determinant();
+        if (!(hm(0, 0) > 0 && det > 0)) break;
+        step << (hm(1, 1) * g[0] - hm(0, 1) * g[1]) / det,
+            (hm(0, 0) * g[1] - hm(0, 1) * g[0]) / det;
+      } else if (fs) {
+        if (!(hm(0, 0) > 0)) break;
+        step[0] = g[0] / hm(0, 0);
+      } else if (ft) {
+        if (!(hm(1, 1) > 0)) break;
+        step[1] = g[1] / hm(1, 1);
+      } else {
+        break;
+      }
+      const double ns = std::clamp(s - step[0], 0.0, 1.0), nt = std::clamp(t - step[1], 0.0, 1.0);
+      if (ns == s && nt == t) break;
+      Eigen::Vector2d g1;
+      Eigen::Matrix2d h1;
+      state(ns, nt, g1, h1);
+      if (!(free_part(g1, fs, ft) < before)) break;
+      s = ns;
+      t = nt;
+      g = g1;
+      hm = h1;
+    }
+  };
   auto newton = [&](double s0, double s1, double t0, double t1) {
     double s = 0.5 * (s0 + s1), t = 0.5 * (t0 + t1);
     Vec3 d[3][3];
@@ -167,6 +220,7 @@ void SurfaceTree::solve_patch(const Vec3& p, std::size_t k, Best& best, double m
       t = nt;
       if (moved < 1e-15) break;
     }
+    polish(s, t);
     consider(s, t);
   };
   thread_local std::vector<Cell> stack;

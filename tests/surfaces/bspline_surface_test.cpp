@@ -7,6 +7,7 @@
 #include <random>
 
 #include "error_of.h"
+#include "support/nurbs_sphere.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/surfaces/closest_point.h"
 
@@ -179,6 +180,74 @@ TEST(SurfaceClosestPointTest, ties_take_smallest_u_then_v) {
   EXPECT_NEAR(r->distance, 1.0, 1e-12);
   EXPECT_EQ(r->u, 0.0);
   EXPECT_NEAR(r->v, 0.3, 1e-12);
+}
+
+// Issue 9 §6: closest points converge as on curves. The scaled stationarity residual
+// max(|(S − p)·Ŝ_u|, |(S − p)·Ŝ_v|) / (|S − p| + scale) of an interior minimum is ~1e-16 after
+// Newton on the condition itself; 1e-14 leaves room for the rational quotient's rounding.
+constexpr double kStationarityTolerance = 1e-14;
+// Where the minimum is well conditioned (|p − S| well below the radii of curvature) the
+// parameters come out to rounding: 1e-13 of a patch's width.
+constexpr double kParameterTolerance = 1e-13;
+
+double stationarity_residual(const Surface& s, const SurfacePoint& r, const Vec3& p) {
+  Vec3 d[3][3];
+  s.derivatives(r.u, r.v, d);
+  const Vec3 v = r.point - p;
+  return std::max(std::abs(v.dot(d[1][0].normalized())), std::abs(v.dot(d[0][1].normalized()))) /
+         (v.norm() + s.scale());
+}
+
+TEST(SurfaceClosestPointTest, stationarity_residual_and_parameters_converge) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uv(0.1, 0.9), offset(-0.05, 0.05);
+  for (bool rational : {false, true}) {
+    std::mt19937 surface_rng(4);
+    // Gentle: z of the control points within ±0.2, radii of curvature ≥ ~0.3 ≫ |offset|.
+    std::uniform_real_distribution<double> c(-0.2, 0.2), w(0.5, 2);
+    std::vector<Vec3> pts;
+    std::vector<double> weights;
+    for (std::size_t i = 0; i < 5; ++i)
+      for (std::size_t j = 0; j < 4; ++j) {
+        pts.emplace_back(i * 0.5, j * 0.5, c(surface_rng));
+        weights.push_back(w(surface_rng));
+      }
+    const Surface s = Surface::bspline(3, 2, 5, 4, pts, {0, 0, 0, 0, 0.4, 1, 1, 1, 1}, {},
+                                       rational ? weights : std::vector<double>{});
+    const SurfaceTree tree(s);
+    for (int q = 0; q < 200; ++q) {
+      const double u0 = uv(rng), v0 = uv(rng);
+      const Vec3 p = s.point(u0, v0) + offset(rng) * s.normal(u0, v0);
+      const auto r = tree.closest_point(p);
+      ASSERT_TRUE(r);
+      EXPECT_LE(stationarity_residual(s, *r, p), kStationarityTolerance)
+          << "rational " << rational << " query " << q;
+      const BezierPatch& patch = s.patches()[r->patch];
+      EXPECT_LE(std::abs(r->u - u0) / (patch.u1 - patch.u0), kParameterTolerance)
+          << "rational " << rational << " query " << q;
+      EXPECT_LE(std::abs(r->v - v0) / (patch.v1 - patch.v0), kParameterTolerance)
+          << "rational " << rational << " query " << q;
+    }
+  }
+}
+
+TEST(SurfaceClosestPointTest, sphere_closest_points_are_the_radial_projection) {
+  // Before the stationarity polish these were off by up to ~1e-9 (positions ~7e-10 of the box).
+  const Vec3 c(0.3, -0.2, 0.1);
+  const Surface s = test::nurbs_sphere(c, 1.0);
+  const SurfaceTree tree(s);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> rho(0.6, 1.5);
+  for (int q = 0; q < 300; ++q) {
+    const Vec3 dir = Vec3(g(rng), g(rng), g(rng)).normalized();
+    if (std::abs(dir.z()) > 0.99) continue;  // the poles: S_v = 0, residual undefined
+    const Vec3 p = c + rho(rng) * dir;
+    const auto r = tree.closest_point(p);
+    ASSERT_TRUE(r);
+    EXPECT_LE((r->point - (c + dir)).norm(), kParameterTolerance * s.scale()) << "query " << q;
+    EXPECT_LE(stationarity_residual(s, *r, p), kStationarityTolerance) << "query " << q;
+  }
 }
 
 using test::error_of;

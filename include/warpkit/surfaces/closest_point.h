@@ -4,9 +4,11 @@
 /// the Bézier patches (control-point boxes contain each patch), searched best-first with the
 /// bound min(best + tie tolerance, max_distance); inside a patch, branch and bound by de
 /// Casteljau subdivision (sub-patches whose control boxes lie beyond the bound are dropped) down
-/// to 1/8 × 1/8 cells, each polished by safeguarded Newton on |S − P|² (The NURBS Book §6.1);
-/// the surface's boundary curves are searched exactly as curves (curves/closest_point.h),
-/// since a boundary minimum is not an orthogonal projection.
+/// to 1/8 × 1/8 cells, each polished by safeguarded Newton on |S − P|² (The NURBS Book §6.1)
+/// and then by Newton on the stationarity condition (S − P)·S_u = (S − P)·S_v = 0 itself while
+/// its residual decreases (the distance alone stops changing in floating point with the
+/// parameters still ~1e-8 off); the surface's boundary curves are searched exactly as curves
+/// (curves/closest_point.h), since a boundary minimum is not an orthogonal projection.
 /// \cite piegl1997nurbs §6.1, \cite schneider1990nearest
 
 #include <cstddef>
@@ -33,7 +35,12 @@ class SurfaceTree {
   const Surface& surface() const { return surface_; }
 
   /// The minimum of |P − S(u, v)| if ≤ max_distance. Ties (distances within
-  /// 1e-12·surface().scale()): smallest u, then smallest v.
+  /// 1e-12·surface().scale()): smallest u, then smallest v — on a medial axis (P equidistant
+  /// from several minima, e.g. the centre of a sphere) that is the minimum returned, and the
+  /// closest point jumps there. An interior minimum is stationary to
+  /// max(|(S − P)·Ŝ_u|, |(S − P)·Ŝ_v|) ≤ 1e-14·(|S − P| + surface().scale()); where it is well
+  /// conditioned (|S − P| well below the radii of curvature) the parameters are accurate to
+  /// ~1e-13 of the patch.
   std::optional<SurfacePoint> closest_point(
       const Vec3& p, double max_distance = std::numeric_limits<double>::infinity()) const;
 
