@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "warpkit/core/binding.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/run_options.h"
-#include "warpkit/core/binding.h"
 
 namespace warpkit::local {
 
@@ -57,6 +57,145 @@ inline Vec3 displacement(const Vec3& p, const Vec3& rp, const Vec3& wp, const Ve
   return rp + f * (wp - rp) + arm - p;
 }
 
+/// [a]×, the cross-product matrix: [a]×·b = a × b.
+inline Mat3 cross_matrix(const Vec3& a) {
+  Mat3 m;
+  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return m;
+}
+
+/// ∂ unit(a) = (I − â·âᵀ)/|a| · ∂a for a Jacobian ∂a (3×3); 0 where a = 0.
+inline Mat3 unit_derivative(const Vec3& a, const Mat3& da) {
+  const double length = a.norm();
+  if (!(length > 0)) return Mat3::Zero();
+  const Vec3 n = a / length;
+  return (da - n * (n.transpose() * da)) / length;
+}
+
+/// Denominators of the closest-parameter derivative at or below this fraction of the first
+/// fundamental form (|R'|², or the larger of |S_u|², |S_v|²) count as zero: p at a centre of
+/// curvature of R, where u*(p) is not differentiable (docs/jacobians.md).
+constexpr double focal_tolerance = 1e-12;
+
+/// du*/dp of the closest parameter u* of p on a curve, from the stationarity condition
+/// (R(u) − p)·R'(u) = 0: du*/dp = R'ᵀ / (|R'|² − (p − R)·R'') (1/model units, in the
+/// parameter that d's derivatives are taken in), with d = {R, R', R''} at u*. Zero where the
+/// denominator is ≤ focal_tolerance·|R'|² (p at a centre of curvature: u* held).
+inline Vec3 closest_parameter_gradient(const Vec3& p, const Vec3* d) {
+  const double first = d[1].squaredNorm();
+  const double den = first - (p - d[0]).dot(d[2]);
+  if (!(den > focal_tolerance * first)) return Vec3::Zero();
+  return d[1] / den;
+}
+
+/// The 2×3 derivative [∂u*/∂p; ∂v*/∂p] of the closest parameters of p on a surface, from the
+/// stationarity conditions (S − p)·S_u = (S − p)·S_v = 0: H·∂(u*, v*)/∂p = [S_uᵀ; S_vᵀ] with
+/// H = [[S_u·S_u + (S − p)·S_uu, S_u·S_v + (S − p)·S_uv], [·, S_v·S_v + (S − p)·S_vv]] (the
+/// first fundamental form minus the second, weighted by the distance); d[k][l] = ∂^(k+l) S at
+/// (u*, v*). A parameter in `held` (Influence::held_u, held_v) has derivative 0 and the other
+/// follows the curve rule along it. Where H's smallest eigenvalue (or the one-parameter
+/// denominator) is ≤ focal_tolerance × the larger of |S_u|², |S_v|², both are 0.
+inline Eigen::Matrix<double, 2, 3> closest_parameters_gradient(const Vec3& p, const Vec3 d[3][3],
+                                                               std::uint8_t held) {
+  Eigen::Matrix<double, 2, 3> g = Eigen::Matrix<double, 2, 3>::Zero();
+  const Vec3 r = d[0][0] - p;
+  const double huu = d[1][0].squaredNorm() + r.dot(d[2][0]);
+  const double huv = d[1][0].dot(d[0][1]) + r.dot(d[1][1]);
+  const double hvv = d[0][1].squaredNorm() + r.dot(d[0][2]);
+  const double first = std::max(d[1][0].squaredNorm(), d[0][1].squaredNorm());
+  const double tiny = focal_tolerance * first;
+  const bool free_u = !(held & Influence::held_u), free_v = !(held & Influence::held_v);
+  if (free_u && free_v) {
+    const double mean = 0.5 * (huu + hvv), gap = std::hypot(0.5 * (huu - hvv), huv);
+    if (!(mean - gap > tiny)) return g;
+    const double det = huu * hvv - huv * huv;
+    g.row(0) = (hvv * d[1][0] - huv * d[0][1]).transpose() / det;
+    g.row(1) = (huu * d[0][1] - huv * d[1][0]).transpose() / det;
+  } else if (free_u) {
+    if (huu > tiny) g.row(0) = d[1][0].transpose() / huu;
+  } else if (free_v) {
+    if (hvv > tiny) g.row(1) = d[0][1].transpose() / hvv;
+  }
+  return g;
+}
+
+/// ∂/∂p of what displacement() takes (the point p itself aside).
+struct DisplacementDerivatives {
+  Mat3 closest = Mat3::Zero();              ///< ∂R_p/∂p
+  Mat3 deformed = Mat3::Zero();             ///< ∂W_p/∂p
+  Vec3 falloff = Vec3::Zero();              ///< ∂F/∂p
+  Mat3 reference_direction = Mat3::Zero();  ///< ∂t_R/∂p (∂n_R/∂p)
+  Mat3 deformed_direction = Mat3::Zero();   ///< ∂t_W/∂p (∂n_W/∂p)
+};
+
+/// ∂p'/∂p of displacement()'s p' = R_p + F·(W_p − R_p) + Rot(ω)·[(1 + (s − 1)·F)·(p − R_p)]
+/// with ω = ρ·F·θ·â (docs/jacobians.md):
+///   J = ∂R_p + (W_p − R_p)·∂Fᵀ + F·(∂W_p − ∂R_p) + Rot·∂arm − [Rot·arm]×·J_l(ω)·∂ω,
+///   ∂arm = (s − 1)·(p − R_p)·∂Fᵀ + (1 + (s − 1)·F)·(I − ∂R_p),
+///   ∂ω = ρ·θ·â·∂Fᵀ + ρ·F·∂(θ·â),
+/// J_l(ω) = I + (1 − cos φ)/φ·[â]× + (1 − sin φ/φ)·[â]×² the left Jacobian of the rotation
+/// vector (Rot(ω + δ) ≈ Rot(J_l·δ)·Rot(ω)), and θ·â a function of c = t_R × t_W and
+/// d = t_R·t_W: ∂(θ·â) = [d/(s² + d²)·ââᵀ + θ/s·(I − ââᵀ)]·∂c − s/(s² + d²)·â·∂d, s = |c|.
+/// Parallel tangents (no rotation): ∂(θ·â) = ∂c/d, the limit. Anti-parallel (angle π about
+/// the fixed axis of turn()): ∂(θ·â) = 0. No direction on either side: no rotation term.
+inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr,
+                                  const Vec3& tw, double f, double scale, double rotation,
+                                  const DisplacementDerivatives& dd) {
+  const Mat3 I = Mat3::Identity();
+  const Vec3 v = p - rp;
+  const double a = 1 + (scale - 1) * f;
+  const Vec3 arm0 = a * v;
+  const Mat3 darm0 = (scale - 1) * v * dd.falloff.transpose() + a * (I - dd.closest);
+  Mat3 j = dd.closest + (wp - rp) * dd.falloff.transpose() + f * (dd.deformed - dd.closest);
+  if (!(rotation > 0) || tr.squaredNorm() == 0 || tw.squaredNorm() == 0) return j + darm0;
+  const Vec3 c = tr.cross(tw);
+  const double sine = c.norm(), cosine = tr.dot(tw);
+  const Mat3 dc =
+      -cross_matrix(tw) * dd.reference_direction + cross_matrix(tr) * dd.deformed_direction;
+  if (!(sine > parallel_tolerance)) {
+    if (cosine > 0) {
+      // No rotation (θ = 0); ω ≈ ρ·F·c/d to first order.
+      const Mat3 domega = (rotation * f / cosine) * dc;
+      return j + darm0 - cross_matrix(arm0) * domega;
+    }
+    // Anti-parallel: angle π about turn()'s fixed axis; only F moves φ.
+    Vec3 axis;
+    double angle = 0;
+    turn(tr, tw, axis, angle);
+    const double phi = rotation * angle * f;
+    const Vec3 arm = rotate(axis, phi, arm0);
+    const Mat3 rot = Eigen::AngleAxisd(phi, axis).toRotationMatrix();
+    // ∂(Rot(φ·â)·arm0)/∂φ = â × (Rot·arm0) for a fixed axis.
+    return j + rot * darm0 + axis.cross(arm) * (rotation * angle) * dd.falloff.transpose();
+  }
+  const Vec3 axis = c / sine;
+  const double angle = std::atan2(sine, cosine);
+  const double phi = rotation * angle * f;
+  const Mat3 rot = Eigen::AngleAxisd(phi, axis).toRotationMatrix();
+  const Vec3 arm = rot * arm0;
+  const double q = sine * sine + cosine * cosine;
+  const Mat3 aa = axis * axis.transpose();
+  const Eigen::RowVector3d dcos =
+      tw.transpose() * dd.reference_direction + tr.transpose() * dd.deformed_direction;
+  const Mat3 dtheta_axis =
+      (cosine / q * aa + angle / sine * (I - aa)) * dc - (sine / q) * axis * dcos;
+  const Mat3 domega =
+      (rotation * angle) * axis * dd.falloff.transpose() + rotation * f * dtheta_axis;
+  // Left Jacobian, with the series where φ is small (terms below 1e-20 relative dropped).
+  double k1, k2;
+  if (phi < 1e-4) {
+    const double phi2 = phi * phi;
+    k1 = phi * (0.5 - phi2 / 24);
+    k2 = phi2 * (1.0 / 6 - phi2 / 120);
+  } else {
+    k1 = (1 - std::cos(phi)) / phi;
+    k2 = 1 - std::sin(phi) / phi;
+  }
+  const Mat3 ax = cross_matrix(axis);
+  const Mat3 jl = I + k1 * ax + k2 * ax * ax;
+  return j + rot * darm0 - cross_matrix(arm) * jl * domega;
+}
+
 /// Blends d[0..n): biased p' = p + Σ Δ_i |Δ_i|^m / Σ |Δ_i|^m skipping |Δ_i| < skip (all
 /// skipped: 0); sum Σ Δ_i; max Σ Δ_i shortened to max_i |Δ_i|. Weights are taken relative to
 /// the largest |Δ_i| so |Δ|^m neither overflows nor underflows.
@@ -91,6 +230,62 @@ inline Vec3 blend(const Vec3* d, std::size_t n, Blend mode, double m, double ski
   return num / den;
 }
 
+/// ∂/∂p of blend(d[0..n)) given dd[i] = ∂Δ_i/∂p (the same skip rule):
+///  sum: Σ ∂Δ_i;
+///  biased: Σ_i (w_i/Σw)·[I + m·(Δ_i − B)·Δ_iᵀ/|Δ_i|²]·∂Δ_i, w_i = |Δ_i|^m, B the blend
+///    (all skipped: 0);
+///  max: where |S| > L = max |Δ_i| (S = Σ Δ_i, k the largest): (L/|S|)(I − ŜŜᵀ)·∂S +
+///    Ŝ·Δ̂_kᵀ·∂Δ_k, else ∂S.
+inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend mode, double m,
+                           double skip) {
+  if (n == 1 && mode != Blend::biased) return dd[0];
+  Vec3 sum = Vec3::Zero();
+  Mat3 dsum = Mat3::Zero();
+  double largest = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += d[i];
+    dsum += dd[i];
+    const double length = d[i].norm();
+    if (length > largest) {
+      largest = length;
+      k = i;
+    }
+  }
+  switch (mode) {
+    case Blend::sum:
+      return dsum;
+    case Blend::max: {
+      const double length = sum.norm();
+      if (!(length > largest)) return dsum;
+      const Vec3 s = sum / length;
+      return (largest / length) * (dsum - s * (s.transpose() * dsum)) +
+             s * ((d[k] / largest).transpose() * dd[k]);
+    }
+    case Blend::biased:
+      break;
+  }
+  if (!(largest >= skip) || largest == 0) return Mat3::Zero();
+  Vec3 num = Vec3::Zero();
+  double den = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double length = d[i].norm();
+    if (length < skip) continue;
+    const double w = std::pow(length / largest, m);
+    num += w * d[i];
+    den += w;
+  }
+  const Vec3 b = num / den;
+  Mat3 j = Mat3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double length = d[i].norm();
+    if (length < skip) continue;
+    const double w = std::pow(length / largest, m);
+    j += (w / den) * (dd[i] + (m / (length * length)) * (d[i] - b) * (d[i].transpose() * dd[i]));
+  }
+  return j;
+}
+
 /// Runs influences_of(i, p, out) for every point (appending its influences to out) in
 /// parallel chunks and assembles the binding, influences sorted by point. Between blocks of
 /// chunks it reports progress ("binding") and checks for cancellation (run_options.h).
@@ -112,7 +307,8 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
   std::vector<std::size_t> counts(n, 0);
   for (std::size_t c0 = 0; c0 < chunks; c0 += block) {
     run.check_cancel();
-    if (chunks > block) run.report(static_cast<double>(c0) / static_cast<double>(chunks), "binding");
+    if (chunks > block)
+      run.report(static_cast<double>(c0) / static_cast<double>(chunks), "binding");
     const std::size_t c1 = std::min(chunks, c0 + block);
 #pragma omp parallel for schedule(dynamic, 1) if (c1 - c0 > 1)
     for (std::size_t c = c0; c < c1; ++c) {
@@ -136,14 +332,38 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
 }
 
 /// Deforms every bound point: out_i = p_i + blend(Δ_1 … Δ_k) over its influences, with
-/// Δ = delta(p_i, influence); unbound points are copied. Parallel over points.
-template <class Delta>
-void deform_points(const Binding& b, PointsView out, Blend mode, double m, double skip,
-                   Delta delta) {
+/// Δ = delta(p_i, influence); unbound points are copied. With `jacobians`, also
+/// jacobians[i] = I + blend_jacobian(…) with Δ = delta_jacobian(p_i, influence, J_k) and
+/// J_k = ∂(p_i + Δ)/∂p_i (I at unbound points); delta_jacobian must return what delta does,
+/// bit for bit. Parallel over points.
+template <class Delta, class DeltaJacobian>
+void deform_points(const Binding& b, PointsView out, Mat3* jacobians, Blend mode, double m,
+                   double skip, Delta delta, DeltaJacobian delta_jacobian) {
   const Eigen::Index n = static_cast<Eigen::Index>(b.point_count());
+  if (!jacobians) {
+#pragma omp parallel if (n > 1024)
+    {
+      std::vector<Vec3> deltas;
+#pragma omp for schedule(dynamic, 1024)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Vec3 p = b.rest.row(i).transpose();
+        const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)],
+                          k1 = b.offsets[static_cast<std::size_t>(i) + 1];
+        if (k0 == k1) {
+          out.row(i) = p.transpose();
+          continue;
+        }
+        deltas.clear();
+        for (std::size_t k = k0; k < k1; ++k) deltas.push_back(delta(p, b.influences[k]));
+        out.row(i) = (p + blend(deltas.data(), deltas.size(), mode, m, skip)).transpose();
+      }
+    }
+    return;
+  }
 #pragma omp parallel if (n > 1024)
   {
     std::vector<Vec3> deltas;
+    std::vector<Mat3> dd;
 #pragma omp for schedule(dynamic, 1024)
     for (Eigen::Index i = 0; i < n; ++i) {
       const Vec3 p = b.rest.row(i).transpose();
@@ -151,11 +371,19 @@ void deform_points(const Binding& b, PointsView out, Blend mode, double m, doubl
                         k1 = b.offsets[static_cast<std::size_t>(i) + 1];
       if (k0 == k1) {
         out.row(i) = p.transpose();
+        jacobians[i] = Mat3::Identity();
         continue;
       }
       deltas.clear();
-      for (std::size_t k = k0; k < k1; ++k) deltas.push_back(delta(p, b.influences[k]));
+      dd.clear();
+      for (std::size_t k = k0; k < k1; ++k) {
+        Mat3 j;
+        deltas.push_back(delta_jacobian(p, b.influences[k], j));
+        dd.push_back(j - Mat3::Identity());
+      }
       out.row(i) = (p + blend(deltas.data(), deltas.size(), mode, m, skip)).transpose();
+      jacobians[i] =
+          Mat3::Identity() + blend_jacobian(deltas.data(), dd.data(), deltas.size(), mode, m, skip);
     }
   }
 }
@@ -172,10 +400,5 @@ inline void check_binding(const Binding& b, const PointsView& out, std::uint64_t
                 " points but the binding has " + std::to_string(b.point_count()));
   if (b.offsets.size() != b.point_count() + 1) throw Error("deform: malformed binding (offsets)");
 }
-
-/// Jacobians of deform at the bound points by central differences of bind + deform at each
-/// bound point's neighbours (jacobian_by_differences): exact identity at unbound points.
-/// The oracle for the closed forms; used where a deformer has none.
-void jacobians_by_differences(const BoundDeformer& deformer, const Binding& b, Mat3* jacobians);
 
 }  // namespace warpkit::local

@@ -144,12 +144,19 @@ PointsBinding PointDeformer::bind(ConstPointsView points, const RunOptions& run)
   return local::bind_points(
       points, run, fingerprint_, [&](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
         auto add = [&](std::size_t j, double distance) {
-          const double f = falloff(options_.falloff, distance / radius(j));
+          const double x = distance / radius(j);
+          const double f = falloff(options_.falloff, x);
           if (!(f > 0)) return;
           Influence inf;
           inf.point = i;
           inf.source = static_cast<std::uint32_t>(j);
+          inf.held = Influence::held_u | Influence::held_v;
           inf.falloff = f;
+          // ∂F/∂p = f'(x)·v̂/r_j, v = p − R_j (0 at v = 0, where f' = 0).
+          if (distance > 0)
+            inf.falloff_gradient =
+                (falloff_derivative(options_.falloff, x) / (distance * radius(j))) *
+                (p - reference_[j]);
           inf.closest = reference_[j];
           if (tangents) inf.direction = reference_units_[j];
           out.push_back(inf);
@@ -188,15 +195,25 @@ PointsBinding PointDeformer::bind(ConstPointsView points, const RunOptions& run)
 
 void PointDeformer::deform(const PointsBinding& binding, PointsView out, Mat3* jacobians) const {
   local::check_binding(binding, out, fingerprint_);
-  if (jacobians) local::jacobians_by_differences(*this, binding, jacobians);
   const bool tangents = !options_.reference_tangents.empty();
-  local::deform_points(binding, out, Blend::biased, options_.localization, skip_,
-                       [&](const Vec3& p, const Influence& inf) {
-                         const std::size_t j = inf.source;
-                         const Vec3 tw = tangents ? deformed_units_[j] : Vec3::Zero();
-                         return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw,
-                                                    inf.falloff, scale(j), options_.rotation);
-                       });
+  auto delta = [&](const Vec3& p, const Influence& inf) {
+    const std::size_t j = inf.source;
+    const Vec3 tw = tangents ? deformed_units_[j] : Vec3::Zero();
+    return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw, inf.falloff,
+                               scale(j), options_.rotation);
+  };
+  // R_j, W_j and the tangents are fixed: only F depends on p (docs/jacobians.md).
+  auto delta_jacobian = [&](const Vec3& p, const Influence& inf, Mat3& jacobian) {
+    const std::size_t j = inf.source;
+    const Vec3 tw = tangents ? deformed_units_[j] : Vec3::Zero();
+    local::DisplacementDerivatives dd;
+    dd.falloff = inf.falloff_gradient;
+    jacobian = local::displacement_jacobian(p, inf.closest, deformed_[j], inf.direction, tw,
+                                            inf.falloff, scale(j), options_.rotation, dd);
+    return delta(p, inf);
+  };
+  local::deform_points(binding, out, jacobians, Blend::biased, options_.localization, skip_, delta,
+                       delta_jacobian);
 }
 
 }  // namespace warpkit

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "error_of.h"
+#include "support/jacobian_checks.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit {
@@ -132,6 +133,43 @@ TEST(PointsTest, invalid_input_gives_clear_errors) {
   o.deformed_tangents = {Vec3(0, 0, 0)};
   EXPECT_EQ(error_of([&] { PointDeformer(one, one, o); }),
             "<points>: deformed_tangents[0]: a tangent must be finite and non-zero");
+}
+
+TEST(PointsJacobianTest, matches_differences_in_both_modes_with_and_without_tangents) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> c(-1, 1);
+  std::vector<Vec3> ref, def, tr, tw;
+  for (int j = 0; j < 6; ++j) {
+    ref.emplace_back(c(rng), c(rng), c(rng));
+    def.push_back(ref.back() + 0.2 * Vec3(c(rng), c(rng), c(rng)));
+    tr.emplace_back(c(rng), c(rng), c(rng));
+    tw.emplace_back(c(rng), c(rng), c(rng));
+  }
+  std::vector<Vec3> pts;
+  for (const Vec3& q : ref)
+    for (int i = 0; i < 25; ++i) pts.push_back(q + 0.6 * Vec3(c(rng), c(rng), c(rng)));
+  for (PointsMode mode : {PointsMode::closest, PointsMode::blend})
+    for (bool tangents : {false, true})
+      for (Falloff falloff : {Falloff::smooth, Falloff::smoothstep, Falloff::wyvill})
+        for (double rotation : {0.0, 0.5, 1.0}) {
+          PointsOptions o;
+          o.radius = {0.5, 0.7, 0.6, 0.8, 0.55, 0.65};
+          o.scale = {1.5};
+          o.mode = mode;
+          o.falloff = falloff;
+          o.rotation = rotation;
+          o.localization = 1.7;
+          if (tangents) {
+            o.reference_tangents = tr;
+            o.deformed_tangents = tw;
+          }
+          const PointDeformer d(ref, def, o);
+          const std::string label = std::string(mode == PointsMode::closest ? "closest" : "blend") +
+                                    (tangents ? " tangents " : " ") + falloff_name(falloff) +
+                                    " rotation " + std::to_string(rotation);
+          EXPECT_GE(test::expect_jacobians_match(d, pts, label), static_cast<int>(pts.size()) / 2)
+              << label;
+        }
 }
 
 }  // namespace

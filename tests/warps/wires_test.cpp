@@ -5,9 +5,11 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <random>
 
 #include "error_of.h"
+#include "support/jacobian_checks.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit {
@@ -378,6 +380,217 @@ TEST(WiresTest, collapsed_deformed_wire_gives_no_rotation_and_no_nan) {
   EXPECT_LT(
       (q - (Vec3(0.5, 0, 0) + f * (Vec3(0, 0, 1) - Vec3(0.5, 0, 0)) + Vec3(0, 0.2, 0))).norm(),
       kTol);
+}
+
+// ---- Exact Jacobians (issue 9 §6), against Richardson-extrapolated differences ----
+
+enum class Kind {
+  polyline,
+  closed_polyline,
+  bezier,
+  bspline,
+  rational,
+  closed_bspline,
+  c0_bspline
+};
+constexpr Kind kKinds[] = {Kind::polyline, Kind::closed_polyline, Kind::bezier,    Kind::bspline,
+                           Kind::rational, Kind::closed_bspline,  Kind::c0_bspline};
+const char* kind_name(Kind k) {
+  const char* names[] = {"polyline", "closed_polyline", "bezier",    "bspline",
+                         "rational", "closed_bspline",  "c0_bspline"};
+  return names[static_cast<int>(k)];
+}
+
+Curve reference_of(Kind k) {
+  const std::vector<Vec3> path = {Vec3(0, 0, 0),     Vec3(0.4, 0.35, 0.1), Vec3(0.9, 0, 0.2),
+                                  Vec3(1.3, 0.3, 0), Vec3(1.8, -0.1, 0.1), Vec3(2.2, 0.2, 0),
+                                  Vec3(2.6, 0, -0.1)};
+  std::vector<Vec3> ring;
+  for (int i = 0; i < 6; ++i) {
+    const double a = 2 * M_PI * i / 6;
+    ring.emplace_back(std::cos(a), std::sin(a), 0.15 * std::sin(2 * a));
+  }
+  switch (k) {
+    case Kind::polyline:
+      return Curve::polyline({path.begin(), path.begin() + 5});
+    case Kind::closed_polyline:
+      return Curve::polyline({ring[0], ring[2], ring[3], ring[5]}, true);
+    case Kind::bezier:
+      return Curve::bezier({path.begin(), path.begin() + 5});
+    case Kind::bspline:
+      return Curve::bspline(3, path);
+    case Kind::rational:
+      return Curve::bspline(3, path, {}, {1, 0.7, 1.6, 0.9, 1.3, 0.8, 1});
+    case Kind::closed_bspline:
+      return Curve::bspline(3, ring, {}, {}, true);
+    case Kind::c0_bspline:  // a double knot of a quadratic: a C⁰ corner at u = 0.5
+      return Curve::bspline(2, {path.begin(), path.begin() + 5}, {0, 0, 0, 0.5, 0.5, 1, 1, 1});
+  }
+  return Curve::bspline(3, path);
+}
+
+Curve deformed_of(const Curve& r, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> c(-0.15, 0.15);
+  std::vector<Vec3> w = r.points();
+  for (Vec3& q : w) q += Vec3(c(rng), c(rng), c(rng));
+  return r.with_points(w);
+}
+
+/// Points near R: at random parameters, offset by random directions at distances up to 0.9r,
+/// plus near the radius (0.95r .. 0.99r) and near each control point (corners, ends).
+std::vector<Vec3> points_near(const Curve& r, double radius, unsigned seed, int count = 40) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(r.begin(), r.end()), unit(0, 1);
+  std::normal_distribution<double> g;
+  auto direction = [&] { return Vec3(g(rng), g(rng), g(rng)).normalized(); };
+  std::vector<Vec3> out;
+  for (int i = 0; i < count; ++i)
+    out.push_back(r.point(u(rng)) + 0.9 * radius * unit(rng) * direction());
+  for (int i = 0; i < count / 2; ++i)
+    out.push_back(r.point(u(rng)) + radius * (0.95 + 0.04 * unit(rng)) * direction());
+  for (const Vec3& q : r.points())
+    for (int i = 0; i < 3; ++i) out.push_back(q + radius * (0.05 + 0.6 * unit(rng)) * direction());
+  return out;
+}
+
+TEST(WiresJacobianTest, matches_differences_for_every_curve_kind_falloff_and_rotation) {
+  double worst = 0;
+  for (Kind kind : kKinds) {
+    const Curve R = reference_of(kind);
+    for (Falloff falloff : {Falloff::smooth, Falloff::smoothstep, Falloff::wyvill})
+      for (double rotation : {0.0, 0.5, 1.0}) {
+        Wire w{R, deformed_of(R, 3), {}};
+        w.options.radius = 0.4;
+        w.options.scale = rotation == 0.5 ? 0.6 : 1.7;
+        w.options.rotation = rotation;
+        w.options.falloff = falloff;
+        const WireDeformer d({w});
+        const std::vector<Vec3> pts = points_near(R, 0.4, 17);
+        const std::string label = std::string(kind_name(kind)) + " " + falloff_name(falloff) +
+                                  " rotation " + std::to_string(rotation);
+        const int checked = test::expect_jacobians_match(d, pts, label, &worst);
+        // Most stencils are clean; the rest cross a boundary of the map's smooth pieces.
+        EXPECT_GE(checked, static_cast<int>(pts.size()) / 2) << label;
+      }
+  }
+  std::cout << "[ worst relative Jacobian error " << worst << " ]\n";
+}
+
+TEST(WiresJacobianTest, corners_are_held_and_follow_the_corner_rule) {
+  // Points in the wedge of the polyline's corners: R_p stays, t(p) turns the tangents.
+  const Curve R = reference_of(Kind::polyline);
+  Wire w{R, deformed_of(R, 5), {}};
+  w.options.radius = 0.5;
+  w.options.scale = 1.3;
+  const WireDeformer d({w});
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g;
+  std::vector<Vec3> pts;
+  for (std::size_t k = 1; k + 1 < R.points().size(); ++k)
+    for (int i = 0; i < 30; ++i) pts.push_back(R.points()[k] + 0.2 * Vec3(g(rng), g(rng), g(rng)));
+  int corners = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Binding bi = d.bind(ConstPointsView(pts[i].data(), 1, 3));
+    if (bi.influences.size() == 1 && bi.influences[0].corner >= 0) {
+      ++corners;
+      EXPECT_EQ(bi.influences[0].held, Influence::held_u) << "point " << i;
+    }
+  }
+  EXPECT_GE(corners, 15);
+  EXPECT_GE(test::expect_jacobians_match(d, pts, "corners"), static_cast<int>(pts.size()) / 2);
+}
+
+TEST(WiresJacobianTest, blends_match_differences) {
+  const Curve R1 = reference_of(Kind::bspline);
+  std::vector<Vec3> shifted = R1.points();
+  for (Vec3& q : shifted) q += Vec3(0.05, 0.25, 0.1);
+  const Curve R2 = R1.with_points(shifted);
+  for (Blend blend : {Blend::biased, Blend::sum, Blend::max})
+    for (double m : {0.7, 2.5}) {
+      if (blend != Blend::biased && m != 0.7) continue;
+      Wire a{R1, deformed_of(R1, 8), {}}, b{R2, deformed_of(R2, 9), {}};
+      a.options.radius = 0.4;
+      b.options.radius = 0.35;
+      b.options.scale = 1.4;
+      b.options.rotation = 0.5;
+      WiresOptions o;
+      o.blend = blend;
+      o.localization = m;
+      const WireDeformer d({a, b}, o);
+      std::vector<Vec3> pts = points_near(R1, 0.4, 21);
+      // Keep the points where both wires act (the blend is what is tested); for max, off its
+      // kinks |Δ₁| = |Δ₂| (which is the largest) and |Δ₁ + Δ₂| = max |Δ_i| (shorten or not).
+      const WireDeformer alone_a({a}), alone_b({b});
+      std::vector<Vec3> both;
+      for (const Vec3& p : pts) {
+        if (d.bind(ConstPointsView(p.data(), 1, 3)).influences.size() != 2) continue;
+        const double la = (alone_a.apply_point(p) - p).norm(),
+                     lb = (alone_b.apply_point(p) - p).norm();
+        const double ls = (alone_a.apply_point(p) + alone_b.apply_point(p) - 2 * p).norm();
+        const double l = std::max(la, lb);
+        if (blend == Blend::max && (std::abs(la - lb) < 0.05 * l || std::abs(ls - l) < 0.05 * l))
+          continue;
+        both.push_back(p);
+      }
+      ASSERT_GE(both.size(), 10u);
+      const std::string label =
+          "blend " + std::to_string(static_cast<int>(blend)) + " m " + std::to_string(m);
+      EXPECT_GE(test::expect_jacobians_match(d, both, label), static_cast<int>(both.size()) / 2)
+          << label;
+    }
+}
+
+TEST(WiresJacobianTest, holders_match_differences_off_the_max_tie) {
+  // R a curved B-spline, H a straight line beside it: where v·h/h·h > |v|/r the holder's term
+  // sets F, and its derivative carries both closest points' motion.
+  const Curve R = reference_of(Kind::bspline);
+  Wire w{R, deformed_of(R, 6), {}};
+  w.options.radius = 0.5;
+  w.options.scale = 1.2;
+  w.options.holder = Curve::polyline({Vec3(-1, 0.3, -0.2), Vec3(4, 0.45, -0.1)});
+  const WireDeformer d({w});
+  const CurveTree rt(R), ht(*w.options.holder);
+  std::vector<Vec3> pts;
+  int holder_side = 0;
+  for (const Vec3& p : points_near(R, 0.5, 31, 120)) {
+    const auto cp = rt.closest_point(p, 0.5);
+    if (!cp) continue;
+    const Vec3 v = p - cp->point, h = ht.closest_point(cp->point)->point - cp->point;
+    const double x1 = v.norm() / 0.5, x2 = v.dot(h) / h.squaredNorm();
+    if (std::abs(x1 - x2) < 0.02) continue;  // the stencil would straddle the max's tie
+    holder_side += x2 > x1;
+    pts.push_back(p);
+  }
+  EXPECT_GE(holder_side, 10);
+  EXPECT_GE(test::expect_jacobians_match(d, pts, "holder"), static_cast<int>(pts.size()) / 2);
+}
+
+TEST(WiresJacobianTest, ends_hold_the_closest_point) {
+  const Curve R = reference_of(Kind::bezier);
+  Wire w{R, deformed_of(R, 2), {}};
+  w.options.radius = 0.5;
+  const WireDeformer d({w});
+  const Vec3 beyond = R.point(0) - 0.2 * R.derivative(0).normalized() + Vec3(0, 0.05, 0.05);
+  const Binding b = d.bind(ConstPointsView(beyond.data(), 1, 3));
+  ASSERT_EQ(b.influences.size(), 1u);
+  EXPECT_EQ(b.influences[0].held, Influence::held_u);
+  EXPECT_LE(test::jacobian_error(d, beyond), test::kJacobianTolerance);
+}
+
+TEST(WiresJacobianTest, at_a_centre_of_curvature_u_is_held) {
+  // A quarter circle of radius 1 (rational quadratic) about the origin: at the centre every
+  // point of the arc is closest and du*/dp is unbounded; J is that of the map with u* held,
+  // finite, and exactly I where W = R, s = 1 (docs/jacobians.md).
+  const double c = std::sqrt(0.5);
+  const Curve R = Curve::bezier({Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)}, {1, c, 1});
+  Wire same{R, R, {}};
+  same.options.radius = 1.5;
+  const Vec3 centre = Vec3::Zero();
+  EXPECT_LT((WireDeformer({same}).jacobian_point(centre) - Mat3::Identity()).norm(), kTol);
+  Wire moved{R, deformed_of(R, 4), {}};
+  moved.options.radius = 1.5;
+  EXPECT_TRUE(WireDeformer({moved}).jacobian_point(centre).allFinite());
 }
 
 }  // namespace

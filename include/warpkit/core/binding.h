@@ -22,18 +22,29 @@ enum class Blend {
   max,     ///< Σ Δp_i shortened to max_i |Δp_i| if longer (Houdini's max displace)
 };
 
-/// One (point, reference set) pair found at bind time, with F > 0.
+/// One (point, reference set) pair found at bind time, with F > 0. Besides what deform()
+/// needs for p', it keeps what the exact Jacobian needs that only bind knows (docs/jacobians.md):
+/// which closest-point parameters stay put under a small move of p, and ∂F/∂p.
 struct Influence {
   std::uint32_t point = 0;   ///< index of the bound point
   std::uint32_t source = 0;  ///< wire index (wires), reference point index (points), 0 (surface)
   std::uint32_t span = 0;  ///< Bézier span (curves) or patch (surfaces) holding the closest point
-  double u = 0;            ///< local parameter of the closest point in the span/patch, [0, 1]
-  double v = 0;            ///< second local parameter (surfaces), else 0
-  double falloff = 0;      ///< F = f(x) ∈ (0, 1]
+  /// Closest-point parameters held where they are under a small move of p (their ∂/∂p is 0):
+  /// held_u (curves: the closest point is an end of an open curve or a corner, C⁰ knots
+  /// included; surfaces: u on the surface's boundary, the projection not orthogonal in u),
+  /// held_v (surfaces: likewise in v). Points deformers: always both.
+  std::uint8_t held = 0;
+  static constexpr std::uint8_t held_u = 1, held_v = 2;
+  double u = 0;        ///< local parameter of the closest point in the span/patch, [0, 1]
+  double v = 0;        ///< second local parameter (surfaces), else 0
+  double falloff = 0;  ///< F = f(x) ∈ (0, 1]
   double corner = -1;  ///< corner interpolation t ∈ [0, 1] (issue 3's corner rule), −1 elsewhere
   Vec3 closest = Vec3::Zero();  ///< R_p, the closest point on the reference, model units
   Vec3 direction =
       Vec3::Zero();  ///< unit t_R (curves, points) or unit normal n_R (surfaces); 0 = none
+  /// ∂F/∂p = f'(x)·∂x/∂p at the bound point, 1/model units (holders included: the term of
+  /// the max that is larger).
+  Vec3 falloff_gradient = Vec3::Zero();
 };
 
 /// The bound state of a set of points: their rest positions and, per point, the influences

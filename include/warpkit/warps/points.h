@@ -5,12 +5,14 @@
 /// F = f(|p − R_j| / r_j), p' = R_j + F·(W_j − R_j) + Rot(â, ρ·θ·F)·[(1 + (s_j − 1)·F)·(p − R_j)],
 /// the rotation turning the optional reference tangent of R_j onto the deformed one (none
 /// without tangents). Nearest neighbours by a k-d tree (nanoflann).
+/// Jacobian (docs/jacobians.md): R_j, W_j and the tangents are fixed, so only F moves,
+/// ∂F = f'(x)·v̂ᵀ/r_j (v = p − R_j), through the displacement's and the biased blend's chain rule.
 
 #include <memory>
 #include <vector>
 
-#include "warpkit/core/falloff.h"
 #include "warpkit/core/binding.h"
+#include "warpkit/core/falloff.h"
 
 namespace warpkit {
 
@@ -68,7 +70,7 @@ class PointDeformer final : public BoundDeformer {
     return options_.scale.size() == 1 ? options_.scale[0] : options_.scale[j];
   }
   std::vector<Vec3> reference_, deformed_;
-  PointsOptions options_;                            ///< as given (tangents not normalised)
+  PointsOptions options_;                               ///< as given (tangents not normalised)
   std::vector<Vec3> reference_units_, deformed_units_;  ///< unit tangents (empty: none)
   std::shared_ptr<const Index> index_;
   double max_radius_ = 0, tie_ = 0, skip_ = 0;

@@ -6,13 +6,20 @@
 ///   F = f(|p − R_p| / r),  p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·[(1 + (s − 1)·F)·(p − R_p)]
 /// the rotation turning R's unit normal at (u*, v*) into W's (parallel: none; anti-parallel: π
 /// about the axis of wires.h's rule; a degenerate normal on either side: none).
+/// Jacobian (docs/jacobians.md): from the stationarity conditions (S − p)·S_u = (S − p)·S_v = 0,
+///   H·[∂u*; ∂v*] = [S_uᵀ; S_vᵀ],
+///   H = [[S_u·S_u + (S − p)·S_uu, S_u·S_v + (S − p)·S_uv], [·, S_v·S_v + (S − p)·S_vv]],
+/// ∂R_p = S_u·∂u*ᵀ + S_v·∂v*ᵀ (∂W_p likewise), ∂n̂ = (I − n̂n̂ᵀ)/|N|·∂N with N = S_u × S_v,
+/// ∂F = f'(x)·v̂ᵀ/r. On the surface's boundary a parameter whose projection is not orthogonal is
+/// held (∂ = 0; the other follows the curve rule along the edge); where H's smallest eigenvalue
+/// is ≤ 1e-12·max(|S_u|², |S_v|²) both are held, as for curves.
 /// \cite singh1998wires generalised to surfaces as in the founding article.
 
 #include <memory>
 
+#include "warpkit/core/binding.h"
 #include "warpkit/core/falloff.h"
 #include "warpkit/surfaces/closest_point.h"
-#include "warpkit/core/binding.h"
 
 namespace warpkit {
 

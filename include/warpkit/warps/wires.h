@@ -10,16 +10,27 @@
 /// At a corner of R (interior polyline vertex, C⁰ knot, seam of a closed polyline) hit by the
 /// closest point, t_R = unit((1 − t)·d₁ + t·d₂), t = (v·d₁)/(v·d₁ − v·d₂) (½ if the
 /// denominator is 0), v = p − R_p, and t_W likewise from W's directions d₁', d₂'.
-/// Several wires blend by Blend (binding.h). \cite singh1998wires
+/// Several wires blend by Blend (binding.h).
+///
+/// Jacobian (deform with `jacobians`; docs/jacobians.md): with v = p − R_p and
+///   g = ∂u*/∂p = R'ᵀ / (|R'|² − v·R'')   (the stationarity condition (R(u*) − p)·R'(u*) = 0)
+/// ∂R_p = R'·gᵀ, ∂W_p = W'·gᵀ, ∂t̂_R = (I − t̂_R t̂_Rᵀ)·R''/|R'|·gᵀ (t̂_W likewise), ∂F = f'(x)·v̂ᵀ/r
+/// (holder term: f'(x)·∂(v·h/h·h), both closest points moving), and the displacement's chain
+/// rule (rotation by its left Jacobian). g = 0 at ends of open curves and at corners, where the
+/// closest point stays put; at a corner t̂_R, t̂_W follow the corner rule's
+/// ∂t = (a·d₂ − b·d₁)ᵀ/(a − b)², a = v·d₁, b = v·d₂.
+/// Where the denominator is ≤ 1e-12·|R'|² (p at a centre of curvature: u* not differentiable)
+/// g = 0 too: J is that of the map with u* held (exactly I for W = R, s = 1).
+/// \cite singh1998wires
 
 #include <cstddef>
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "warpkit/core/binding.h"
 #include "warpkit/core/falloff.h"
 #include "warpkit/curves/closest_point.h"
-#include "warpkit/core/binding.h"
 
 namespace warpkit {
 
