@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <memory>
+
+#include "support/jacobian_checks.h"
+#include "support/warp_checks.h"
+#include "warpkit/warps/barr.h"
 
 namespace warpkit {
 namespace {
@@ -17,6 +22,33 @@ TEST(RigTest, empty_rig_is_identity_bit_for_bit) {
   Mat3 j[2];
   rig.jacobian(points_view(xyz, 2), j);
   EXPECT_TRUE(j[0].isIdentity(0.0));
+}
+
+TEST(RigTest, jacobian_is_the_chain_rule_in_stage_order) {
+  // A twist about z then a bend along z toward x do not commute: J = J_bend(twist(p))·J_twist(p)
+  // differs from J_twist(bend(p))·J_bend(p) and from J_twist(p)·J_bend(twist(p)). Compared with
+  // Richardson differences of the composed map (independent of every stage's Jacobian).
+  Twist::Options t;
+  t.rate = 1.3;
+  Bend::Options b;
+  b.rate = 0.6;
+  b.toward = Axis::x;
+  const auto twist = std::make_shared<MapWarp<Twist>>(Twist(t));
+  const auto bend = std::make_shared<MapWarp<Bend>>(Bend(b));
+  const Rig rig({twist, bend});
+  const PointMatrix pts = test::random_points(40, -0.8, 0.8, 3);
+  std::vector<Mat3> j(static_cast<std::size_t>(pts.rows()));
+  rig.jacobian(test::view(pts), j.data());
+  for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+    const Vec3 p = pts.row(i).transpose();
+    const Mat3 oracle = test::richardson_jacobian(rig, p);
+    const Mat3& ji = j[static_cast<std::size_t>(i)];
+    EXPECT_LE((ji - oracle).norm() / std::max(1.0, ji.norm()), test::kJacobianTolerance)
+        << "point " << i;
+    // The other order is measurably wrong: the test can tell them apart.
+    const Mat3 swapped = twist->jacobian_point(bend->apply_point(p)) * bend->jacobian_point(p);
+    EXPECT_GT((swapped - oracle).norm(), 1e-3) << "point " << i;
+  }
 }
 
 }  // namespace
