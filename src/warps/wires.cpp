@@ -26,20 +26,19 @@ Vec3 corner_blend(const Vec3& d1, const Vec3& d2, double t) {
   return length > 1e-300 ? Vec3(m / length) : d2;
 }
 
-/// W's one-sided unit directions at the start of span k (the seam for k = 0 of a closed curve).
-Vec3 corner_direction(const Curve& c, std::size_t k, double t) {
-  const double u = c.spans()[k].begin;
-  const Vec3 d1 = k == 0 ? c.direction(c.end(), Side::below) : c.direction(u, Side::below);
-  const Vec3 d2 = c.direction(u, Side::above);
-  return corner_blend(d1, d2, t);
-}
-
 /// One-sided unit directions d₁ (arriving) and d₂ (leaving) at the start of span k (the seam
 /// for k = 0 of a closed curve).
 void corner_directions(const Curve& c, std::size_t k, Vec3& d1, Vec3& d2) {
   const double u = c.spans()[k].begin;
   d1 = k == 0 ? c.direction(c.end(), Side::below) : c.direction(u, Side::below);
   d2 = c.direction(u, Side::above);
+}
+
+/// W's corner tangent at the start of span k: corner_blend of its one-sided directions.
+Vec3 corner_direction(const Curve& c, std::size_t k, double t) {
+  Vec3 d1, d2;
+  corner_directions(c, k, d1, d2);
+  return corner_blend(d1, d2, t);
 }
 
 /// The closest point stays put under a small move of p: an end of an open curve, or a corner
