@@ -27,7 +27,6 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
                 " points but the rig is bound to " + std::to_string(n));
   binding.rebound.clear();
   binding.stages.resize(rig.size());
-  out = binding.rest;
   std::vector<Mat3> stage_jacobians;
   if (jacobians) {
     for (Eigen::Index i = 0; i < n; ++i) jacobians[i].setIdentity();
@@ -37,6 +36,8 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
   for (std::size_t s = 0; s < rig.size(); ++s)
     if (rig.stage(s).enabled && dynamic_cast<const BoundDeformer*>(rig.stage(s).warp.get()))
       last_bound = s + 1;
+  if (bind_only && last_bound == 0) return;  // nothing binds: no pass over the points
+  out = binding.rest;
   for (std::size_t s = 0; s < rig.size(); ++s) {
     const Stage& stage = rig.stage(s);
     if (!stage.enabled) continue;
