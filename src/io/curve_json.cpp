@@ -15,6 +15,14 @@ void rethrow_at(const InputError& e, const std::string& file, const std::string&
   throw InputError::at_path(file, path, e.message());
 }
 
+Axis parse_axis(const json::Value& v) {
+  const std::string s = v.is_string() ? v.string() : std::string();
+  if (s == "x") return Axis::x;
+  if (s == "y") return Axis::y;
+  if (s == "z") return Axis::z;
+  v.expected("\"x\", \"y\" or \"z\"");
+}
+
 Falloff parse_falloff(json::Object& o) {
   const std::optional<json::Value> v = o.get("falloff");
   if (!v) return Falloff::smooth;

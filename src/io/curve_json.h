@@ -31,6 +31,9 @@ json::Ordered write_surface(const Surface& surface);
 /// given) re-attributed to the rig file under the JSON path `base`.
 [[noreturn]] void rethrow_at(const InputError& e, const std::string& file, const std::string& base);
 
+/// An axis field: "x", "y" or "z". \throw InputError `expected "x", "y" or "z", got …`.
+Axis parse_axis(const json::Value& v);
+
 /// Optional `falloff` (default smooth), `rotation` (default 1, in [0, 1]) and `localization`
 /// (default 1, > 0) fields, with the constructors' messages.
 Falloff parse_falloff(json::Object& o);

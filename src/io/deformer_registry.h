@@ -38,5 +38,6 @@ DeformerEntry shear_entry();
 DeformerEntry wires_entry();
 DeformerEntry points_entry();
 DeformerEntry surface_entry();
+DeformerEntry path_entry();
 
 }  // namespace warpkit::rig_detail

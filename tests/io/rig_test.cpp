@@ -40,8 +40,10 @@ TEST(RigFileTest, empty_deformer_list_is_identity) {
 TEST(RigFileTest, stack_applies_in_order) {
   const Rig rig = parse_rig(R"({"deformers": [
       {"type": "shear", "axis": "z", "direction": "x", "rate": 1},
-      {"type": "taper", "axis": "x", "rate": 1}]})", "rig.json");
-  // shear: (0, 1, 1) → (1, 1, 1); taper s = 1 + x = 2 → (1, 2, 2). The reverse order gives (1, 1, 1).
+      {"type": "taper", "axis": "x", "rate": 1}]})",
+                            "rig.json");
+  // shear: (0, 1, 1) → (1, 1, 1); taper s = 1 + x = 2 → (1, 2, 2). The reverse order gives (1, 1,
+  // 1).
   EXPECT_EQ(rig.apply_point(Vec3(0, 1, 1)), Vec3(1, 2, 2));
 }
 
@@ -72,11 +74,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{"{}", "rig.json: deformers: missing required field"},
         BadRig{R"({"deformers": {}})", "rig.json: deformers: expected an array, got an object"},
         BadRig{R"({"deformers": [], "extra": 1})", "rig.json: extra: unknown field"},
-        BadRig{R"({"deformers": [{"axis": "z"}]})", "rig.json: deformers[0].type: missing required field"},
+        BadRig{R"({"deformers": [{"axis": "z"}]})",
+               "rig.json: deformers[0].type: missing required field"},
         BadRig{R"({"deformers": [{"type": "spin", "axis": "z", "rate": 1}]})",
-               "rig.json: deformers[0].type: unknown deformer type \"spin\" (expected twist, taper, bend, shear, wires, points or surface)"},
-        BadRig{R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1}, {"type": "twist", "axis": "z", "rate": "fast"}]})",
-               "rig.json: deformers[1].rate: expected a number, got \"fast\""},
+               "rig.json: deformers[0].type: unknown deformer type \"spin\" (expected twist, "
+               "taper, bend, shear, wires, points, surface or path)"},
+        BadRig{
+            R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1}, {"type": "twist", "axis": "z", "rate": "fast"}]})",
+            "rig.json: deformers[1].rate: expected a number, got \"fast\""},
         BadRig{R"({"deformers": [{"type": "twist", "axis": "w", "rate": 1}]})",
                "rig.json: deformers[0].axis: expected \"x\", \"y\" or \"z\", got \"w\""},
         BadRig{R"({"deformers": [{"type": "twist", "axis": "z"}]})",
@@ -97,8 +102,9 @@ INSTANTIATE_TEST_SUITE_P(
                "rig.json: deformers[0].toward: missing required field"},
         BadRig{R"({"deformers": [{"type": "shear", "axis": "y", "direction": "y", "rate": 1}]})",
                "rig.json: deformers[0].direction: direction must differ from axis \"y\""},
-        BadRig{R"({"deformers": [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]})",
-               "rig.json: JSON nested deeper than 64 levels"}));
+        BadRig{
+            R"({"deformers": [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]})",
+            "rig.json: JSON nested deeper than 64 levels"}));
 
 TEST(RigFileTest, unreadable_file_is_an_input_error) {
   try {

@@ -198,7 +198,7 @@ class RandomRigs {
     std::string head = "{";
     if (coin()) head += "\"name\": \"s" + std::to_string(serial_++) + "\", ";
     if (pick(4) == 0) head += "\"enabled\": false, ";
-    switch (pick(6)) {
+    switch (pick(7)) {
       case 0:
       case 1: {
         const char* types[] = {"twist", "taper", "bend", "shear"};
@@ -235,6 +235,28 @@ class RandomRigs {
         if (coin()) s += ", \"mode\": \"blend\", \"localization\": " + num(0.5, 3);
         if (coin())
           s += ", \"reference_tangents\": " + points(n) + ", \"deformed_tangents\": " + points(n);
+        return s + "}";
+      }
+      case 5: {  // path: a random open or closed curve, every optional field sometimes
+        std::string s =
+            head + "\"type\": \"path\", \"curve\": " + curves().first + ", \"axis\": " + axis();
+        if (coin()) s += ", \"origin\": " + point();
+        if (coin())
+          s += ", \"mode\": \"fit\", \"range\": [" + num(-2, -0.1) + ", " + num(0.1, 2) + "]";
+        if (coin()) s += ", \"offset\": " + num(-0.5, 0.5);
+        if (coin()) s += ", \"stretch\": " + num(0.5, 2);
+        const int frame = pick(3);
+        if (frame == 1) s += ", \"frame\": \"up\"";
+        if (frame == 2) s += ", \"frame\": \"frenet\"";
+        if (frame != 2 && coin()) s += ", \"up\": " + point();
+        const char* interps[] = {"linear", "smooth", "step"};
+        if (coin())
+          s += ", \"twist_keys\": [[0, " + num(-3, 3) + "], [" + num(0.2, 0.8) + ", " + num(-3, 3) +
+               "], [1, " + num(-7, 7) + "]]";
+        if (coin())
+          s += std::string(", \"scale_keys\": {\"keys\": [[0, ") + num(0.5, 2) + "], [1, " +
+               num(0.5, 2) + "]], \"interp\": \"" + interps[pick(3)] + "\"}";
+        if (coin()) s += ", \"volume\": \"keep\"";
         return s + "}";
       }
       default: {

@@ -50,7 +50,7 @@ const std::vector<DeformerTypeInfo>& deformer_types();
 /// The registered type named `name`, or nullptr.
 const DeformerTypeInfo* find_deformer_type(std::string_view name);
 
-/// "twist, taper, bend, shear, wires, points or surface": the registered names for messages.
+/// "twist, taper, bend, shear, wires, points, surface or path": the registered names for messages.
 std::string deformer_type_list();
 
 /// The handles of `warp` (of a registered type, or a Rig: its enabled stages, nested rigs

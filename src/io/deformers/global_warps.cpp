@@ -2,6 +2,7 @@
 // parsed and written with the fields of docs/rig-format.md in that order.
 #include <cmath>
 
+#include "io/curve_json.h"
 #include "io/deformer_registry.h"
 #include "io/json_writer.h"
 #include "warpkit/warps/barr.h"
@@ -11,19 +12,11 @@ namespace warpkit::rig_detail {
 
 namespace {
 
-Axis read_axis(const json::Value& v) {
-  const std::string s = v.is_string() ? v.string() : std::string();
-  if (s == "x") return Axis::x;
-  if (s == "y") return Axis::y;
-  if (s == "z") return Axis::z;
-  v.expected("\"x\", \"y\" or \"z\"");
-}
-
 /// The fields every global warp has: axis, origin, rate, range.
 template <class Options>
 Options read_frame(json::Object& d) {
   Options o;
-  o.axis = read_axis(d["axis"]);
+  o.axis = parse_axis(d["axis"]);
   o.origin = d.vec3("origin", Vec3::Zero());
   o.rate = d["rate"].number();
   if (std::optional<json::Value> r = d.get("range")) {
@@ -38,7 +31,7 @@ Options read_frame(json::Object& d) {
 
 Axis read_other_axis(json::Object& d, const char* key, Axis axis) {
   const json::Value v = d[key];
-  const Axis other = read_axis(v);
+  const Axis other = parse_axis(v);
   if (other == axis)
     v.fail(std::string(key) + " must differ from axis \"" + axis_name(axis) + "\"");
   return other;
