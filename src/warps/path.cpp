@@ -38,12 +38,13 @@ Vec3 orthonormal(const Vec3& n, const Vec3& t) { return (n - n.dot(t) * t).norma
 /// One grid node of a piece: σ_i = piece.begin + i·step.
 struct TableNode {
   double u, du;                 ///< u(σ_i), du/dσ there
+  std::size_t span;             ///< the span holding u (at the piece's end: its last span)
   Vec3 point, tangent, normal;  ///< C, T and the RMF normal (rmf frames only)
 };
 
 /// A smooth stretch of the curve between corners (or ends), σ ∈ [begin, end].
 struct Piece {
-  double begin = 0, end = 0, step = 0;
+  double begin = 0, end = 0, step = 0, inverse_step = 0;
   std::size_t first_span = 0, last_span = 0;
   std::vector<TableNode> nodes;
 };
@@ -132,6 +133,7 @@ void Path::Data::build_piece(Piece& piece) const {
     TableNode t;
     const Side side = i == n ? Side::below : Side::above;
     t.u = i == 0 ? u_begin : i == n ? u_end : std::clamp(arc.parameter(sigma), u_begin, u_end);
+    t.span = std::clamp(curve.span_index(t.u, side), piece.first_span, piece.last_span);
     t.point = curve.point(t.u);
     const double speed = curve.derivative(t.u, side).norm();
     t.du = speed > 0 ? 1 / speed : 0;  // 0: filled in below from the neighbours
@@ -142,6 +144,7 @@ void Path::Data::build_piece(Piece& piece) const {
   std::size_t n = std::max<std::size_t>(8, 8 * (piece.last_span - piece.first_span + 1));
   for (;; n *= 2) {
     piece.step = width / static_cast<double>(n);
+    piece.inverse_step = static_cast<double>(n) / width;
     piece.nodes.resize(n + 1);
     for (std::size_t i = 0; i <= n; ++i)
       piece.nodes[i] = node_at(piece.begin + piece.step * static_cast<double>(i), i, n);
@@ -183,7 +186,8 @@ Sample Path::Data::sample(double sigma, bool derivatives) const {
   }
   const Piece& piece = pieces[p];
   const std::size_t n = piece.nodes.size() - 1;
-  const double x = std::clamp((sigma - piece.begin) / piece.step, 0.0, static_cast<double>(n));
+  const double x =
+      std::clamp((sigma - piece.begin) * piece.inverse_step, 0.0, static_cast<double>(n));
   const std::size_t i = std::min(static_cast<std::size_t>(x), n - 1);
   const double r = x - static_cast<double>(i), h = piece.step;
   const TableNode &a = piece.nodes[i], &b = piece.nodes[i + 1];
@@ -195,8 +199,7 @@ Sample Path::Data::sample(double sigma, bool derivatives) const {
       (b.u - a.u) * (6 * r - 6 * r2) / h + a.du * (3 * r2 - 4 * r + 1) + b.du * (3 * r2 - 2 * r);
   // The span holding u, near the one the node's parameter is in.
   const std::vector<BezierSpan>& spans = curve.spans();
-  std::size_t k = curve.span_index(a.u);
-  k = std::clamp(k, piece.first_span, piece.last_span);
+  std::size_t k = a.span;
   while (k < piece.last_span && u > spans[k].end) ++k;
   while (k > piece.first_span && u < spans[k].begin) --k;
   const BezierSpan& span = spans[k];
@@ -231,8 +234,8 @@ void Path::Data::frame(Sample& s, const TableNode* from, bool derivatives, const
   }
   switch (frame_kind) {
     case PathFrame::rmf: {
-      s.normal =
-          orthonormal(double_reflection(from->point, from->tangent, from->normal, s.point, T), T);
+      // Double reflection keeps N unit and ⊥ T up to rounding: no re-orthonormalisation.
+      s.normal = double_reflection(from->point, from->tangent, from->normal, s.point, T);
       if (derivatives) s.dnormal = -s.normal.dot(s.dtangent) * T;  // N' = −(N·T')T
       return;
     }
