@@ -32,44 +32,57 @@ std::optional<Vec3> Warp::inverse_point(const Vec3& p) const {
   return q;
 }
 
+std::optional<Vec3> newton_inverse(const std::function<Vec3(const Vec3&)>& apply,
+                                   const std::function<Mat3(const Vec3&)>& jacobian, const Vec3& y,
+                                   const Vec3& seed, const InverseOptions& options) {
+  const double tol = options.tolerance * (1.0 + y.norm());
+  Vec3 x = seed;
+  Vec3 r = apply(x) - y;
+  if (!r.allFinite()) {
+    x = y;
+    r = apply(x) - y;
+  }
+  bool converged = r.norm() <= tol;
+  for (int it = 0; it < options.max_iterations && !converged; ++it) {
+    const Eigen::FullPivLU<Mat3> lu(jacobian(x));
+    if (!lu.isInvertible()) break;
+    const Vec3 step = lu.solve(r);
+    // Damped Newton: halve the step while the residual does not decrease.
+    double t = 1.0;
+    Vec3 x_next = x - step;
+    Vec3 r_next = apply(x_next) - y;
+    for (int h = 0; h < 30 && !(r_next.norm() < r.norm()); ++h) {
+      t *= 0.5;
+      x_next = x - t * step;
+      r_next = apply(x_next) - y;
+    }
+    if (!(r_next.norm() < r.norm())) break;
+    x = x_next;
+    r = r_next;
+    converged = r.norm() <= tol;
+  }
+  if (!converged) return std::nullopt;
+  return x;
+}
+
 void invert_numerically(const Warp& warp, ConstPointsView in, PointsView out,
                         std::uint8_t* has_preimage, const InverseOptions& options) {
   const Eigen::Index n = in.rows();
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::function<Vec3(const Vec3&)> apply = [&warp](const Vec3& p) {
+    return warp.apply_point(p);
+  };
+  const std::function<Mat3(const Vec3&)> jacobian = [&warp](const Vec3& p) {
+    return warp.jacobian_point(p);
+  };
 #pragma omp parallel for schedule(dynamic, 256) if (n > 1024)
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec3 y = in.row(i).transpose();
-    const double tol = options.tolerance * (1.0 + y.norm());
     // Fixed-point seed: if D(x) = x + Δ(x), then x ≈ y − Δ(y).
-    Vec3 x = y - (warp.apply_point(y) - y);
-    Vec3 r = warp.apply_point(x) - y;
-    if (!r.allFinite()) {
-      x = y;
-      r = warp.apply_point(x) - y;
-    }
-    bool converged = r.norm() <= tol;
-    for (int it = 0; it < options.max_iterations && !converged; ++it) {
-      const Mat3 j = warp.jacobian_point(x);
-      const Eigen::FullPivLU<Mat3> lu(j);
-      if (!lu.isInvertible()) break;
-      Vec3 step = lu.solve(r);
-      // Damped Newton: halve the step while the residual does not decrease.
-      double t = 1.0;
-      Vec3 x_next = x - step;
-      Vec3 r_next = warp.apply_point(x_next) - y;
-      for (int h = 0; h < 30 && !(r_next.norm() < r.norm()); ++h) {
-        t *= 0.5;
-        x_next = x - t * step;
-        r_next = warp.apply_point(x_next) - y;
-      }
-      if (!(r_next.norm() < r.norm())) break;
-      x = x_next;
-      r = r_next;
-      converged = r.norm() <= tol;
-    }
-    has_preimage[i] = converged;
-    if (!converged) x = Vec3::Constant(nan);
-    out.row(i) = x.transpose();
+    const std::optional<Vec3> x =
+        newton_inverse(apply, jacobian, y, y - (warp.apply_point(y) - y), options);
+    has_preimage[i] = x.has_value();
+    out.row(i) = (x ? *x : Vec3::Constant(nan)).transpose();
   }
 }
 
@@ -91,7 +104,8 @@ void jacobian_by_differences(const Warp& warp, ConstPointsView in, Mat3* jacobia
     }
   }
   PointMatrix mapped(6 * n, 3);
-  warp.apply(ConstPointsView(probes.data(), probes.rows(), 3), PointsView(mapped.data(), mapped.rows(), 3));
+  warp.apply(ConstPointsView(probes.data(), probes.rows(), 3),
+             PointsView(mapped.data(), mapped.rows(), 3));
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = steps[static_cast<std::size_t>(i)];
     for (int a = 0; a < 3; ++a)

@@ -12,6 +12,7 @@
 ///    Warp so it can sit in a Rig.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -24,10 +25,10 @@ namespace warpkit {
 
 /// What a warp found about the points it is applied to (Warp::check_domain).
 struct DomainReport {
-  std::size_t invalid = 0;   ///< points where the warp is undefined: an error (e.g. taper scale < 0)
-  std::size_t folded = 0;    ///< points where the warp folds space (det J ≤ 0): a warning
-  std::size_t first = 0;     ///< index of the first invalid (else first folded) point
-  std::string what;          ///< one-line description of the condition, for messages
+  std::size_t invalid = 0;  ///< points where the warp is undefined: an error (e.g. taper scale < 0)
+  std::size_t folded = 0;   ///< points where the warp folds space (det J ≤ 0): a warning
+  std::size_t first = 0;    ///< index of the first invalid (else first folded) point
+  std::string what;         ///< one-line description of the condition, for messages
 };
 
 /// A map D: R³ → R³ applied to batches of points. Virtual at the batch level only.
@@ -61,9 +62,17 @@ class Warp {
 
 /// Options of the numeric inverse used by local warps.
 struct InverseOptions {
-  int max_iterations = 50;        ///< Newton steps before giving up
-  double tolerance = 1e-12;       ///< stop when |D(x) − y| ≤ tolerance · (1 + |y|), model units
+  int max_iterations = 50;   ///< Newton steps before giving up
+  double tolerance = 1e-12;  ///< stop when |D(x) − y| ≤ tolerance · (1 + |y|), model units
 };
+
+/// Newton for one point: x with |D(x) − y| ≤ tolerance·(1 + |y|), starting at `seed` (at y
+/// where D(seed) is not finite), halving the step while the residual does not decrease;
+/// nullopt where it does not converge or J is singular. The single-point core of
+/// invert_numerically, for pure maps without a closed-form inverse (Lattice).
+std::optional<Vec3> newton_inverse(const std::function<Vec3(const Vec3&)>& apply,
+                                   const std::function<Mat3(const Vec3&)>& jacobian, const Vec3& y,
+                                   const Vec3& seed, const InverseOptions& options = {});
 
 /// Numeric inverse of any warp: Newton with the warp's Jacobian, seeded by y − (D(y) − y),
 /// halving the step while the residual grows. has_preimage[i] = 0 where it does not converge.
