@@ -36,6 +36,7 @@
 #include "warpkit/surfaces/deform_surface.h"
 #include "warpkit/warps/axis_frame.h"
 #include "warpkit/warps/barr.h"
+#include "warpkit/warps/lattice.h"
 #include "warpkit/warps/points.h"
 #include "warpkit/warps/shear.h"
 #include "warpkit/warps/surface.h"

@@ -44,6 +44,34 @@ inline Vec3 span_point(const BezierSpan& span, double t) {
   return Vec3(w[0][0], w[0][1], w[0][2]) / w[0][3];
 }
 
+/// The degree-d Bernstein basis at s: values[i] = Bᵢᵈ(s) = C(d, i)·sⁱ(1 − s)^(d−i), i = 0..d, and,
+/// when derivatives is not null, derivatives[i] = d·(Bᵢ₋₁ᵈ⁻¹(s) − Bᵢᵈ⁻¹(s)), by the triangle
+/// Bᵢʳ = (1 − s)·Bᵢʳ⁻¹ + s·Bᵢ₋₁ʳ⁻¹ (Piegl & Tiller A1.3). \pre d ≥ 0; arrays of d + 1 entries.
+inline void basis(int d, double s, double* values, double* derivatives) {
+  const double r = 1 - s;
+  values[0] = 1;
+  auto raise = [&](int to) {  // degree to − 1 → to
+    double carried = 0;
+    for (int i = 0; i < to; ++i) {
+      const double v = values[i];
+      values[i] = carried + r * v;
+      carried = s * v;
+    }
+    values[to] = carried;
+  };
+  for (int degree = 1; degree < d; ++degree) raise(degree);
+  if (derivatives) {
+    if (d == 0) {
+      derivatives[0] = 0;
+    } else {
+      derivatives[0] = -d * values[0];
+      for (int i = 1; i < d; ++i) derivatives[i] = d * (values[i - 1] - values[i]);
+      derivatives[d] = d * values[d - 1];
+    }
+  }
+  if (d >= 1) raise(d);
+}
+
 /// Value and derivative of the degree-d Bernstein polynomial c at s ∈ [0, 1].
 inline double evaluate(const double* c, int d, double s, double& derivative) {
   double w[max_degree + 1];
