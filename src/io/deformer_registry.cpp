@@ -9,7 +9,7 @@ namespace rig_detail {
 const std::vector<DeformerEntry>& registry() {
   // The registration list: one line per deformer type, in the order `rig check` lists them.
   static const std::vector<DeformerEntry> entries = {
-      twist_entry(), taper_entry(),  bend_entry(),    shear_entry(),
+      twist_entry(), taper_entry(),  bend_entry(),    shear_entry(),   lattice_entry(),
       wires_entry(), points_entry(), surface_entry(),
   };
   return entries;

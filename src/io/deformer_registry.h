@@ -35,6 +35,7 @@ DeformerEntry twist_entry();
 DeformerEntry taper_entry();
 DeformerEntry bend_entry();
 DeformerEntry shear_entry();
+DeformerEntry lattice_entry();
 DeformerEntry wires_entry();
 DeformerEntry points_entry();
 DeformerEntry surface_entry();

@@ -1,5 +1,6 @@
 #include "warpkit/render/rig_overlay.h"
 
+#include <array>
 #include <stdexcept>
 
 #include "warpkit/io/deformer_registry.h"
@@ -67,6 +68,42 @@ void add_points_pair(const DeformerControls::PointSet& d, const RigOverlayOption
   if (options.deformed) on_top.push_back(deformed_points(to_matrix(moved)));
 }
 
+/// The lines of a lattice cage: every row of points along each of its three axes.
+std::vector<PointMatrix> cage_lines(const std::array<int, 3>& n, const std::vector<Vec3>& points) {
+  std::vector<PointMatrix> lines;
+  const int stride[3] = {1, n[0], n[0] * n[1]};
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int j = 0; j < n[static_cast<std::size_t>(b)]; ++j)
+      for (int k = 0; k < n[static_cast<std::size_t>(c)]; ++k) {
+        PointMatrix line(n[static_cast<std::size_t>(a)], 3);
+        for (int i = 0; i < n[static_cast<std::size_t>(a)]; ++i)
+          line.row(i) =
+              points[static_cast<std::size_t>(i * stride[a] + j * stride[b] + k * stride[c])]
+                  .transpose();
+        lines.push_back(std::move(line));
+      }
+  }
+  return lines;
+}
+
+/// A lattice: its undeformed cage grey, its deformed cage orange on top.
+void add_lattice_cage(const DeformerControls::LatticeCage& l, const RigOverlayOptions& options,
+                      Scene& scene, std::vector<Polyline>& on_top) {
+  if (options.reference)
+    for (PointMatrix& line : cage_lines(l.divisions, l.reference)) {
+      Polyline p = reference_curve(std::move(line));
+      p.width = 1.5;
+      scene.polylines.push_back(std::move(p));
+    }
+  if (options.deformed)
+    for (PointMatrix& line : cage_lines(l.divisions, l.deformed)) {
+      Polyline p = deformed_curve(std::move(line));
+      p.width = 2.0;
+      on_top.push_back(std::move(p));
+    }
+}
+
 /// The handles of every enabled stage, from the deformer registry (io/deformer_registry.h), in
 /// rig order.
 void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
@@ -81,6 +118,8 @@ void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
       add_points_pair(p, options, scene, points_on_top);
     for (const DeformerControls::SurfacePair& s : c.surfaces)
       add_surface_pair(s, options, scene, curves_on_top);
+    for (const DeformerControls::LatticeCage& l : c.lattices)
+      add_lattice_cage(l, options, scene, curves_on_top);
   }
 }
 

@@ -46,7 +46,7 @@ TEST(CliRigTest, check_of_a_bad_rig_is_the_located_message_and_exit_1) {
   EXPECT_EQ(run_cli("rig check " + q(dir / "spin.json")).err,
             (dir / "spin.json").string() +
                 ": deformers[0].type: unknown deformer type \"spin\" (expected twist, taper, "
-                "bend, shear, wires, points or surface)\n");
+                "bend, shear, lattice, wires, points or surface)\n");
 }
 
 TEST(CliRigTest, format_writes_the_canonical_form_to_stdout_or_out) {

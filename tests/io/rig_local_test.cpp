@@ -161,7 +161,7 @@ TEST(RigLocalTest, docs_examples_parse) {
     const std::size_t begin = at + 8, end = all.find("```", begin);
     const std::string block = all.substr(begin, end - begin);
     for (const char* type : {"\"wires\"", "\"points\"", "\"surface\"", "\"twist\"", "\"taper\"",
-                             "\"bend\"", "\"shear\""}) {
+                             "\"bend\"", "\"shear\"", "\"lattice\""}) {
       if (block.find(std::string("{\"type\": ") + type) != 0) continue;
       EXPECT_NO_THROW(
           EXPECT_EQ(parse_rig("{\"deformers\": [" + block + "]}", "rig-format.md").size(), 1u))
@@ -169,7 +169,7 @@ TEST(RigLocalTest, docs_examples_parse) {
       ++parsed;
     }
   }
-  EXPECT_EQ(parsed, 7);  // one example per deformer type
+  EXPECT_EQ(parsed, 8);  // one example per deformer type
 }
 
 // The benchmark rig (bench/data/wires_1m.json, written by warpkit_wires_bench --write) parses.
@@ -198,7 +198,8 @@ TEST(RigLocalTest, registry_says_which_types_bind) {
     EXPECT_TRUE(find_deformer_type(t)->exact_inverse) << t;
   }
   EXPECT_EQ(find_deformer_type("spin"), nullptr);
-  EXPECT_EQ(deformer_type_list(), "twist, taper, bend, shear, wires, points or surface");
+  EXPECT_EQ(deformer_type_list(),
+            "twist, taper, bend, shear, lattice, wires, points or surface");
 }
 
 TEST(RigLocalTest, error_catalogue) {

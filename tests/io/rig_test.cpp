@@ -74,7 +74,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{R"({"deformers": [], "extra": 1})", "rig.json: extra: unknown field"},
         BadRig{R"({"deformers": [{"axis": "z"}]})", "rig.json: deformers[0].type: missing required field"},
         BadRig{R"({"deformers": [{"type": "spin", "axis": "z", "rate": 1}]})",
-               "rig.json: deformers[0].type: unknown deformer type \"spin\" (expected twist, taper, bend, shear, wires, points or surface)"},
+               "rig.json: deformers[0].type: unknown deformer type \"spin\" (expected twist, taper, bend, shear, lattice, wires, points or surface)"},
         BadRig{R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1}, {"type": "twist", "axis": "z", "rate": "fast"}]})",
                "rig.json: deformers[1].rate: expected a number, got \"fast\""},
         BadRig{R"({"deformers": [{"type": "twist", "axis": "w", "rate": 1}]})",

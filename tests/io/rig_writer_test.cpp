@@ -198,7 +198,7 @@ class RandomRigs {
     std::string head = "{";
     if (coin()) head += "\"name\": \"s" + std::to_string(serial_++) + "\", ";
     if (pick(4) == 0) head += "\"enabled\": false, ";
-    switch (pick(6)) {
+    switch (pick(7)) {
       case 0:
       case 1: {
         const char* types[] = {"twist", "taper", "bend", "shear"};
@@ -235,6 +235,19 @@ class RandomRigs {
         if (coin()) s += ", \"mode\": \"blend\", \"localization\": " + num(0.5, 3);
         if (coin())
           s += ", \"reference_tangents\": " + points(n) + ", \"deformed_tangents\": " + points(n);
+        return s + "}";
+      }
+      case 5: {
+        const char* kinds[] = {"bezier", "bspline", "cardinal", "catmull_rom", "linear"};
+        const int l = 2 + pick(3), m = 2 + pick(3), n = 2 + pick(3);
+        std::string s = head + "\"type\": \"lattice\", \"origin\": " + point() +
+                        ", \"axes\": [[" + num(1, 2) + ", " + num(-0.3, 0.3) + ", 0], [" +
+                        num(-0.3, 0.3) + ", " + num(1, 2) + ", " + num(-0.3, 0.3) + "], [0, " +
+                        num(-0.3, 0.3) + ", " + num(1, 2) + "]], \"divisions\": [" +
+                        std::to_string(l) + ", " + std::to_string(m) + ", " + std::to_string(n) +
+                        "]";
+        if (coin()) s += ", \"points\": " + points(l * m * n);
+        if (coin()) s += std::string(", \"interpolation\": \"") + kinds[pick(5)] + "\"";
         return s + "}";
       }
       default: {

@@ -29,6 +29,8 @@ inline PointMatrix points_around(const Rig& rig, int count, unsigned seed) {
     for (const Vec3& p : s.reference) grow(p);
   for (const auto& s : c.surfaces)
     for (const Vec3& p : s.reference.points()) grow(p);
+  for (const auto& l : c.lattices)
+    for (const Vec3& p : l.reference) grow(p);
   const Vec3 pad = 0.5 * (hi - lo);
   lo -= pad;
   hi += pad;

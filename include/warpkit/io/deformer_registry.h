@@ -6,6 +6,7 @@
 /// up here, so adding a deformer touches its own files and that one line
 /// (docs/architecture.md, "How to add a deformer").
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,7 +26,7 @@ struct DeformerTypeInfo {
 };
 
 /// The handles of a deformer, for drawing (render/rig_overlay.h, the editor): reference curves,
-/// points and surfaces with their deformed copies and radii of influence.
+/// points and surfaces with their deformed copies and radii of influence, and lattice cages.
 struct DeformerControls {
   struct CurvePair {
     Curve reference, deformed;
@@ -39,9 +40,14 @@ struct DeformerControls {
     Surface reference, deformed;
     double radius = 0;
   };
+  struct LatticeCage {
+    std::array<int, 3> divisions{};         ///< l, m, n points per axis
+    std::vector<Vec3> reference, deformed;  ///< l·m·n points each, i fastest
+  };
   std::vector<CurvePair> curves;
   std::vector<PointSet> points;
   std::vector<SurfacePair> surfaces;
+  std::vector<LatticeCage> lattices;
 };
 
 /// Every registered type, in registration order.
@@ -50,7 +56,8 @@ const std::vector<DeformerTypeInfo>& deformer_types();
 /// The registered type named `name`, or nullptr.
 const DeformerTypeInfo* find_deformer_type(std::string_view name);
 
-/// "twist, taper, bend, shear, wires, points or surface": the registered names for messages.
+/// "twist, taper, bend, shear, lattice, wires, points or surface": the registered names for
+/// messages.
 std::string deformer_type_list();
 
 /// The handles of `warp` (of a registered type, or a Rig: its enabled stages, nested rigs

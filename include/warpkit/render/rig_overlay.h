@@ -3,7 +3,8 @@
 /// Drawing a rig over the object it deforms: the reference (bind-time) curves, points and
 /// surfaces of every local deformer in thin grey, their deformed copies in orange, and, on
 /// request, the radius of influence as a faint tube (curves) or sphere (points) around the
-/// reference. Global warps (twist, taper, bend, shear) have nothing to draw. See
+/// reference; a lattice as its cage of lines between its points, undeformed grey and deformed
+/// orange. Global warps (twist, taper, bend, shear) have nothing to draw. See
 /// docs/rendering.md ("Rigs").
 
 #include "warpkit/core/progress.h"
