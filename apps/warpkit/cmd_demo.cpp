@@ -79,6 +79,22 @@ const char* const kBarrBend = R"({
 }
 )";
 
+// A 2 × 5 × 2 B-spline lattice around the bar: its layers slide sideways into a C and widen
+// towards the top; the cage is drawn grey (undeformed) and orange (deformed).
+const char* const kLatticeBar = R"({
+  "deformers": [
+    {"type": "lattice", "origin": [-0.5, -1.6, -0.3],
+     "axes": [[1, 0, 0], [0, 3.2, 0], [0, 0, 0.6]], "divisions": [2, 5, 2],
+     "points": [[0.1, -1.6, -0.3], [1.1, -1.6, -0.3], [-0.35, -0.8, -0.3], [0.65, -0.8, -0.3],
+                [-0.5, 0, -0.3], [0.5, 0, -0.3], [-0.475, 0.8, -0.375], [0.775, 0.8, -0.375],
+                [-0.2, 1.6, -0.48], [1.4, 1.6, -0.48],
+                [0.1, -1.6, 0.3], [1.1, -1.6, 0.3], [-0.35, -0.8, 0.3], [0.65, -0.8, 0.3],
+                [-0.5, 0, 0.3], [0.5, 0, 0.3], [-0.475, 0.8, 0.375], [0.775, 0.8, 0.375],
+                [-0.2, 1.6, 0.48], [1.4, 1.6, 0.48]]}
+  ]
+}
+)";
+
 const char* const kImplicitTwist = R"({
   "deformers": [
     {"type": "twist", "axis": "y", "rate": 0.9, "range": [-1.5, 1.5]}
@@ -170,6 +186,7 @@ class Demo {
         {"barr_taper", kBarrTaper, "bar.obj", "iso", false, false, false},
         {"barr_bend", kBarrBend, "bar.obj", "30,25", false, false, false},
         {"multi_wire", kMultiWire, "plate.obj", "20,20", false, true, false},
+        {"lattice_bar", kLatticeBar, "bar.obj", "front", false, false, false},
     };
     for (const DemoItem& item : items) mesh_item(item);
     implicit_item();

@@ -53,7 +53,8 @@ struct MeshItem {
 };
 const MeshItem kMeshItems[] = {{"sphere_wire", "sphere.obj"}, {"sphere_point", "sphere.obj"},
                                {"barr_twist", "bar.obj"},     {"barr_taper", "bar.obj"},
-                               {"barr_bend", "bar.obj"},      {"multi_wire", "plate.obj"}};
+                               {"barr_bend", "bar.obj"},      {"multi_wire", "plate.obj"},
+                               {"lattice_bar", "bar.obj"}};
 
 TEST(CliDemoTest, writes_every_file_and_the_rigs_reproduce_the_meshes) {
   TempDir dir;
