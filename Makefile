@@ -26,6 +26,8 @@ bench: build
 	mkdir -p build/bench-inputs
 	$(BUILD_RELEASE)/bench/warpkit_wires_bench --write=build/bench-inputs --benchmark_filter=none
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 
 test-asan: deps
 	@cmake --preset asan >/dev/null

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -81,6 +82,7 @@ void tap_weights(LatticeInterpolation kind, double t, double* w, double* dw) {
 
 /// The taps of one axis at index coordinate x, on a lattice of `count` points along it.
 struct Taps {
+  int first;  ///< c − 1, the unclamped index of tap 0 (≥ −2)
   int index[4];
   double w[4], dw[4];
 };
@@ -98,6 +100,7 @@ Taps taps(LatticeInterpolation kind, double x, int count) {
   }
   const double c = std::floor(x);
   Taps t;
+  t.first = static_cast<int>(c) - 1;
   tap_weights(kind, x - c, t.w, t.dw);
   for (int k = 0; k < 4; ++k) {
     t.index[k] = std::clamp(static_cast<int>(c) - 1 + k, 0, count - 1);
@@ -153,6 +156,7 @@ Lattice::Lattice(Options options) : options_(std::move(options)) {
                              (static_cast<double>(j) / (n[1] - 1)) * options_.axes[1] +
                              (static_cast<double>(k) / (n[2] - 1)) * options_.axes[2]);
   shift_.assign(count, Vec3::Zero());
+  padded_.assign(3 * static_cast<std::size_t>(n[0] + 5) * n[1] * n[2], 0.0);
   if (options_.points.empty()) return;
   if (options_.points.size() != count)
     fail("points", "expected " + std::to_string(count) + " points (divisions " +
@@ -163,6 +167,15 @@ Lattice::Lattice(Options options) : options_(std::move(options)) {
     shift_[i] = options_.points[i] - reference_[i];
     undeformed_ = undeformed_ && shift_[i] == Vec3::Zero();
   }
+  // Each row along a₀ with two clamped copies before it and three after (taps c − 1 … c + 2
+  // for c ∈ [−1, l] reach indices −2 … l + 2).
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = -2; i < n[0] + 3; ++i) {
+        const Vec3& v = shift(std::clamp(i, 0, n[0] - 1), j, k);
+        double* to = &padded_[3 * static_cast<std::size_t>((n[0] + 5) * (j + n[1] * k) + i + 2)];
+        to[0] = v[0], to[1] = v[1], to[2] = v[2];
+      }
 }
 
 std::vector<Vec3> Lattice::deformed() const {
@@ -196,19 +209,35 @@ Vec3 Lattice::tap_displacement(const Vec3& x, Mat3* gradient) const {
   const Taps t[3] = {taps(kind, x[0], options_.divisions[0]),
                      taps(kind, x[1], options_.divisions[1]),
                      taps(kind, x[2], options_.divisions[2])};
+  if (!gradient) {
+    // The hot path (apply): the 16 rows of 4 taps along a₀ are 12 contiguous doubles in the
+    // padded copy (clamped taps stored), summed over (b, c) as vectors, then over a.
+    const int row_length = options_.divisions[0] + 5, m = options_.divisions[1];
+    double sum[12] = {};
+    for (int c = 0; c < 4; ++c)
+      for (int b = 0; b < 4; ++b) {
+        const double wbc = t[1].w[b] * t[2].w[c];
+        const double* row =
+            padded_.data() +
+            3 * static_cast<std::ptrdiff_t>(row_length * (t[1].index[b] + m * t[2].index[c]) +
+                                            t[0].first + 2);
+        for (int e = 0; e < 12; ++e) sum[e] += wbc * row[e];
+      }
+    Vec3 d = Vec3::Zero();
+    for (int a = 0; a < 4; ++a) d += t[0].w[a] * Vec3(sum[3 * a], sum[3 * a + 1], sum[3 * a + 2]);
+    return d;
+  }
   Vec3 d = Vec3::Zero();
-  if (gradient) gradient->setZero();
+  gradient->setZero();
   for (int c = 0; c < 4; ++c)
     for (int b = 0; b < 4; ++b) {
       const double wbc = t[1].w[b] * t[2].w[c];
       for (int a = 0; a < 4; ++a) {
         const Vec3& s = shift(t[0].index[a], t[1].index[b], t[2].index[c]);
         d += (t[0].w[a] * wbc) * s;
-        if (gradient) {
-          gradient->col(0) += (t[0].dw[a] * wbc) * s;
-          gradient->col(1) += (t[0].w[a] * t[1].dw[b] * t[2].w[c]) * s;
-          gradient->col(2) += (t[0].w[a] * t[1].w[b] * t[2].dw[c]) * s;
-        }
+        gradient->col(0) += (t[0].dw[a] * wbc) * s;
+        gradient->col(1) += (t[0].w[a] * t[1].dw[b] * t[2].w[c]) * s;
+        gradient->col(2) += (t[0].w[a] * t[1].w[b] * t[2].dw[c]) * s;
       }
     }
   return d;

@@ -99,8 +99,11 @@ class Lattice {
   Options options_;
   std::vector<Vec3> reference_;
   std::vector<Vec3> shift_;  ///< Dᵢⱼₖ = Pᵢⱼₖ − P⁰ᵢⱼₖ
-  Mat3 to_index_;            ///< diag(l−1, m−1, n−1)·A⁻¹
-  Mat3 to_lattice_;          ///< A⁻¹
+  /// shift_ as doubles, each row along a₀ padded with clamped copies: i = −2 … l + 2 at
+  /// 3·((l + 5)·(j + m·k) + i + 2), so the 4 taps of apply are 12 contiguous doubles.
+  std::vector<double> padded_;
+  Mat3 to_index_;    ///< diag(l−1, m−1, n−1)·A⁻¹
+  Mat3 to_lattice_;  ///< A⁻¹
   bool undeformed_ = true;
 };
 
