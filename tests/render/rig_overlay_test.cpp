@@ -119,6 +119,29 @@ TEST(RigOverlayTest, global_warps_draw_nothing) {
   EXPECT_TRUE(scene.polylines.empty() && scene.points.empty() && scene.influences.empty());
 }
 
+// A 2×3×2 lattice: 3·2 lines along a₀, 2·2 along a₁, 2·3 along a₂ = 16 lines per cage, the
+// undeformed cage grey through its points, then the deformed one orange through the moved ones.
+TEST(RigOverlayTest, lattice_is_drawn_as_its_cage_grey_then_orange) {
+  const Rig rig = parse_rig(R"({"deformers": [{"type": "lattice", "origin": [0, 0, 0],
+      "axes": [[1, 0, 0], [0, 2, 0], [0, 0, 1]], "divisions": [2, 3, 2],
+      "points": [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[0,2,0],[1,2,0.5],
+                 [0,0,1],[1,0,1],[0,1,1],[1,1,1],[0,2,1],[1,2,1]]}]})",
+                            "r.json");
+  Scene scene;
+  add_rig_overlay(rig, {}, scene);
+  ASSERT_EQ(scene.polylines.size(), 32u);
+  for (std::size_t i = 0; i < 16; ++i) {
+    EXPECT_TRUE(same_colour(scene.polylines[i].colour, palette::reference)) << "polyline " << i;
+    EXPECT_TRUE(same_colour(scene.polylines[16 + i].colour, palette::deformed)) << "polyline " << i;
+  }
+  // Lines along a₀ are ordered j-major (index j·2 + k): the first is (0,0,0)–(1,0,0); the one at
+  // j = 2, k = 0 (index 4) ends at the moved point in the deformed cage only.
+  EXPECT_EQ(scene.polylines[0].points.row(1), Eigen::RowVector3d(1, 0, 0));
+  EXPECT_EQ(scene.polylines[4].points.row(1), Eigen::RowVector3d(1, 2, 0));
+  EXPECT_EQ(scene.polylines[20].points.row(1), Eigen::RowVector3d(1, 2, 0.5));
+  EXPECT_TRUE(scene.points.empty() && scene.influences.empty());
+}
+
 TEST(RigOverlayTest, surface_lines_lie_on_the_surface) {
   std::vector<Vec3> points;
   for (int i = 0; i < 4; ++i)
