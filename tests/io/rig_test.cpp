@@ -77,11 +77,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadRig{R"({"deformers": [{"axis": "z"}]})",
                "rig.json: deformers[0].type: missing required field"},
         BadRig{R"({"deformers": [{"type": "spin", "axis": "z", "rate": 1}]})",
-               "rig.json: deformers[0].type: unknown deformer type \"spin\" (expected twist, "
-               "taper, bend, shear, wires, points, surface or path)"},
-        BadRig{
-            R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1}, {"type": "twist", "axis": "z", "rate": "fast"}]})",
-            "rig.json: deformers[1].rate: expected a number, got \"fast\""},
+               "rig.json: deformers[0].type: unknown deformer type \"spin\" (expected twist, taper, bend, shear, lattice, wires, points, surface or path)"},
+        BadRig{R"({"deformers": [{"type": "twist", "axis": "z", "rate": 1}, {"type": "twist", "axis": "z", "rate": "fast"}]})",
+               "rig.json: deformers[1].rate: expected a number, got \"fast\""},
         BadRig{R"({"deformers": [{"type": "twist", "axis": "w", "rate": 1}]})",
                "rig.json: deformers[0].axis: expected \"x\", \"y\" or \"z\", got \"w\""},
         BadRig{R"({"deformers": [{"type": "twist", "axis": "z"}]})",
