@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "core/printable_text.h"
 #include "warpkit/io/atomic_file.h"
 #include "warpkit/io/deformer_registry.h"
 #include "warpkit/io/rig.h"
@@ -20,7 +21,7 @@ std::string stage_line(const Rig& rig, std::size_t i) {
   const Stage& s = rig.stage(i);
   const std::string type = s.warp->type();
   std::string line = "deformers[" + std::to_string(i) + "] " + type;
-  if (!s.name.empty()) line += " \"" + s.name + "\"";
+  if (!s.name.empty()) line += " \"" + printable_text(s.name) + "\"";
   const DeformerTypeInfo* info = find_deformer_type(type);
   line += ": " + (info ? info->acts_on : std::string("?"));
   DeformerControls c;
