@@ -10,7 +10,10 @@ seconds="${FUZZ_SECONDS:-30}"
 cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DWARPKIT_FUZZ=ON -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_RENDER=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" >/dev/null
-cmake --build build/fuzz -j "$(nproc)"
+# Only the fuzz targets (and the library they link): the CLI and examples are not fuzzed.
+targets=()
+for src in tests/fuzz/fuzz_*.cpp; do targets+=(--target "$(basename "$src" .cpp)"); done
+cmake --build build/fuzz -j "$(nproc)" "${targets[@]}"
 mkdir -p build/fuzz/findings
 status=0
 for target in build/fuzz/tests/fuzz/fuzz_*; do
