@@ -3,6 +3,8 @@
 // with the exact message each must produce.
 #include <gtest/gtest.h>
 
+#include "support/rig_checks.h"
+
 #include "io/deformer_registry.h"
 #include "support/rig_checks.h"
 #include "warpkit/core/errors.h"
@@ -14,21 +16,8 @@ namespace {
 
 const std::string kFile = "rig.json";
 
-std::shared_ptr<const Warp> parse(const std::string& text) {
-  const nlohmann::json j = json::parse(text, kFile);
-  json::Object o(j, kFile, "deformers[0]");
-  const std::string type = o["type"].string();
-  return rig_detail::find_entry(type)->parse(o);
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::shared_ptr<const Warp> parse(const std::string& text) { return test::parse_stage(text); }
+std::string error_of(const std::string& text) { return test::stage_error_of(text); }
 
 const Lattice& lattice_of(const Warp& w) { return dynamic_cast<const MapWarp<Lattice>&>(w).map(); }
 

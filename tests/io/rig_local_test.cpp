@@ -2,6 +2,8 @@
 // text, and the catalogue of malformed fields with the exact message each must produce.
 #include <gtest/gtest.h>
 
+#include "support/rig_checks.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -17,21 +19,8 @@ namespace {
 
 const std::string kFile = "rig.json";
 
-std::shared_ptr<const Warp> parse(const std::string& text) {
-  const nlohmann::json j = json::parse(text, kFile);
-  json::Object o(j, kFile, "deformers[0]");
-  const std::string type = o["type"].string();
-  return rig_detail::find_entry(type)->parse(o);
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::shared_ptr<const Warp> parse(const std::string& text) { return test::parse_stage(text); }
+std::string error_of(const std::string& text) { return test::stage_error_of(text); }
 
 const std::string kLine = R"({"type": "polyline", "points": [[0,0,0],[1,0,0]]})";
 const std::string kLineUp = R"({"type": "polyline", "points": [[0,0,0.5],[1,0,0.5]]})";

@@ -42,6 +42,22 @@ inline PointMatrix points_around(const Rig& rig, int count, unsigned seed) {
   return m;
 }
 
+/// One deformer object (JSON text) as `deformers[0]` of a rig file "rig.json", through the rig
+/// parser, so its errors carry the paths a file gets.
+inline std::shared_ptr<Warp> parse_stage(const std::string& deformer) {
+  return parse_rig("{\"deformers\": [" + deformer + "]}", "rig.json").stages().at(0).warp;
+}
+
+/// The InputError message parse_stage gives, or "no error".
+inline std::string stage_error_of(const std::string& deformer) {
+  try {
+    parse_stage(deformer);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 inline ConstPointsView view_of(const PointMatrix& m) {
   return ConstPointsView(m.data(), m.rows(), 3);
 }
