@@ -105,12 +105,27 @@ TEST(RigBindingTest, muting_and_adding_stages) {
   f.expect_fresh();
 }
 
-TEST(RigBindingTest, jacobians_through_the_binding_match_rig_jacobian) {
+// The rig's Jacobian through the binding equals the chain rule done by hand: each stage's own
+// Warp::jacobian at the points that stage receives, multiplied in stage order.
+TEST(RigBindingTest, jacobians_through_the_binding_are_the_chain_of_the_stages) {
   Fixture f;
-  std::vector<Mat3> a(static_cast<std::size_t>(f.rest.rows())), b(a.size());
-  deform(f.rig, f.binding, f.view(), a.data());
-  f.rig.jacobian(view_of(f.rest), b.data());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "point " << i;
+  const std::size_t n = static_cast<std::size_t>(f.rest.rows());
+  std::vector<Mat3> through(n), chained(n, Mat3::Identity()), stage(n);
+  deform(f.rig, f.binding, f.view(), through.data());
+  PointMatrix p = f.rest;
+  for (std::size_t s = 0; s < f.rig.size(); ++s) {
+    const Warp& w = f.rig.warp(s);
+    w.jacobian(view_of(p), stage.data());
+    for (std::size_t i = 0; i < n; ++i) chained[i] = stage[i] * chained[i];
+    PointMatrix next(p.rows(), 3);
+    w.apply(view_of(p), PointsView(next.data(), next.rows(), 3));
+    p = next;
+  }
+  // Same products in the same order: equal up to the rounding of one fused product.
+  constexpr double kRounding = 1e-13;
+  for (std::size_t i = 0; i < n; ++i)
+    ASSERT_LE((through[i] - chained[i]).norm(), kRounding * (1 + chained[i].norm()))
+        << "point " << i;
 }
 
 TEST(RigBindingTest, wrong_output_size_and_aliasing_are_errors) {
