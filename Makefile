@@ -29,7 +29,10 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 
-test-asan: deps
+# The whole suite under clang's AddressSanitizer + UBSan + LeakSanitizer, and every fuzz target
+# replaying its seed corpus (tests/fuzz: ctest's fuzz.* tests) in the same build.
+test-asan:
+	@WARPKIT_CLANG=1 ./scripts/install-deps.sh
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)

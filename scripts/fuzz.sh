@@ -5,7 +5,7 @@
 # FUZZ_SECONDS=0 only replays the seed corpora (deterministic; what CI runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-WARPKIT_FUZZ=1 ./scripts/install-deps.sh
+WARPKIT_CLANG=1 ./scripts/install-deps.sh
 seconds="${FUZZ_SECONDS:-30}"
 cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DWARPKIT_FUZZ=ON -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_RENDER=OFF \

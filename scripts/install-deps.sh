@@ -14,7 +14,8 @@ packages=(
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
 )
-if [ "${WARPKIT_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
+# clang: the sanitizer build (`make test-asan`) and the libFuzzer targets (`make fuzz`)
+if [ "${WARPKIT_CLANG:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

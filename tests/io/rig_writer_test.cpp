@@ -401,8 +401,11 @@ TEST(SetParameterTest, a_bad_value_gets_the_parsers_message_and_changes_nothing)
           {1, "wires[0].deformed.points[1]", "[1, 0]", "[1, 0.25, 0]", "[1, 0]"},
           {0, "name", "\"w\"", "\"name\": \"spin\"", "\"name\": \"w\""},
       };
-  for (const auto& [stage, path, value, from, to] : cases) {
-    const std::string got = error_of([&] { set_parameter(rig, stage, path, value); });
+  for (const auto& [stage_index, path, value, from, to] : cases) {
+    // Copies: a lambda cannot capture structured bindings in C++17 (clang says so).
+    const std::size_t stage = stage_index;
+    const std::string p = path, v = value;
+    const std::string got = error_of([&] { set_parameter(rig, stage, p, v); });
     std::string want = file_error(from, to);
     if (path == "name")
       want = "<rig>: deformers[0].name: \"w\" is already the name of deformers[1]";
