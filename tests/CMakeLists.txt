@@ -30,3 +30,19 @@ if(NOT WARPKIT_SANITIZE)
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)
 endif()
+
+# Blender 3.4's Lattice modifier as the lattice deformer's reference (tests/blender,
+# docs/lattice.md): release builds only (it times nothing but starts Blender, ~2 s), and reported
+# as skipped (exit 77) where Blender is not installed.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT WARPKIT_SANITIZE)
+  find_program(WARPKIT_BLENDER blender)
+  if(WARPKIT_BLENDER)
+    add_test(NAME blender.lattice_modifier
+      COMMAND ${WARPKIT_BLENDER} -b --factory-startup --python-exit-code 1
+              --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/lattice_reference.py
+              -- $<TARGET_FILE:warpkit_cli> ${CMAKE_CURRENT_BINARY_DIR}/blender-lattice)
+  else()
+    add_test(NAME blender.lattice_modifier COMMAND sh -c "echo 'blender not found: skipped'; exit 77")
+  endif()
+  set_tests_properties(blender.lattice_modifier PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()

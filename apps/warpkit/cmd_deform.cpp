@@ -14,6 +14,7 @@
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/object_kind.h"
 #include "warpkit/io/rig.h"
+#include "warpkit/io/weights.h"
 #include "warpkit/mesh/domain_check.h"
 #include "warpkit/mesh/mesh.h"
 
@@ -26,6 +27,14 @@ struct DeformArgs {
   bool stats = false;
   SurfaceDeformArgs surface;
 };
+
+/// `rig` with its per-vertex weights taken away (w ≡ 1 on those stages).
+Rig full_strength(const Rig& rig) {
+  Rig full = rig;
+  for (std::size_t s = 0; s < full.size(); ++s)
+    if (full.stage(s).weight && full.stage(s).weight->per_vertex()) full.set_weight(s, std::nullopt);
+  return full;
+}
 
 }  // namespace
 
@@ -87,11 +96,15 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     };
     ProgressPrinter printer(global);
     const RunOptions run = run_options(&printer);
-    RigBinding binding = bind(rig, vertices(), run);
+    VertexWeights weights = read_vertex_weights(rig, mesh, args->rig);
+    RigBinding binding = bind(rig, vertices(), weights, run);
     check_rig_domain(rig, mesh, args->rig, global, &binding);
     const std::size_t before = mesh.vertex_count();
-    refine_for_deform(mesh, rig, *refine, global);  // keeps the vertices, appends new ones
-    if (mesh.vertex_count() != before) binding = bind(rig, vertices(), run);
+    // Refinement keeps the vertices and appends new ones, their weights interpolated linearly;
+    // it measures the rig with per-vertex weights at full strength (w ≡ 1 there: a point
+    // between vertices has no weight of its own), which refines at least where the stage bends.
+    refine_for_deform(mesh, full_strength(rig), *refine, global, &weights);
+    if (mesh.vertex_count() != before) binding = bind(rig, vertices(), weights, run);
     deform_mesh(mesh, rig, binding, run);
     printer.clear();
     write_mesh(mesh, args->output, run);

@@ -95,6 +95,16 @@ const char* const kLatticeBar = R"({
 }
 )";
 
+// Barr's twist limited by a gradient mask along the bar (rig field `weight`): no twist at the
+// bottom, fading in to the full twist at the top.
+const char* const kMaskedTwist = R"({
+  "deformers": [
+    {"type": "twist", "axis": "y", "rate": 1.2, "range": [-1.5, 1.5],
+     "weight": {"mask": "gradient", "axis": "y", "range": [-1.2, 1.2]}}
+  ]
+}
+)";
+
 const char* const kImplicitTwist = R"({
   "deformers": [
     {"type": "twist", "axis": "y", "rate": 0.9, "range": [-1.5, 1.5]}
@@ -187,6 +197,7 @@ class Demo {
         {"barr_bend", kBarrBend, "bar.obj", "30,25", false, false, false},
         {"multi_wire", kMultiWire, "plate.obj", "20,20", false, true, false},
         {"lattice_bar", kLatticeBar, "bar.obj", "front", false, false, false},
+        {"masked_twist", kMaskedTwist, "bar.obj", "iso", false, false, false},
     };
     for (const DemoItem& item : items) mesh_item(item);
     implicit_item();

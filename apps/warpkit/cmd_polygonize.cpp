@@ -15,6 +15,7 @@
 #include "warpkit/implicit/polygonize.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
+#include "warpkit/io/weights.h"
 #include "warpkit/io/scene_json.h"
 #include "warpkit/mesh/mesh.h"
 
@@ -61,6 +62,7 @@ void run_polygonize(const PolygonizeArgs& args, const GlobalOptions& global) {
   options.mode = args.mode == "mesh" ? implicit::PolygonizeMode::mesh : implicit::PolygonizeMode::field;
 
   const auto rig = std::make_shared<const Rig>(read_rig(args.rig));
+  refuse_vertex_weights(*rig, args.rig, args.scene + " (an implicit scene)");
   const Scene scene = read_scene(args.scene);
   ProgressPrinter printer(global);
   options.run = run_options(&printer);

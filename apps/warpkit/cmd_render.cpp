@@ -1,5 +1,5 @@
 // `warpkit render RIG IN OUT.png [--size WxH] [--view V] [--wire-frame] [--no-rig] [--compare]
-// [--influence] [--resolution N]`: a headless picture of IN deformed by RIG, the rig drawn over
+// [--influence] [--resolution N] [--weights STAGE]`: a headless picture of IN deformed by RIG, the rig drawn over
 // it (docs/rendering.md). OUT is written atomically; nothing is written on any error.
 #if WARPKIT_HAS_RENDER
 #include <memory>
@@ -19,6 +19,7 @@ struct RenderArgs {
   std::string view = "iso";
   bool wire_frame = false, no_rig = false, compare = false, influence = false;
   int resolution = 96;
+  std::string weights;  ///< --weights STAGE: a stage name or index
 };
 
 void run_render(const RenderArgs& args, const GlobalOptions& global) {
@@ -34,7 +35,7 @@ void run_render(const RenderArgs& args, const GlobalOptions& global) {
   const Rig rig = read_rig(args.rig);
   ProgressPrinter progress(global);
   PictureObject object = load_picture_object(rig, args.rig, args.input, args.resolution,
-                                             args.compare, global, progress);
+                                             args.compare, global, progress, args.weights);
   write_picture(std::move(object), rig, options, args.output, progress);
 }
 
@@ -62,6 +63,9 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--compare", args->compare, "Undeformed (left) and deformed (right) side by side");
   cmd->add_flag("--influence", args->influence,
                 "Draw each radius of influence as a faint tube or sphere");
+  cmd->add_option("--weights", args->weights,
+                  "Colour the mesh by stage STAGE's weight (name or index): blue 0, grey 0.5, "
+                  "red 1");
   cmd->add_option("--resolution", args->resolution,
                   "Implicit scenes: grid cells along the longest side")
       ->capture_default_str()

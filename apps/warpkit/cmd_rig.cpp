@@ -3,10 +3,12 @@
 #include <iostream>
 
 #include "commands.h"
+#include "core/number_text.h"
 #include "core/printable_text.h"
 #include "warpkit/io/atomic_file.h"
 #include "warpkit/io/deformer_registry.h"
 #include "warpkit/io/rig.h"
+#include "warpkit/io/weights.h"
 
 namespace warpkit::cli {
 
@@ -15,6 +17,21 @@ namespace {
 struct RigArgs {
   std::string rig, output;
 };
+
+/// `weighted by mask sphere`, `weighted by vertex property "w"`, `weighted 0.5`.
+std::string weight_text(const StageWeight& w) {
+  switch (w.source) {
+    case WeightSource::constant:
+      return "weighted " + number_text(w.value);
+    case WeightSource::vertex_property:
+      return "weighted by vertex property \"" + printable_text(w.name) + "\"";
+    case WeightSource::file:
+      return "weighted by file \"" + printable_text(w.name) + "\"";
+    case WeightSource::mask:
+      return "weighted by mask " + w.mask->type();
+  }
+  return "weighted";
+}
 
 /// `deformers[1] wires "brow": points near its reference curves (2)`, `, disabled` if muted.
 std::string stage_line(const Rig& rig, std::size_t i) {
@@ -30,6 +47,7 @@ std::string stage_line(const Rig& rig, std::size_t i) {
   std::size_t points = 0;
   for (const DeformerControls::PointSet& p : c.points) points += p.reference.size();
   if (handles + points > 0) line += " (" + std::to_string(handles + points) + ")";
+  if (s.weight) line += ", " + weight_text(*s.weight);
   if (!s.enabled) line += ", disabled";
   return line;
 }
@@ -55,7 +73,10 @@ void add_rig_command(CLI::App& app, const GlobalOptions&) {
   format->add_option("RIG", format_args->rig, "Rig file (JSON)")->required();
   format->add_option("OUT", format_args->output, "Output file (default: stdout)");
   format->callback([format_args]() {
-    const std::string text = serialize_rig(read_rig(format_args->rig));
+    Rig r = read_rig(format_args->rig);
+    // Weight files resolve from the rig file's directory: from OUT's once written there.
+    if (!format_args->output.empty()) relocate_weight_files(r, format_args->output);
+    const std::string text = serialize_rig(r);
     if (format_args->output.empty()) {
       std::cout << text;
       return;

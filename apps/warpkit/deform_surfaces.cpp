@@ -10,6 +10,7 @@
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/object_kind.h"
 #include "warpkit/io/rig.h"
+#include "warpkit/io/weights.h"
 #include "warpkit/io/surface_file.h"
 #include "warpkit/mesh/mesh.h"
 #include "warpkit/surfaces/deform_surface.h"
@@ -93,6 +94,7 @@ void deform_surface_file(const std::string& rig_path, const std::string& input,
       throw CLI::ValidationError(o->get_name(), "applies only to --mode refit");
 
   const Rig rig = read_rig(rig_path);
+  refuse_vertex_weights(rig, rig_path, input + " (a surface file)");
   const std::vector<Surface> surfaces = read_surfaces(input);
   SurfaceDeformOptions options;
   options.mode = mode;

@@ -53,7 +53,8 @@ void refuse_refine_options(const RefineArgs& args) {
 }
 
 void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
-                       const GlobalOptions& global) {
+                       const GlobalOptions& global,
+                       std::vector<std::vector<double>>* vertex_values) {
   const bool absolute = args.absolute_option && args.absolute_option->count() > 0;
   const bool relative = args.relative_option && args.relative_option->count() > 0;
   const bool stats = args.stats_option && args.stats_option->count() > 0;
@@ -72,6 +73,7 @@ void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
   else
     options.tolerance = args.tolerance;
   options.run = run_options();
+  options.vertex_values = vertex_values;
   RefineStats s;
   try {
     s = refine_for_warp(mesh, warp, options);

@@ -28,8 +28,11 @@ void refuse_refine_options(const RefineArgs& args);
 /// Before deforming: refines `mesh` for `warp` when --refine or --refine-rel was given (one line
 /// on stderr unless --quiet, a warning when the depth limit stopped it) and prints the stats on
 /// stdout with --stats (the deviation of the unrefined mesh without --refine).
+/// `vertex_values` (per-vertex weights, RefineOptions::vertex_values) are interpolated at the
+/// vertices refinement adds.
 /// \throw InputError for --refine-rel on a mesh with a zero bounding box; Error as refine_for_warp.
 void refine_for_deform(Mesh& mesh, const Warp& warp, const RefineArgs& args,
-                       const GlobalOptions& global);
+                       const GlobalOptions& global,
+                       std::vector<std::vector<double>>* vertex_values = nullptr);
 
 }  // namespace warpkit::cli

@@ -4,9 +4,66 @@
 #include <functional>
 #include <stdexcept>
 
+#include "core/number_text.h"
+#include "warpkit/core/errors.h"
+
 namespace warpkit {
 
 namespace {
+
+std::string weight_path(std::size_t stage) {
+  return "deformers[" + std::to_string(stage) + "].weight";
+}
+
+[[noreturn]] void throw_no_vertex_weights(std::size_t stage, const StageWeight& weight) {
+  const std::string source = weight.source == WeightSource::file
+                                 ? "{\"file\": \"" + weight.name + "\"}"
+                                 : "{\"vertex_property\": \"" + weight.name + "\"}";
+  throw Error(weight_path(stage) + ": per-vertex weights " + source +
+              " exist only when deforming a mesh (a surface file, an implicit scene or bare "
+              "points has none)");
+}
+
+/// The weights of stage `s` at its input points, into w (and ∇w into gradients when asked
+/// and the weight is a mask). Per-vertex weights come from `vertex` (RigBinding::weights[s]).
+void stage_weights(std::size_t s, const StageWeight& weight, ConstPointsView input,
+                   const std::vector<double>* vertex, std::vector<double>& w,
+                   std::vector<Vec3>* gradients) {
+  const std::size_t n = static_cast<std::size_t>(input.rows());
+  w.resize(n);
+  if (gradients) gradients->clear();
+  switch (weight.source) {
+    case WeightSource::constant:
+      std::fill(w.begin(), w.end(), weight.value);
+      return;
+    case WeightSource::vertex_property:
+    case WeightSource::file:
+      if (!vertex || vertex->size() != n) throw_no_vertex_weights(s, weight);
+      std::copy(vertex->begin(), vertex->end(), w.begin());
+      return;
+    case WeightSource::mask:
+      if (gradients) gradients->resize(n);
+      weight.mask->weights(input, w.data(), gradients ? gradients->data() : nullptr);
+      return;
+  }
+}
+
+/// Stage `s` with its weight, in place: `out` holds the stage's input and becomes D'(p);
+/// `js` (when not null) receives J'. `run_unweighted` writes D(p) into out (and J into js).
+void run_weighted(std::size_t s, const StageWeight& weight, PointsView out, Mat3* js,
+                  const std::vector<double>* vertex,
+                  const std::function<void(PointsView, Mat3*)>& run_unweighted) {
+  const PointMatrix before = out;
+  const ConstPointsView p(before.data(), before.rows(), 3);
+  std::vector<double> w;
+  std::vector<Vec3> gradients;
+  stage_weights(s, weight, p, vertex, w, js ? &gradients : nullptr);
+  run_unweighted(out, js);
+  if (js)
+    apply_weight_jacobians(p, as_const(out), w.data(),
+                           gradients.empty() ? nullptr : gradients.data(), js);
+  apply_weights(p, w.data(), out);
+}
 
 bool same_points(const PointMatrix& a, ConstPointsView b) {
   return a.rows() == b.rows() &&
@@ -46,6 +103,7 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
     const ConstPointsView input(out.data(), n, 3);
     if (before && !before(s, input)) return;
     Mat3* js = jacobians ? stage_jacobians.data() : nullptr;
+    std::function<void(PointsView, Mat3*)> unweighted;
     if (const auto* bound = dynamic_cast<const BoundDeformer*>(stage.warp.get())) {
       Binding& b = binding.stages[s];
       if (b.fingerprint != bound->bind_fingerprint() || b.offsets.empty() ||
@@ -54,11 +112,22 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
         binding.rebound.push_back(s);
       }
       if (bind_only && s + 1 == last_bound) return;
-      bound->deform(b, out, js);
+      unweighted = [bound, &b](PointsView o, Mat3* j) { bound->deform(b, o, j); };
     } else {
       binding.stages[s] = Binding{};
-      if (js) stage.warp->jacobian(input, js);
-      stage.warp->apply(input, out);
+      unweighted = [&stage](PointsView o, Mat3* j) {
+        const ConstPointsView in(o.data(), o.rows(), 3);
+        if (j) stage.warp->jacobian(in, j);
+        stage.warp->apply(in, o);
+      };
+    }
+    if (stage.weight) {
+      const std::vector<double>* vertex =
+          s < binding.weights.size() && !binding.weights[s].empty() ? &binding.weights[s]
+                                                                     : nullptr;
+      run_weighted(s, *stage.weight, out, js, vertex, unweighted);
+    } else {
+      unweighted(out, js);
     }
     // Chain rule: J = J_s(p_{s−1}) · … · J_1(p_0).
     if (js)
@@ -73,7 +142,7 @@ void Rig::push_back(std::shared_ptr<Warp> warp, std::string name, bool enabled) 
   if (!warp) throw std::invalid_argument("Rig::push_back: null warp");
   if (!name.empty() && find(name))
     throw std::invalid_argument("a stage named \"" + name + "\" already exists");
-  stages_.push_back(Stage{std::move(warp), std::move(name), enabled});
+  stages_.push_back(Stage{std::move(warp), std::move(name), enabled, std::nullopt});
 }
 
 std::optional<std::size_t> Rig::find(const std::string& name) const {
@@ -99,13 +168,37 @@ void Rig::set_name(std::size_t index, std::string name) {
   stages_.at(index).name = std::move(name);
 }
 
+void Rig::set_weight(std::size_t index, std::optional<StageWeight> weight) {
+  Stage& stage = stages_.at(index);
+  if (weight && weight->source == WeightSource::constant &&
+      !(weight->value >= 0 && weight->value <= 1))
+    throw std::invalid_argument("Rig::set_weight: a constant weight must be in [0, 1]");
+  if (weight && weight->source == WeightSource::mask && !weight->mask)
+    throw std::invalid_argument("Rig::set_weight: a mask weight without a mask");
+  stage.weight = std::move(weight);
+}
+
+std::optional<std::size_t> Rig::first_per_vertex_stage() const {
+  for (std::size_t s = 0; s < stages_.size(); ++s)
+    if (stages_[s].enabled && stages_[s].weight && stages_[s].weight->per_vertex()) return s;
+  return std::nullopt;
+}
+
 void Rig::apply(ConstPointsView in, PointsView out) const {
   // First enabled stage reads `in`, every later one works in place on `out`; a bound stage
   // binds once (BoundDeformer::apply).
   bool first = true;
-  for (const Stage& s : stages_) {
-    if (!s.enabled) continue;
-    s.warp->apply(first ? in : as_const(out), out);
+  for (std::size_t s = 0; s < stages_.size(); ++s) {
+    const Stage& stage = stages_[s];
+    if (!stage.enabled) continue;
+    if (!stage.weight) {
+      stage.warp->apply(first ? in : as_const(out), out);
+    } else {
+      if (first && out.data() != in.data()) out = in;
+      run_weighted(s, *stage.weight, out, nullptr, nullptr, [&stage](PointsView o, Mat3*) {
+        stage.warp->apply(ConstPointsView(o.data(), o.rows(), 3), o);
+      });
+    }
     first = false;
   }
   if (first && out.data() != in.data()) out = in;
@@ -123,9 +216,19 @@ void Rig::inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage
   for (Eigen::Index i = 0; i < n; ++i) has_preimage[i] = 1;
   if (out.data() != in.data()) out = in;
   std::vector<std::uint8_t> ok(static_cast<std::size_t>(n));
-  for (auto it = stages_.rbegin(); it != stages_.rend(); ++it) {
-    if (!it->enabled) continue;
-    it->warp->inverse(as_const(out), out, ok.data());
+  for (std::size_t s = stages_.size(); s-- > 0;) {
+    const Stage& stage = stages_[s];
+    if (!stage.enabled) continue;
+    if (!stage.weight) {
+      stage.warp->inverse(as_const(out), out, ok.data());
+    } else {
+      if (stage.weight->per_vertex()) throw_no_vertex_weights(s, *stage.weight);
+      // The weighted stage alone, inverted by Newton on its map and exact Jacobian.
+      Rig one;
+      one.push_back(stage.warp);
+      one.set_weight(0, stage.weight);
+      invert_numerically(one, as_const(out), out, ok.data());
+    }
     for (Eigen::Index i = 0; i < n; ++i) has_preimage[i] &= ok[static_cast<std::size_t>(i)];
   }
 }
@@ -150,8 +253,29 @@ DomainReport Rig::check_domain(ConstPointsView in) const {
 }
 
 RigBinding bind(const Rig& rig, ConstPointsView rest, const RunOptions& run) {
+  return bind(rig, rest, VertexWeights{}, run);
+}
+
+RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
+                const RunOptions& run) {
+  const std::size_t n = static_cast<std::size_t>(rest.rows());
+  weights.resize(rig.size());
+  for (std::size_t s = 0; s < rig.size(); ++s) {
+    const Stage& stage = rig.stage(s);
+    if (!stage.enabled || !stage.weight || !stage.weight->per_vertex()) continue;
+    const std::vector<double>& w = weights[s];
+    if (w.empty()) throw_no_vertex_weights(s, *stage.weight);
+    if (w.size() != n)
+      throw Error(weight_path(s) + ": " + std::to_string(w.size()) + " weights for " +
+                  std::to_string(n) + " points");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(w[i] >= 0 && w[i] <= 1))
+        throw Error(weight_path(s) + ": the weight of point " + std::to_string(i) +
+                    " must be in [0, 1], got " + number_text(w[i]));
+  }
   RigBinding b;
   b.rest = rest;
+  b.weights = std::move(weights);
   PointMatrix out(rest.rows(), 3);
   run_stages(rig, b, PointsView(out.data(), out.rows(), 3), nullptr, run, {}, true);
   return b;
@@ -175,6 +299,48 @@ std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding
                return r.invalid == 0;  // later stages would see undefined points
              });
   return reports;
+}
+
+}  // namespace warpkit
+
+namespace warpkit {
+
+std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size_t stage,
+                                  const RunOptions& run) {
+  const Stage& target = rig.stage(stage);
+  const std::size_t n = binding.point_count();
+  std::vector<double> w(n, 1.0);
+  if (!target.weight) return w;
+  PointMatrix out(binding.rest.rows(), 3);
+  bool reached = false;
+  run_stages(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run,
+             [&](std::size_t s, ConstPointsView input) {
+               if (s < stage) return true;
+               const std::vector<double>* vertex =
+                   s < binding.weights.size() && !binding.weights[s].empty() ? &binding.weights[s]
+                                                                              : nullptr;
+               stage_weights(s, *target.weight, input, vertex, w, nullptr);
+               reached = true;
+               return false;
+             });
+  if (!reached) {  // a disabled stage: weigh the output of the enabled ones before it
+    Rig before;
+    for (std::size_t s = 0; s < stage; ++s) {
+      const Stage& st = rig.stage(s);
+      before.push_back(st.warp, {}, st.enabled);
+      before.set_weight(s, st.weight);
+    }
+    RigBinding b = binding;
+    b.stages.resize(stage);
+    b.weights.resize(std::min(stage, b.weights.size()));
+    deform(before, b, PointsView(out.data(), out.rows(), 3), nullptr, run);
+    const std::vector<double>* vertex =
+        stage < binding.weights.size() && !binding.weights[stage].empty() ? &binding.weights[stage]
+                                                                          : nullptr;
+    stage_weights(stage, *target.weight, ConstPointsView(out.data(), out.rows(), 3), vertex, w,
+                  nullptr);
+  }
+  return w;
 }
 
 }  // namespace warpkit

@@ -1,6 +1,7 @@
 #include "io/deformer_registry.h"
 
 #include "warpkit/core/rig.h"
+#include "warpkit/warps/mask.h"
 
 namespace warpkit {
 
@@ -47,10 +48,37 @@ std::string deformer_type_list() {
   return list;
 }
 
+namespace {
+
+/// A stage's mask as handles: a sphere as its centre with the radius, a curve with its radius,
+/// a box as a 2 × 2 × 2 cage (reference and deformed alike); a gradient has none.
+void add_mask_controls(const Mask& mask, DeformerControls& controls) {
+  if (const auto* s = dynamic_cast<const SphereMask*>(&mask)) {
+    const Vec3 c = s->options().center;
+    controls.points.push_back({{c}, {c}, {s->options().radius}});
+  } else if (const auto* c = dynamic_cast<const CurveMask*>(&mask)) {
+    controls.curves.push_back({c->options().curve, c->options().curve, c->options().radius});
+  } else if (const auto* b = dynamic_cast<const BoxMask*>(&mask)) {
+    const Vec3 lo = b->options().min, hi = b->options().max;
+    std::vector<Vec3> corners;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i)
+          corners.emplace_back(i ? hi.x() : lo.x(), j ? hi.y() : lo.y(), k ? hi.z() : lo.z());
+    controls.lattices.push_back({{2, 2, 2}, corners, corners});
+  }
+}
+
+}  // namespace
+
 void add_controls(const Warp& warp, DeformerControls& controls) {
   if (const auto* rig = dynamic_cast<const Rig*>(&warp)) {
-    for (const Stage& s : rig->stages())
-      if (s.enabled) add_controls(*s.warp, controls);
+    for (const Stage& s : rig->stages()) {
+      if (!s.enabled) continue;
+      add_controls(*s.warp, controls);
+      if (s.weight && s.weight->source == WeightSource::mask)
+        add_mask_controls(*s.weight->mask, controls);
+    }
     return;
   }
   const rig_detail::DeformerEntry* e = rig_detail::find_entry(warp.type());

@@ -1,8 +1,10 @@
 #include "warpkit/io/rig.h"
 
+#include <filesystem>
 #include <stdexcept>
 
 #include "io/deformer_registry.h"
+#include "io/weight_json.h"
 #include "io/json_reader.h"
 #include "io/json_writer.h"
 
@@ -10,8 +12,9 @@ namespace warpkit {
 
 namespace {
 
-/// One entry of `deformers`: type, the optional name and enabled, then the type's own fields.
-Stage parse_stage(json::Object& deformer) {
+/// One entry of `deformers`: type, the optional name, enabled and weight, then the type's own
+/// fields. `directory`: where the rig's weight files are (the rig file's directory).
+Stage parse_stage(json::Object& deformer, const std::string& directory) {
   const json::Value type_value = deformer["type"];
   const std::string type = type_value.string();
   const rig_detail::DeformerEntry* entry = rig_detail::find_entry(type);
@@ -24,23 +27,34 @@ Stage parse_stage(json::Object& deformer) {
     if (stage.name.empty()) n->fail("must not be empty (leave the field out for no name)");
   }
   stage.enabled = deformer.boolean("enabled", true);
+  if (const std::optional<json::Value> w = deformer.get("weight"))
+    stage.weight = rig_detail::parse_weight(*w, directory);
   stage.warp = entry->parse(deformer);
   return stage;
 }
 
+/// The directory a rig's relative weight files are resolved in: the rig file's, or none for
+/// text that did not come from a file ("<rig>").
+std::string rig_directory(const std::string& file) {
+  if (file.empty() || file.front() == '<') return {};
+  return std::filesystem::path(file).parent_path().string();
+}
+
 Rig rig_from_json(const nlohmann::json& root, const std::string& file) {
   json::Object top(root, file, "");
+  const std::string directory = rig_directory(file);
   Rig rig;
   const json::Value list = top["deformers"];
   for (const json::Value& d : list.array()) {
     json::Object deformer = d.object();
-    Stage stage = parse_stage(deformer);
+    Stage stage = parse_stage(deformer, directory);
     if (!stage.name.empty())
       if (const std::optional<std::size_t> other = rig.find(stage.name))
         throw InputError::at_path(file, d.path() + ".name",
                                   "\"" + stage.name + "\" is already the name of deformers[" +
                                       std::to_string(*other) + "]");
     rig.push_back(std::move(stage.warp), std::move(stage.name), stage.enabled);
+    if (stage.weight) rig.set_weight(rig.size() - 1, std::move(stage.weight));
   }
   top.finish();
   return rig;
@@ -55,6 +69,9 @@ json::Ordered stage_json(const Stage& stage) {
   if (!stage.name.empty()) o["name"] = stage.name;
   if (!stage.enabled) o["enabled"] = false;
   entry->serialize(*stage.warp, o);
+  if (stage.weight)
+    if (std::optional<json::Ordered> w = rig_detail::write_weight(*stage.weight))
+      o["weight"] = std::move(*w);
   return o;
 }
 
@@ -148,7 +165,9 @@ void set_parameter(Rig& rig, std::size_t stage, std::string_view path, std::stri
   }
   *at = parsed_value;
   json::Object deformer(object, source_name, base);
-  Stage changed = parse_stage(deformer);
+  // A weight file keeps resolving where it did (the rig file's directory).
+  Stage changed =
+      parse_stage(deformer, current.weight ? current.weight->directory : std::string());
   if (!changed.name.empty())
     if (const std::optional<std::size_t> other = rig.find(changed.name); other && *other != stage)
       throw InputError::at_path(source_name, base + ".name",
@@ -157,6 +176,7 @@ void set_parameter(Rig& rig, std::size_t stage, std::string_view path, std::stri
   rig.set_warp(stage, std::move(changed.warp));
   rig.set_name(stage, std::move(changed.name));
   rig.set_enabled(stage, changed.enabled);
+  rig.set_weight(stage, std::move(changed.weight));
 }
 
 }  // namespace warpkit

@@ -183,7 +183,9 @@ std::string describe(const MeshInfo& info) {
   return out;
 }
 
-TriangleMesh triangulate(const Mesh& mesh) {
+TriangleMesh triangulate(const Mesh& mesh) { return triangulate(mesh, nullptr); }
+
+TriangleMesh triangulate(const Mesh& mesh, std::vector<std::uint32_t>* position_of) {
   TriangleMesh tm;
   const std::size_t corners = mesh.corner_count();
   const auto every = [&](AttributeBinding b, const std::vector<std::uint32_t>& index,
@@ -231,6 +233,10 @@ TriangleMesh triangulate(const Mesh& mesh) {
     }
   }
   const std::size_t count = sources.size();
+  if (position_of) {
+    position_of->resize(count);
+    for (std::size_t i = 0; i < count; ++i) (*position_of)[i] = sources[i][0];
+  }
   tm.positions.resize(static_cast<Eigen::Index>(count), 3);
   for (std::size_t i = 0; i < count; ++i)
     tm.positions.row(static_cast<Eigen::Index>(i)) =

@@ -112,6 +112,7 @@ class Refiner {
  private:
   void setup() {
     positions_ = mesh_.positions;
+    if (options_.vertex_values) values_ = *options_.vertex_values;
     uvs_ = mesh_.uvs;
     normals_ = mesh_.normals;
     const std::size_t n = mesh_.vertex_count();
@@ -192,6 +193,8 @@ class Refiner {
       for (int k = 0; k < 2; ++k) uvs_.push_back(0.5 * (uvs_[2 * lo + k] + uvs_[2 * hi + k]));
     if (vertex_normals_)
       append3(normals_, renormalised(load(normals_, lo) + load(normals_, hi), load(normals_, lo)));
+    for (std::vector<double>& c : values_)
+      if (!c.empty()) c.push_back(0.5 * (c[lo] + c[hi]));
     midpoints_.emplace(key, v);
     return v;
   }
@@ -226,6 +229,12 @@ class Refiner {
     out.p = new_vertex(p, Vec3::Zero(), kNoIndex);
     pending_.push_back(out.p);
     const double w = 1.0 / static_cast<double>(corners.size());
+    for (std::vector<double>& c : values_) {
+      if (c.empty()) continue;
+      double mean = 0;
+      for (const Corner& k : corners) mean += w * c[k.p];
+      c.push_back(mean);
+    }
     if (vertex_uvs_) {
       double uv[2] = {0, 0};
       for (const Corner& c : corners)
@@ -483,6 +492,7 @@ class Refiner {
       return faces_[a].origin < faces_[b].origin;
     });
     out.positions = std::move(positions_);
+    if (options_.vertex_values) *options_.vertex_values = std::move(values_);
     out.uvs = std::move(uvs_);
     out.normals = std::move(normals_);
     out.face_offsets.assign(1, 0);
@@ -509,6 +519,7 @@ class Refiner {
   const Warp& warp_;
   const RefineOptions& options_;
   std::vector<double> positions_, uvs_, normals_;
+  std::vector<std::vector<double>> values_;  ///< options_.vertex_values, extended
   bool vertex_uvs_ = false, vertex_normals_ = false, corner_uvs_ = false, corner_normals_ = false;
   std::vector<std::uint32_t> canonical_;
   std::vector<Vec3> warped_;

@@ -240,3 +240,20 @@ Camera fit_camera(const Scene& scene, const RenderOptions& options) {
 }
 
 }  // namespace warpkit::render
+
+namespace warpkit::render {
+
+Colour heat_colour(double w) {
+  // Moreland, "Diverging Color Maps for Scientific Visualization" (2009): the cool-warm map's
+  // ends and middle; linear in between is close enough for a weight map's reading.
+  constexpr Colour cool{0.230, 0.299, 0.754}, middle{0.865, 0.865, 0.865},
+      warm{0.706, 0.016, 0.150};
+  if (!(w > 0)) return cool;  // NaN too
+  if (w >= 1) return warm;
+  const Colour& a = w < 0.5 ? cool : middle;
+  const Colour& b = w < 0.5 ? middle : warm;
+  const double t = w < 0.5 ? 2 * w : 2 * w - 1;
+  return {a.r + t * (b.r - a.r), a.g + t * (b.g - a.g), a.b + t * (b.b - a.b)};
+}
+
+}  // namespace warpkit::render

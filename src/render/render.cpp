@@ -119,6 +119,7 @@ class Program {
 
 struct GlMesh {
   std::vector<float> positions, normals;
+  std::vector<float> colours;  ///< r g b per vertex, or empty (glColor for all)
   std::vector<GLuint> indices;
 };
 
@@ -132,6 +133,19 @@ void check_indices(const TriangleMesh& mesh) {
 }
 
 /// Indexed arrays with the mesh's vertex normals (or angle-weighted ones when it has none).
+void check_colours(const SceneMesh& m) {
+  require(m.vertex_colours.empty() || m.vertex_colours.size() == m.mesh.vertex_count(),
+          "vertex colours must be one per vertex or none, got " +
+              std::to_string(m.vertex_colours.size()) + " for " +
+              std::to_string(m.mesh.vertex_count()) + " vertices");
+}
+
+void push_colour(std::vector<float>& out, const Colour& c) {
+  out.push_back(static_cast<float>(c.r));
+  out.push_back(static_cast<float>(c.g));
+  out.push_back(static_cast<float>(c.b));
+}
+
 GlMesh gl_mesh(const TriangleMesh& mesh, const Vec3& origin) {
   const std::size_t count = mesh.vertex_count();
   require(mesh.normals.rows() == 0 || static_cast<std::size_t>(mesh.normals.rows()) == count,
@@ -158,7 +172,8 @@ GlMesh gl_mesh(const TriangleMesh& mesh, const Vec3& origin) {
 /// Unindexed arrays with per-corner normals: at each corner, the angle-weighted average of the
 /// normals of the triangles around the vertex that meet this triangle at no more than
 /// `crease_angle` degrees; sharper edges stay sharp.
-GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crease_angle) {
+GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crease_angle,
+                       const std::vector<Colour>* colours) {
   check_indices(mesh);
   const std::size_t count = mesh.vertex_count(), triangles = mesh.triangles.size();
   const FaceNormals faces = face_normals(mesh);
@@ -194,6 +209,7 @@ GlMesh gl_mesh_creased(const TriangleMesh& mesh, const Vec3& origin, double crea
         g.normals.push_back(static_cast<float>(n[k]));
       }
       g.indices[3 * t + c] = static_cast<GLuint>(3 * t + c);
+      if (colours) push_colour(g.colours, (*colours)[v]);
     }
   }
   return g;
@@ -234,6 +250,15 @@ void draw(const GlMesh& g, DrawProgress* progress = nullptr) {
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[2]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof(GLuint) * g.indices.size(), g.indices.data(),
                GL_STATIC_DRAW);
+  GLuint colour_buffer = 0;
+  if (!g.colours.empty()) {
+    glGenBuffers(1, &colour_buffer);
+    glBindBuffer(GL_ARRAY_BUFFER, colour_buffer);
+    glBufferData(GL_ARRAY_BUFFER, sizeof(float) * g.colours.size(), g.colours.data(),
+                 GL_STATIC_DRAW);
+    glColorPointer(3, GL_FLOAT, 0, nullptr);
+    glEnableClientState(GL_COLOR_ARRAY);
+  }
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
   // llvmpipe shades and bins the vertices of a draw call before returning, so chunks measure
@@ -247,6 +272,10 @@ void draw(const GlMesh& g, DrawProgress* progress = nullptr) {
   }
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
+  if (colour_buffer) {
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDeleteBuffers(1, &colour_buffer);
+  }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   glDeleteBuffers(3, buffers);
@@ -320,8 +349,14 @@ Image render_part(const Scene& scene, const Camera& camera_in, const RenderOptio
   for (const SceneMesh& m : scene.meshes) {
     require(std::isfinite(m.crease_angle) && m.crease_angle >= 0.0 && m.crease_angle <= 180.0,
             "crease_angle must be within [0, 180] degrees");
-    meshes.push_back(m.crease_angle > 0.0 ? gl_mesh_creased(m.mesh, camera.target, m.crease_angle)
-                                          : gl_mesh(m.mesh, camera.target));
+    check_colours(m);
+    const std::vector<Colour>* colours = m.vertex_colours.empty() ? nullptr : &m.vertex_colours;
+    GlMesh g = m.crease_angle > 0.0
+                   ? gl_mesh_creased(m.mesh, camera.target, m.crease_angle, colours)
+                   : gl_mesh(m.mesh, camera.target);
+    if (colours && m.crease_angle == 0.0)
+      for (const Colour& c : *colours) push_colour(g.colours, c);
+    meshes.push_back(std::move(g));
   }
   std::vector<std::vector<GlMesh>> influences;
   for (const InfluenceRegion& r : scene.influences) {

@@ -13,7 +13,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.json");
     const double p[6] = {0.1, 0.2, 0.3, -1.0, 2.0, 0.5};
     double q[6];
-    rig.apply(warpkit::points_view(p, 2), warpkit::points_view(q, 2));
+    // Bare points have no per-vertex weights: such a rig is refused there (a warpkit::Error).
+    if (!rig.first_per_vertex_stage())
+      rig.apply(warpkit::points_view(p, 2), warpkit::points_view(q, 2));
   } catch (const warpkit::InputError&) {
   }
   return 0;

@@ -120,7 +120,7 @@ class RandomRigs {
   std::string rig() {
     std::string s = "{\"deformers\": [";
     const int stages = 1 + pick(3);
-    for (int i = 0; i < stages; ++i) s += (i ? ", " : "") + stage();
+    for (int i = 0; i < stages; ++i) s += (i ? ", " : "") + weighted(stage());
     return s + "]}";
   }
 
@@ -284,6 +284,44 @@ class RandomRigs {
         return s + "}";
       }
     }
+  }
+
+  /// `stage` with a random weight (core/weight.h) one time in two: a constant, per-vertex
+  /// weights, or each mask with its optional fields sometimes.
+  std::string weighted(const std::string& stage) {
+    if (coin()) return stage;
+    std::string w;
+    const std::string profile =
+        std::string(coin() ? std::string(", \"falloff\": \"") + (coin() ? "smoothstep" : "wyvill") + "\"" : "") +
+        (coin() ? ", \"invert\": true" : "");
+    switch (pick(7)) {
+      case 0:
+        w = coin() ? num(0, 1) : (coin() ? "0" : "1");
+        break;
+      case 1:
+        w = coin() ? R"({"vertex_property": "w"})" : R"({"file": "weights.txt"})";
+        break;
+      case 2:
+        w = R"({"mask": "sphere", "center": )" + point() + ", \"radius\": " + num(0.2, 2) + profile + "}";
+        break;
+      case 3: {
+        const Vec3 lo(real(-1, 0), real(-1, 0), real(-1, 0));
+        w = R"({"mask": "box", "min": [)" + std::to_string(lo.x()) + ", " + std::to_string(lo.y()) +
+            ", " + std::to_string(lo.z()) + "], \"max\": [" + num(0, 1) + ", " + num(0, 1) + ", " +
+            num(0, 1) + "], \"margin\": " + num(0.1, 1) + profile + "}";
+        break;
+      }
+      case 4: {
+        const std::string axis = coin() ? this->axis() : "[0.6, 0, 0.8]";
+        w = R"({"mask": "gradient", "axis": )" + axis + ", \"range\": [" + num(-1, 0) + ", " +
+            num(0.1, 1) + "]" + profile + "}";
+        break;
+      }
+      default:
+        w = R"({"mask": "curve", "curve": )" + curves().first + ", \"radius\": " + num(0.2, 1.5) +
+            profile + "}";
+    }
+    return stage.substr(0, stage.size() - 1) + ", \"weight\": " + w + "}";
   }
 
   std::mt19937 rng_;

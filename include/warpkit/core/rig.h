@@ -18,6 +18,7 @@
 #include "warpkit/core/binding.h"
 #include "warpkit/core/run_options.h"
 #include "warpkit/core/warp.h"
+#include "warpkit/core/weight.h"
 
 namespace warpkit {
 
@@ -32,6 +33,9 @@ struct Stage {
   std::shared_ptr<Warp> warp;
   std::string name;     ///< rig field `name`: "" = unnamed; unique within the rig otherwise
   bool enabled = true;  ///< rig field `enabled`: false mutes the stage (skipped everywhere)
+  /// rig field `weight` (core/weight.h): D'(p) = p + w·(D(p) − p); none = w ≡ 1, the stage
+  /// exactly as without weights.
+  std::optional<StageWeight> weight;
 };
 
 class Rig final : public Warp {
@@ -63,12 +67,23 @@ class Rig final : public Warp {
   void set_enabled(std::size_t index, bool enabled) { stages_.at(index).enabled = enabled; }
   /// \throw std::invalid_argument when another stage already has the name.
   void set_name(std::size_t index, std::string name);
+  /// Sets (or, with nullopt, removes) stage `index`'s weight. Never changes a binding: the
+  /// weight is applied after the stage's deform. \throw std::invalid_argument for a constant
+  /// outside [0, 1] or a mask source without a mask; std::out_of_range on a bad index.
+  void set_weight(std::size_t index, std::optional<StageWeight> weight);
+  /// The first enabled stage whose weight is per-vertex (vertex_property, file), if any: such a
+  /// rig deforms only points that come with their weights (bind with VertexWeights).
+  std::optional<std::size_t> first_per_vertex_stage() const;
 
   std::string type() const override { return "rig"; }
+  /// The stages in order, weighted stages by their weight. \throw Error for a rig with
+  /// per-vertex weights (first_per_vertex_stage: bare points have none; use bind/deform).
   void apply(ConstPointsView in, PointsView out) const override;
   /// The chain rule over the enabled stages, J = J_n(p_{n−1}) ⋯ J_1(p_0), one bind per bound
   /// stage.
   void jacobian(ConstPointsView in, Mat3* jacobians) const override;
+  /// The stages' inverses in reverse order; a weighted stage's by Newton on its weighted map.
+  /// \throw Error for a rig with per-vertex weights.
   void inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage) const override;
   DomainReport check_domain(ConstPointsView in) const override;
 
@@ -89,6 +104,9 @@ struct RigBinding {
   std::vector<Binding> stages;
   /// The stages bound or rebound by the last bind() or deform() call, in increasing order.
   std::vector<std::size_t> rebound;
+  /// Per-vertex weights (core/weight.h): entry s holds one w ∈ [0, 1] per rest point for a
+  /// stage s whose weight is per-vertex; point i keeps weights[s][i] through every stage.
+  VertexWeights weights;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
 };
@@ -98,15 +116,30 @@ struct RigBinding {
 /// \throw Error from a stage's bind (e.g. a non-finite point).
 RigBinding bind(const Rig& rig, ConstPointsView rest, const RunOptions& run = {});
 
+/// As bind, with the per-vertex weights of the rest points (RigBinding::weights): entry s one
+/// w ∈ [0, 1] per point for each enabled stage s whose weight is per-vertex (io/weights.h
+/// reads them from a mesh or a file). \throw Error naming `deformers[s].weight` when a stage's
+/// weights are missing, have another count or lie outside [0, 1].
+RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
+                const RunOptions& run = {});
+
 /// Re-evaluates `rig` on the bound points into `out` (N×3; may not alias binding.rest) and,
 /// when `jacobians` is not null, the Jacobians of the whole rig at the rest points into
 /// jacobians[0 .. N). A stage's binding is reused while its input and its bind fingerprint
 /// (BoundDeformer::bind_fingerprint) are unchanged; otherwise that stage is rebound here, on
 /// its current input (binding.rebound lists it). Stages added or removed since the bind are
-/// handled the same way.
+/// handled the same way. A weighted stage moves each point by w times its displacement and its
+/// Jacobian is J' = I + w(J − I) + (D − p)∇wᵀ (core/weight.h).
 /// \throw Error when out has another row count; Cancelled (out then unspecified).
 void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians = nullptr,
             const RunOptions& run = {});
+
+/// The weight w of stage `stage` at every bound point, as deform() applies it: on the stage's
+/// input (the output of the enabled stages before it), per-vertex weights from the binding;
+/// 1 everywhere when the stage has no weight. Runs (and rebinds) only the stages before it.
+/// \throw std::out_of_range for a stage index ≥ rig.size(); Error as deform().
+std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size_t stage,
+                                  const RunOptions& run = {});
 
 /// As Rig::check_domain_stages, on the bound points, rebinding only what deform() would.
 std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding,

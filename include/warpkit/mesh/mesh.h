@@ -156,6 +156,9 @@ std::string describe(const MeshInfo& info);
 /// Normals: the file's where every corner has one, else area-weighted face normals per position
 /// (a vertex of zero-area faces only gets the zero vector). UVs where every corner has one.
 TriangleMesh triangulate(const Mesh& mesh);
+/// As triangulate, and position_of[v] = the Mesh vertex (index into positions / 3) of
+/// TriangleMesh vertex v, to carry per-vertex values (weights) over.
+TriangleMesh triangulate(const Mesh& mesh, std::vector<std::uint32_t>* position_of);
 
 /// An OBJ-able Mesh (format obj, no source) with v, vn (if the TriangleMesh has normals),
 /// vt (if it has uvs) and one triangle face per triangle; corners share the vertex index for all

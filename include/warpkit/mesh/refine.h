@@ -26,6 +26,10 @@ struct RefineOptions {
   std::size_t max_added_vertices = 4'000'000;
   /// Progress ("refining", per round) and cancellation (Cancelled, the mesh unchanged).
   RunOptions run;
+  /// Per-vertex scalar channels to carry along (a rig's VertexWeights, core/weight.h): each
+  /// empty or one value per vertex; on success every non-empty one is extended to the refined
+  /// mesh's vertices, interpolated linearly like the positions (unchanged on any error).
+  std::vector<std::vector<double>>* vertex_values = nullptr;
 };
 
 struct RefineStats {

@@ -37,11 +37,18 @@ inline constexpr Colour background_bottom{0.86, 0.88, 0.91};  ///< light backgro
 struct SceneMesh {
   TriangleMesh mesh;
   Colour colour = palette::object;
+  /// One colour per vertex of `mesh` (a heat map, heat_colour), or empty: `colour` everywhere.
+  std::vector<Colour> vertex_colours;
   /// Degrees, in [0, 180]. 0: shade with the vertex normals. > 0: shade with normals recomputed
   /// per triangle corner from the faces around the vertex that meet the triangle at no more than
   /// this angle, so sharper edges stay sharp (45 suits boxes and capped cylinders).
   double crease_angle = 0.0;
 };
+
+/// The heat map of `warpkit render --weights`: Moreland's diverging cool-warm map, blue
+/// (0.230, 0.299, 0.754) at w = 0 through grey (0.865, 0.865, 0.865) at 0.5 to red
+/// (0.706, 0.016, 0.150) at 1, linear between (w clamped to [0, 1]).
+Colour heat_colour(double w);
 
 /// A 3D polyline drawn over the meshes (a rig curve): round joins and ends, flat colour.
 struct Polyline {
