@@ -103,7 +103,7 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     // Refinement keeps the vertices and appends new ones, their weights interpolated linearly;
     // it measures the rig with per-vertex weights at full strength (w ≡ 1 there: a point
     // between vertices has no weight of its own), which refines at least where the stage bends.
-    refine_for_deform(mesh, full_strength(rig), *refine, global, &weights);
+    refine_for_deform(mesh, full_strength(rig), *refine, global, &weights.stages);
     if (mesh.vertex_count() != before) binding = bind(rig, vertices(), weights, run);
     deform_mesh(mesh, rig, binding, run);
     printer.clear();

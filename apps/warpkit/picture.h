@@ -23,7 +23,7 @@ struct PictureObject {
   TriangleMesh undeformed;  ///< left empty unless asked for (--compare)
   TriangleMesh deformed;
   /// --weights STAGE: that stage's w per vertex of `undeformed` / `deformed` (else empty).
-  std::vector<double> undeformed_weights, deformed_weights;
+  std::vector<double> undeformed_weights = {}, deformed_weights = {};
 };
 
 /// Reads `input`: a mesh (.obj .ply .stl .off), deformed by `rig` as `warpkit deform` does

@@ -123,7 +123,8 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
     }
     if (stage.weight) {
       const std::vector<double>* vertex =
-          s < binding.weights.size() && !binding.weights[s].empty() ? &binding.weights[s]
+          s < binding.weights.stages.size() && !binding.weights.stages[s].empty()
+              ? &binding.weights.stages[s]
                                                                      : nullptr;
       run_weighted(s, *stage.weight, out, js, vertex, unweighted);
     } else {
@@ -259,11 +260,11 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, const RunOptions& run) {
 RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
                 const RunOptions& run) {
   const std::size_t n = static_cast<std::size_t>(rest.rows());
-  weights.resize(rig.size());
+  weights.stages.resize(rig.size());
   for (std::size_t s = 0; s < rig.size(); ++s) {
     const Stage& stage = rig.stage(s);
     if (!stage.enabled || !stage.weight || !stage.weight->per_vertex()) continue;
-    const std::vector<double>& w = weights[s];
+    const std::vector<double>& w = weights.stages[s];
     if (w.empty()) throw_no_vertex_weights(s, *stage.weight);
     if (w.size() != n)
       throw Error(weight_path(s) + ": " + std::to_string(w.size()) + " weights for " +
@@ -317,7 +318,8 @@ std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size
              [&](std::size_t s, ConstPointsView input) {
                if (s < stage) return true;
                const std::vector<double>* vertex =
-                   s < binding.weights.size() && !binding.weights[s].empty() ? &binding.weights[s]
+                   s < binding.weights.stages.size() && !binding.weights.stages[s].empty()
+              ? &binding.weights.stages[s]
                                                                               : nullptr;
                stage_weights(s, *target.weight, input, vertex, w, nullptr);
                reached = true;
@@ -332,10 +334,11 @@ std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size
     }
     RigBinding b = binding;
     b.stages.resize(stage);
-    b.weights.resize(std::min(stage, b.weights.size()));
+    b.weights.stages.resize(std::min(stage, b.weights.stages.size()));
     deform(before, b, PointsView(out.data(), out.rows(), 3), nullptr, run);
     const std::vector<double>* vertex =
-        stage < binding.weights.size() && !binding.weights[stage].empty() ? &binding.weights[stage]
+        stage < binding.weights.stages.size() && !binding.weights.stages[stage].empty()
+            ? &binding.weights.stages[stage]
                                                                           : nullptr;
     stage_weights(stage, *target.weight, ConstPointsView(out.data(), out.rows(), 3), vertex, w,
                   nullptr);

@@ -27,8 +27,12 @@ Stage parse_stage(json::Object& deformer, const std::string& directory) {
     if (stage.name.empty()) n->fail("must not be empty (leave the field out for no name)");
   }
   stage.enabled = deformer.boolean("enabled", true);
-  if (const std::optional<json::Value> w = deformer.get("weight"))
-    stage.weight = rig_detail::parse_weight(*w, directory);
+  if (const std::optional<json::Value> w = deformer.get("weight")) {
+    StageWeight weight = rig_detail::parse_weight(*w, directory);
+    // `"weight": 1` is the default: the stage has none (as its canonical form, which omits it).
+    if (weight.source != WeightSource::constant || weight.value != 1.0)
+      stage.weight = std::move(weight);
+  }
   stage.warp = entry->parse(deformer);
   return stage;
 }

@@ -102,7 +102,8 @@ std::vector<double> parse_weights(std::string_view text, const std::string& sour
 }
 
 VertexWeights read_vertex_weights(const Rig& rig, const Mesh& mesh, const std::string& rig_file) {
-  VertexWeights weights(rig.size());
+  VertexWeights weights;
+  weights.stages.resize(rig.size());
   const std::size_t n = mesh.vertex_count();
   const std::string mesh_name = mesh.source_name.empty() ? "the mesh" : mesh.source_name;
   for (std::size_t s = 0; s < rig.size(); ++s) {
@@ -138,7 +139,7 @@ VertexWeights read_vertex_weights(const Rig& rig, const Mesh& mesh, const std::s
                                 (w.source == WeightSource::file ? w.file_path() : w.name) +
                                     " holds " + std::to_string(values.size()) + " weights but " +
                                     mesh_name + " has " + std::to_string(n) + " vertices");
-    weights[s] = std::move(values);
+    weights.stages[s] = std::move(values);
   }
   return weights;
 }

@@ -43,10 +43,12 @@ std::string indexed(const char* field, std::size_t i) {
 ///  cardinal with tangent factor f: the cubic Hermite basis h₀₀, h₁₀, h₀₁, h₁₁ with the
 ///  tangents f·(P₊₁ − P₋₁) at both ends: (−f·h₁₀, h₀₀ − f·h₁₁, h₀₁ + f·h₁₀, f·h₁₁);
 ///  linear: (0, 1 − τ, τ, 0).
+/// dw may be null (apply needs no derivatives).
 void tap_weights(LatticeInterpolation kind, double t, double* w, double* dw) {
   switch (kind) {
     case LatticeInterpolation::linear:
       w[0] = 0, w[1] = 1 - t, w[2] = t, w[3] = 0;
+      if (!dw) return;
       dw[0] = 0, dw[1] = -1, dw[2] = 1, dw[3] = 0;
       return;
     case LatticeInterpolation::bspline: {
@@ -55,6 +57,7 @@ void tap_weights(LatticeInterpolation kind, double t, double* w, double* dw) {
       w[1] = (3 * t3 - 6 * t2 + 4) / 6;
       w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
       w[3] = t3 / 6;
+      if (!dw) return;
       dw[0] = -0.5 * s * s;
       dw[1] = 1.5 * t2 - 2 * t;
       dw[2] = -1.5 * t2 + t + 0.5;
@@ -71,6 +74,7 @@ void tap_weights(LatticeInterpolation kind, double t, double* w, double* dw) {
       const double d00 = 6 * t2 - 6 * t, d10 = 3 * t2 - 4 * t + 1, d01 = -6 * t2 + 6 * t,
                    d11 = 3 * t2 - 2 * t;
       w[0] = -f * h10, w[1] = h00 - f * h11, w[2] = h01 + f * h10, w[3] = f * h11;
+      if (!dw) return;
       dw[0] = -f * d10, dw[1] = d00 - f * d11, dw[2] = d01 + f * d10, dw[3] = f * d11;
       return;
     }
@@ -87,7 +91,8 @@ struct Taps {
   double w[4], dw[4];
 };
 
-Taps taps(LatticeInterpolation kind, double x, int count) {
+/// `derivatives` false: dw is left unset (the apply path).
+Taps taps(LatticeInterpolation kind, double x, int count, bool derivatives = true) {
   // More than one cell outside the grid every tap clamps to the boundary point: the
   // interpolant is constant there, so x is clamped (and its derivative is 0).
   bool flat = false;
@@ -101,10 +106,10 @@ Taps taps(LatticeInterpolation kind, double x, int count) {
   const double c = std::floor(x);
   Taps t;
   t.first = static_cast<int>(c) - 1;
-  tap_weights(kind, x - c, t.w, t.dw);
+  tap_weights(kind, x - c, t.w, derivatives ? t.dw : nullptr);
   for (int k = 0; k < 4; ++k) {
     t.index[k] = std::clamp(static_cast<int>(c) - 1 + k, 0, count - 1);
-    if (flat) t.dw[k] = 0;
+    if (flat && derivatives) t.dw[k] = 0;
   }
   return t;
 }
@@ -206,9 +211,10 @@ Vec3 Lattice::bezier_displacement(const Vec3& st, Mat3* gradient) const {
 
 Vec3 Lattice::tap_displacement(const Vec3& x, Mat3* gradient) const {
   const LatticeInterpolation kind = options_.interpolation;
-  const Taps t[3] = {taps(kind, x[0], options_.divisions[0]),
-                     taps(kind, x[1], options_.divisions[1]),
-                     taps(kind, x[2], options_.divisions[2])};
+  const bool derivatives = gradient != nullptr;
+  const Taps t[3] = {taps(kind, x[0], options_.divisions[0], derivatives),
+                     taps(kind, x[1], options_.divisions[1], derivatives),
+                     taps(kind, x[2], options_.divisions[2], derivatives)};
   if (!gradient) {
     // The hot path (apply): the 16 rows of 4 taps along a₀ are 12 contiguous doubles in the
     // padded copy (clamped taps stored), summed over (b, c) as vectors, then over a.

@@ -1,6 +1,6 @@
 # Blender 3.4's Lattice modifier as an independent reference for warpkit's lattice deformer
 # (docs/lattice.md, "Blender as a reference"). Run by ctest (tests/CMakeLists.txt) as
-#   blender -b --factory-startup --python-exit-code 1 --python lattice_reference.py -- WARPKIT DIR
+#   blender -b --factory-startup --noaudio --python-exit-code 1 --python lattice_reference.py -- WARPKIT DIR
 # For each interpolation Blender has (linear, cardinal, catmull_rom, bspline) it builds a
 # deformed lattice and a cloud of vertices in and around it, applies the modifier, then runs
 # `warpkit deform` with the same lattice on the same vertices and compares the positions.
@@ -17,7 +17,7 @@ import bpy
 # Largest accepted difference, relative to the lattice's size (its longest edge): float32's
 # epsilon is 1.19e-7; Blender sums 64 weighted displacements and maps each point into and out of
 # the lattice object's space in float32, a few dozen roundings of numbers of the lattice's size.
-# 2e-6 leaves a factor of ~2 over the largest difference seen (docs/lattice.md).
+# 2e-6 leaves a factor of ~3 over the largest difference seen, 6.4e-7 (docs/lattice.md).
 RELATIVE_TOLERANCE = 2e-6
 
 KINDS = {"linear": "KEY_LINEAR", "cardinal": "KEY_CARDINAL",

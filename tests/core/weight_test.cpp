@@ -144,8 +144,8 @@ TEST(WeightTest, jacobians_match_differences_for_every_mask) {
 
 TEST(WeightTest, per_vertex_weights_scale_the_displacement_and_the_jacobian) {
   const PointMatrix p = random_points(200, 1.0, 4);
-  VertexWeights weights(2);
-  for (Eigen::Index i = 0; i < p.rows(); ++i) weights[1].push_back((i % 9) / 8.0);
+  VertexWeights weights{std::vector<std::vector<double>>(2)};
+  for (Eigen::Index i = 0; i < p.rows(); ++i) weights.stages[1].push_back((i % 9) / 8.0);
   // A twist first, then wires weighted per vertex: the weights belong to the points by index,
   // wherever the twist has moved them.
   const Rig rig = rig_of(with(kTwist, "") + ", " + with(kWires, R"({"vertex_property": "w"})"));
@@ -155,7 +155,7 @@ TEST(WeightTest, per_vertex_weights_scale_the_displacement_and_the_jacobian) {
   const Deformed b = run(wires, a.points);
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double w = weights[1][k];
+    const double w = weights.stages[1][k];
     const Vec3 q = a.points.row(i).transpose(), dq = b.points.row(i).transpose();
     const Vec3 expected = w == 1 ? dq : w == 0 ? q : Vec3(q + w * (dq - q));
     EXPECT_LE((d.points.row(i).transpose() - expected).norm(), kFormulaTolerance) << "point " << i;
@@ -262,9 +262,9 @@ TEST(WeightTest, per_vertex_weights_need_one_weight_per_point) {
   EXPECT_EQ(message([&] { bind(rig, view_of(p)); }), none);
   EXPECT_EQ(message([&] { rig.apply_point(Vec3::Zero()); }), none);
   EXPECT_EQ(message([&] { rig.inverse_point(Vec3::Zero()); }), none);
-  EXPECT_EQ(message([&] { bind(rig, view_of(p), VertexWeights{{0.5, 0.5}}); }),
+  EXPECT_EQ(message([&] { bind(rig, view_of(p), VertexWeights{{{0.5, 0.5}}}); }),
             "deformers[0].weight: 2 weights for 5 points");
-  EXPECT_EQ(message([&] { bind(rig, view_of(p), VertexWeights{{0, 0.5, 1.5, 1, 1}}); }),
+  EXPECT_EQ(message([&] { bind(rig, view_of(p), VertexWeights{{{0, 0.5, 1.5, 1, 1}}}); }),
             "deformers[0].weight: the weight of point 2 must be in [0, 1], got 1.5");
   EXPECT_EQ(rig.first_per_vertex_stage(), std::optional<std::size_t>(0));
 }

@@ -185,9 +185,9 @@ TEST(VertexWeightsTest, read_vertex_weights_locates_every_error_in_the_rig) {
                               R"(, "weight": {"vertex_property": "w"}}]})",
                           "rig.json");
   const VertexWeights weights = read_vertex_weights(w, mesh, "rig.json");
-  ASSERT_EQ(weights.size(), 2u);
-  EXPECT_TRUE(weights[0].empty());
-  EXPECT_EQ(weights[1], (std::vector<double>{0.25, 1, 0}));
+  ASSERT_EQ(weights.stages.size(), 2u);
+  EXPECT_TRUE(weights.stages[0].empty());
+  EXPECT_EQ(weights.stages[1], (std::vector<double>{0.25, 1, 0}));
   const Rig red = rig_with(R"({"vertex_property": "red"})");
   EXPECT_EQ(test::error_of([&] { read_vertex_weights(red, mesh, "rig.json"); }),
             "rig.json: deformers[0].weight.vertex_property: vertex 0 of mesh.ply has red = 255, "
@@ -212,7 +212,7 @@ TEST(VertexWeightsTest, weight_files_resolve_beside_the_rig_and_count_must_match
     return read_rig(rig_path);
   };
   const Mesh mesh = parse_mesh(kPlyAscii, MeshFormat::ply, "mesh.ply");
-  EXPECT_EQ(read_vertex_weights(rig_of("w.txt"), mesh, rig_path)[0],
+  EXPECT_EQ(read_vertex_weights(rig_of("w.txt"), mesh, rig_path).stages[0],
             (std::vector<double>{0.5, 1, 0}));
   const std::string at = rig_path + ": deformers[0].weight.file: ";
   const std::string file = (dir / "rigs").string() + "/";

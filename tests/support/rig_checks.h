@@ -82,10 +82,11 @@ inline std::string expect_round_trip(const Rig& rig, const std::string& label) {
   PointMatrix a(n, 3), b(n, 3);
   std::vector<Mat3> ja(static_cast<std::size_t>(n)), jb(static_cast<std::size_t>(n));
   // Per-vertex weights (core/weight.h) for the stages that have them: the same for both rigs.
-  VertexWeights w(rig.size());
+  VertexWeights w;
+  w.stages.resize(rig.size());
   for (std::size_t s = 0; s < rig.size(); ++s)
     if (rig.stage(s).weight && rig.stage(s).weight->per_vertex())
-      for (Eigen::Index i = 0; i < n; ++i) w[s].push_back(static_cast<double>((i * 7 + s) % 11) / 10);
+      for (Eigen::Index i = 0; i < n; ++i) w.stages[s].push_back(static_cast<double>((i * 7 + s) % 11) / 10);
   RigBinding ba = bind(rig, view_of(p), w), bb = bind(again, view_of(p), w);
   deform(rig, ba, PointsView(a.data(), n, 3), ja.data());
   deform(again, bb, PointsView(b.data(), n, 3), jb.data());

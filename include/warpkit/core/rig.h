@@ -104,8 +104,9 @@ struct RigBinding {
   std::vector<Binding> stages;
   /// The stages bound or rebound by the last bind() or deform() call, in increasing order.
   std::vector<std::size_t> rebound;
-  /// Per-vertex weights (core/weight.h): entry s holds one w ∈ [0, 1] per rest point for a
-  /// stage s whose weight is per-vertex; point i keeps weights[s][i] through every stage.
+  /// Per-vertex weights (core/weight.h): weights.stages[s] holds one w ∈ [0, 1] per rest point
+  /// for a stage s whose weight is per-vertex; point i keeps weights.stages[s][i] through every
+  /// stage.
   VertexWeights weights;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
@@ -116,7 +117,7 @@ struct RigBinding {
 /// \throw Error from a stage's bind (e.g. a non-finite point).
 RigBinding bind(const Rig& rig, ConstPointsView rest, const RunOptions& run = {});
 
-/// As bind, with the per-vertex weights of the rest points (RigBinding::weights): entry s one
+/// As bind, with the per-vertex weights of the rest points (RigBinding::weights): stages[s] one
 /// w ∈ [0, 1] per point for each enabled stage s whose weight is per-vertex (io/weights.h
 /// reads them from a mesh or a file). \throw Error naming `deformers[s].weight` when a stage's
 /// weights are missing, have another count or lie outside [0, 1].

@@ -65,9 +65,13 @@ struct StageWeight {
   std::string file_path() const;
 };
 
-/// Per-vertex weights of a rig's stages for one set of rest points: entry s holds one w per
-/// point for stage s when that stage's weight is per-vertex, and is empty otherwise.
-using VertexWeights = std::vector<std::vector<double>>;
+/// Per-vertex weights of a rig's stages for one set of rest points. (A struct, not a bare
+/// vector, so that `bind(rig, rest, weights)` never finds std::bind by argument lookup.)
+struct VertexWeights {
+  /// Entry s: one w ∈ [0, 1] per point for stage s when that stage's weight is per-vertex,
+  /// empty otherwise (or missing past the last such stage).
+  std::vector<std::vector<double>> stages;
+};
 
 /// The weighted displacement in place: out_i ← p_i + w_i (out_i − p_i), out_i unchanged where
 /// w_i = 1 and p_i exactly where w_i = 0. \pre out holds D(p) for the rows of `in`.

@@ -38,7 +38,7 @@ struct SceneMesh {
   TriangleMesh mesh;
   Colour colour = palette::object;
   /// One colour per vertex of `mesh` (a heat map, heat_colour), or empty: `colour` everywhere.
-  std::vector<Colour> vertex_colours;
+  std::vector<Colour> vertex_colours = {};
   /// Degrees, in [0, 180]. 0: shade with the vertex normals. > 0: shade with normals recomputed
   /// per triangle corner from the faces around the vertex that meet the triangle at no more than
   /// this angle, so sharper edges stay sharp (45 suits boxes and capped cylinders).
