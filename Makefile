@@ -28,6 +28,7 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_masked_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 
 test-asan: deps
 	@cmake --preset asan >/dev/null

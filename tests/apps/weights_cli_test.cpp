@@ -77,36 +77,38 @@ TEST(CliWeightsTest, deform_weights_by_a_ply_vertex_property_and_by_a_file) {
 
 TEST(CliWeightsTest, refine_interpolates_the_weights_at_new_vertices) {
   // w = x/2 at the vertices: linear, so its linear interpolation is exact at every vertex the
-  // refinement adds. The refinement measures the rig with the weighted stage at full strength,
-  // so the plain twist refines the same way: its output q = R(p) gives every new vertex's rest
-  // point p = R⁻¹(q) (a rotation by 0.7·0.5 about z on the plane z = 0.5), and the weighted
-  // output must be p + (p.x/2)(q − p).
+  // refinement adds. A twist about x bends the strip (its angle 0.7·x varies along it). The
+  // refinement measures the rig with the weighted stage at full strength, so the plain twist
+  // refines the same way: its output q gives every new vertex's rest point p (x is kept; y, z
+  // rotated back by −0.7·x), and the weighted output must be p + (p.x/2)(q − p).
+  // (An OBJ strip with a weights file: a PLY's own extra property could not be written for the
+  // vertices refinement adds, so the writer refuses that, docs/refinement.md.)
   TempDir dir;
-  std::string ply = kPly;
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"0 0 0.5 0\n1 0 0.5 0.25\n2 0 0.5 1\n0 1 0.5 0.5\n1 1 0.5 0.75\n2 1 0.5 1\n",
-            "0 0 0.5 0\n1 0 0.5 0.5\n2 0 0.5 1\n0 1 0.5 0\n1 1 0.5 0.5\n2 1 0.5 1\n"}})
-    ply.replace(ply.find(from), from.size(), to);
-  write_text(dir / "mesh.ply", ply);
-  write_text(dir / "plain.json", std::string("{\"deformers\": [") + kTwist + "}]}");
-  write_text(dir / "rig.json", std::string("{\"deformers\": [") + kTwist +
-                                   R"(, "weight": {"vertex_property": "w"}}]})");
+  write_text(dir / "mesh.obj",
+             "v 0 0 0.5\nv 1 0 0.5\nv 2 0 0.5\nv 0 1 0.5\nv 1 1 0.5\nv 2 1 0.5\n"
+             "f 1 2 5 4\nf 2 3 6 5\n");
+  write_text(dir / "w.txt", "0 0.5 1 0 0.5 1\n");
+  const std::string twist_x = R"({"type": "twist", "axis": "x", "rate": 0.7)";
+  write_text(dir / "plain.json", "{\"deformers\": [" + twist_x + "}]}");
+  write_text(dir / "rig.json",
+             "{\"deformers\": [" + twist_x + R"(, "weight": {"file": "w.txt"}}]})");
   for (const char* rig : {"plain", "rig"}) {
     const auto r = run_cli("-q deform " + q(dir / (std::string(rig) + ".json")) + " " +
-                           q(dir / "mesh.ply") + " " + q(dir / (std::string(rig) + ".ply")) +
+                           q(dir / "mesh.obj") + " " + q(dir / (std::string(rig) + ".obj")) +
                            " --refine 0.002");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
-  const std::vector<double> plain = positions(dir / "plain.ply");
-  const std::vector<double> weighted = positions(dir / "rig.ply");
+  const std::vector<double> plain = positions(dir / "plain.obj");
+  const std::vector<double> weighted = positions(dir / "rig.obj");
   ASSERT_EQ(plain.size(), weighted.size());
   ASSERT_GT(plain.size(), 3u * 6);  // refined
-  const double c = std::cos(-0.35), s = std::sin(-0.35);
   for (std::size_t v = 0; v < plain.size() / 3; ++v) {
-    const double qx = plain[3 * v], qy = plain[3 * v + 1];
-    const double px = c * qx - s * qy, py = s * qx + c * qy, w = px / 2;
-    EXPECT_NEAR(weighted[3 * v], px + w * (qx - px), kRotatedBackTolerance) << "vertex " << v;
+    const double x = plain[3 * v], qy = plain[3 * v + 1], qz = plain[3 * v + 2];
+    const double c = std::cos(-0.7 * x), s = std::sin(-0.7 * x);
+    const double py = c * qy - s * qz, pz = s * qy + c * qz, w = x / 2;
+    EXPECT_EQ(weighted[3 * v], x) << "vertex " << v;
     EXPECT_NEAR(weighted[3 * v + 1], py + w * (qy - py), kRotatedBackTolerance) << "vertex " << v;
+    EXPECT_NEAR(weighted[3 * v + 2], pz + w * (qz - pz), kRotatedBackTolerance) << "vertex " << v;
   }
 }
 
@@ -118,7 +120,7 @@ TEST(CliWeightsTest, per_vertex_weights_on_the_wrong_input_are_located_errors) {
   auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "mesh.obj") + " " +
                    q(dir / "out.obj"));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "warpkit: " + (dir / "rig.json").string() +
+  EXPECT_EQ(r.err, (dir / "rig.json").string() +
                        ": deformers[0].weight.vertex_property: " + (dir / "mesh.obj").string() +
                        ": is an OBJ file, which cannot hold vertex properties (only PLY can; or "
                        "give the weights as {\"file\": …})\n");
@@ -127,7 +129,7 @@ TEST(CliWeightsTest, per_vertex_weights_on_the_wrong_input_are_located_errors) {
   r = run_cli("polygonize " + q(dir / "rig.json") + " " + q(dir / "scene.json") + " " +
               q(dir / "out.obj") + " --resolution 8");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "warpkit: " + (dir / "rig.json").string() +
+  EXPECT_EQ(r.err, (dir / "rig.json").string() +
                        ": deformers[0].weight: per-vertex weights exist only when deforming a "
                        "mesh; " +
                        (dir / "scene.json").string() +
@@ -156,14 +158,14 @@ TEST(CliWeightsTest, render_weights_draws_the_heat_map) {
   write_text(dir / "rig.json", std::string("{\"deformers\": [") + kTwist +
                                    R"(, "name": "spin", "weight": {"vertex_property": "w"}}]})");
   const auto plain = run_cli("render " + q(dir / "rig.json") + " " + q(dir / "mesh.ply") + " " +
-                             q(dir / "plain.png") + " --size 64x48 --view top");
+                             q(dir / "plain.png") + " --size 64x48 --view front");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   const auto heat = run_cli("render " + q(dir / "rig.json") + " " + q(dir / "mesh.ply") + " " +
-                            q(dir / "heat.png") + " --size 64x48 --view top --weights spin");
+                            q(dir / "heat.png") + " --size 64x48 --view front --weights spin");
   ASSERT_EQ(heat.exit_code, 0) << heat.err;
   EXPECT_NE(read_text(dir / "plain.png"), read_text(dir / "heat.png"));
   const auto by_index = run_cli("render " + q(dir / "rig.json") + " " + q(dir / "mesh.ply") +
-                                " " + q(dir / "index.png") + " --size 64x48 --view top --weights 0");
+                                " " + q(dir / "index.png") + " --size 64x48 --view front --weights 0");
   ASSERT_EQ(by_index.exit_code, 0) << by_index.err;
   EXPECT_EQ(read_text(dir / "index.png"), read_text(dir / "heat.png"));
   const auto bad = run_cli("render " + q(dir / "rig.json") + " " + q(dir / "mesh.ply") + " " +

@@ -4,6 +4,7 @@
 // formula on the unweighted stage, continuity at mask borders, the inverse, rebinding and errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "support/jacobian_checks.h"
@@ -52,11 +53,22 @@ Deformed run(const Rig& rig, const PointMatrix& p, VertexWeights weights = {}) {
 
 const std::string kTwist = R"({"type": "twist", "axis": "z", "rate": 0.8)";
 const std::string kWires =
-    R"({"type": "wires", "wires": [{"reference": {"type": "polyline", "points": [[-1, 0, 0], [1, 0, 0]]},
+    R"({"type": "wires", "wires": [{"reference": {"type": "bezier", "points": [[-1, 0, 0], [0, 0, 0], [1, 0, 0]]},
         "deformed": {"type": "bezier", "points": [[-1, 0, 0], [0, 0.6, 0.3], [1, 0, 0]]}, "radius": 0.9}])";
 
 std::string with(const std::string& stage, const std::string& weight) {
   return stage + (weight.empty() ? "" : ", \"weight\": " + weight) + "}";
+}
+
+/// Whether the oracle's stencil around p crosses one of the mask's borders (w = 1 inside a box,
+/// w = 0 beyond the falloff, the clamped ends of a gradient): the masks are C¹ only, and
+/// differences across a jump of the second derivative are off by O(h).
+bool crosses_a_border(const Mask& mask, const Vec3& p) {
+  const PointMatrix probes = test::richardson_probes(p, test::kRichardsonStep);
+  std::vector<double> w(18);
+  mask.weights(ConstPointsView(probes.data(), 18, 3), w.data(), nullptr);
+  const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
+  return (*lo == 0) != (*hi == 0) || (*lo == 1) != (*hi == 1);
 }
 
 double smooth(double x) { return x >= 1 ? 0.0 : (1 - x * x) * (1 - x * x); }  // (1 − x²)²
@@ -133,6 +145,7 @@ TEST(WeightTest, jacobians_match_differences_for_every_mask) {
       for (Eigen::Index i = 0; i < p.rows(); ++i) {
         const Vec3 q = p.row(i).transpose();
         if (wires && !test::stencil_break(*wires, q).empty()) continue;
+        if (crosses_a_border(*rig.stage(0).weight->mask, q)) continue;
         ++checked;
         EXPECT_LE(test::jacobian_error(rig, q), test::kJacobianTolerance)
             << mask << " on " << stage << ": point " << i;

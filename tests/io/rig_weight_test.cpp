@@ -127,7 +127,7 @@ TEST(RigWeightTest, malformed_weights_get_located_messages) {
       {R"({"mask": "gradient", "axis": "x", "range": [1, 1]})",
        at + ".range: must be two different numbers, got 1 twice"},
       {R"({"mask": "curve", "curve": {"type": "polyline", "points": [[0, 0, 0]]}, "radius": 1})",
-       at + ".curve.points: a polyline needs at least 2 points, got 1"},
+       at + ".curve: a polyline needs at least 2 points, got 1"},
       {R"({"mask": "curve", "curve": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}, "radius": -1})",
        at + ".radius: must be > 0, got -1"},
   };
