@@ -38,7 +38,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT WARPKIT_SANITIZE)
   find_program(WARPKIT_BLENDER blender)
   if(WARPKIT_BLENDER)
     add_test(NAME blender.lattice_modifier
-      COMMAND ${WARPKIT_BLENDER} -b --factory-startup --noaudio --python-exit-code 1
+      COMMAND ${WARPKIT_BLENDER} -b --factory-startup --python-exit-code 1
               --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/lattice_reference.py
               -- $<TARGET_FILE:warpkit_cli> ${CMAKE_CURRENT_BINARY_DIR}/blender-lattice)
   else()

@@ -1,6 +1,6 @@
 # Blender 3.4's Lattice modifier as an independent reference for warpkit's lattice deformer
 # (docs/lattice.md, "Blender as a reference"). Run by ctest (tests/CMakeLists.txt) as
-#   blender -b --factory-startup --noaudio --python-exit-code 1 --python lattice_reference.py -- WARPKIT DIR
+#   blender -b --factory-startup --python-exit-code 1 --python lattice_reference.py -- WARPKIT DIR
 # For each interpolation Blender has (linear, cardinal, catmull_rom, bspline) it builds a
 # deformed lattice and a cloud of vertices in and around it, applies the modifier, then runs
 # `warpkit deform` with the same lattice on the same vertices and compares the positions.
