@@ -13,6 +13,7 @@ packages=(
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
+  blender              # reference for the lattice test (Blender 3.4's Lattice modifier, headless)
 )
 # clang: the sanitizer build (`make test-asan`) and the libFuzzer targets (`make fuzz`)
 if [ "${WARPKIT_CLANG:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
