@@ -24,6 +24,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(OpenMP)
+# glTF 2.0 reading and writing (src/io/gltf_format.cpp): Debian's libtinygltf-dev.
+find_package(TinyGLTF REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -40,7 +42,7 @@ target_include_directories(warpkit PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(warpkit PUBLIC WARPKIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(warpkit PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json
-  fmt::fmt-header-only FastFloat::fast_float)
+  fmt::fmt-header-only FastFloat::fast_float TinyGLTF::TinyGLTF)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(warpkit PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -8,6 +8,7 @@ packages=(
   libnanoflann-dev     # k-d tree for point-set reference sets
   nlohmann-json3-dev   # rig, surface and scene JSON
   libfmt-dev           # shortest round-trip number text ({fmt}, header-only; no float std::to_chars in Emscripten's libc++)
+  libtinygltf-dev      # glTF 2.0 reading and writing (.gltf, .glb; `warpkit animate` to glTF)
   libfast-float-dev    # number parsing in the mesh readers (no float std::from_chars in Emscripten's libc++)
   libcli11-dev         # command-line parsing
   libpng-dev           # PNG output of `warpkit render`

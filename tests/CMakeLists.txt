@@ -11,7 +11,8 @@ if(WARPKIT_RENDER)
 endif()
 add_executable(warpkit_tests test_main.cpp ${WARPKIT_TEST_SOURCES})
 target_include_directories(warpkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(warpkit_tests PRIVATE warpkit GTest::gtest nlohmann_json::nlohmann_json)
+target_link_libraries(warpkit_tests PRIVATE warpkit GTest::gtest nlohmann_json::nlohmann_json
+  TinyGLTF::TinyGLTF)  # tinygltf builds the glTF test files (tests/io/gltf_io_test.cpp)
 if(WARPKIT_RENDER)
   target_link_libraries(warpkit_tests PRIVATE warpkit_render)
   target_compile_definitions(warpkit_tests PRIVATE WARPKIT_HAS_RENDER=1)
@@ -29,4 +30,15 @@ if(NOT WARPKIT_SANITIZE)
   add_test(NAME package.find_package_after_install
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-check -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)
+endif()
+
+# glTF files the tests write pass the Khronos validator (npm gltf-validator, tests/gltf/): the
+# glTF tests run again writing into one folder, then validate.js checks every file there.
+find_program(WARPKIT_NODE node)
+find_program(WARPKIT_NPM npm)
+if(WARPKIT_NODE AND WARPKIT_NPM AND NOT WARPKIT_SANITIZE)
+  add_test(NAME gltf.validator
+    COMMAND ${CMAKE_COMMAND} -DTESTS=$<TARGET_FILE:warpkit_tests> -DNODE=${WARPKIT_NODE}
+            -DNPM=${WARPKIT_NPM} -DPACKAGE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/gltf
+            -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/gltf-out -P ${CMAKE_CURRENT_SOURCE_DIR}/gltf/validate.cmake)
 endif()

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", global.quiet, "No progress indicator or warnings on stderr");
   add_deform_command(app, global);
   add_info_command(app, global);
+  add_animate_command(app, global);
   add_polygonize_command(app, global);
   add_bench_command(app, global);
   add_rig_command(app, global);

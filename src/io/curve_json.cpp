@@ -79,7 +79,7 @@ Curve parse_curve(const json::Value& value) {
       degree = static_cast<int>(p);
     }
     std::vector<double> knots;
-    if (const std::optional<json::Value> k = o.get("knots")) knots = k->numbers();
+    if (const std::optional<json::Value> k = o.get("knots")) knots = k->fixed_numbers("knots");
     const bool closed = o.boolean("closed", false);
     o.finish();
     return Curve::bspline(degree, points, knots, weights, closed);
@@ -133,8 +133,8 @@ Surface parse_surface(const json::Value& value) {
     if (const std::optional<json::Value> d = o.get("degree"))
       degree = pair(*d, 1, max_spline_degree);
     std::vector<double> knots_u, knots_v;
-    if (const std::optional<json::Value> k = o.get("knots_u")) knots_u = k->numbers();
-    if (const std::optional<json::Value> k = o.get("knots_v")) knots_v = k->numbers();
+    if (const std::optional<json::Value> k = o.get("knots_u")) knots_u = k->fixed_numbers("knots");
+    if (const std::optional<json::Value> k = o.get("knots_v")) knots_v = k->fixed_numbers("knots");
     o.finish();
     return Surface::bspline(static_cast<int>(degree[0]), static_cast<int>(degree[1]),
                             static_cast<std::size_t>(size[0]), static_cast<std::size_t>(size[1]),

@@ -89,9 +89,17 @@ std::string index_path(const std::string& path, std::size_t i) {
 
 void Value::fail(const std::string& message) const { throw InputError::at_path(*file_, path_, message); }
 
-void Value::expected(const std::string& what) const { fail("expected " + what + ", got " + describe(*j_)); }
+void Value::expected(const std::string& what) const {
+  // A track where no number or point is read: say so rather than "got an object".
+  if (tracks_ && is_track()) fail("cannot be animated (expected " + what + " here; tracks are for numbers and points)");
+  fail("expected " + what + ", got " + describe(*j_));
+}
 
 double Value::number() const {
+  if (is_track()) {
+    if (!tracks_) fail("is a track (a value keyed over time): only an animated rig reads tracks (warpkit animate)");
+    return track_value(1)[0];
+  }
   if (!j_->is_number()) expected("a number");
   const double v = j_->get<double>();
   if (!std::isfinite(v)) fail("number is not finite");
@@ -104,7 +112,20 @@ double Value::positive_number() const {
   return v;
 }
 
+double Value::fixed_number(const char* what) const {
+  if (tracks_ && is_track()) fail(std::string("cannot be animated (") + what + ")");
+  return Value(*j_, *file_, path_).number();
+}
+
+std::vector<double> Value::fixed_numbers(const char* what) const {
+  if (tracks_ && is_track()) fail(std::string("cannot be animated (") + what + ")");
+  std::vector<double> out;
+  for (const Value& v : array()) out.push_back(v.fixed_number(what));
+  return out;
+}
+
 long long Value::integer() const {
+  if (tracks_ && is_track()) fail("cannot be animated (a whole number)");
   if (j_->is_number_integer()) return j_->get<long long>();
   const double v = j_->is_number() ? j_->get<double>() : NAN;
   if (!j_->is_number() || !std::isfinite(v) || v != std::floor(v) || std::fabs(v) > 9e15)
@@ -123,9 +144,13 @@ bool Value::boolean() const {
 }
 
 Vec3 Value::vec3() const {
+  if (tracks_ && is_track()) {
+    const std::vector<double> p = track_value(3);
+    return Vec3(p[0], p[1], p[2]);
+  }
   if (!j_->is_array() || j_->size() != 3) expected("[x, y, z]");
   Vec3 v;
-  for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = Value((*j_)[i], *file_, index_path(path_, i)).number();
+  for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = Value((*j_)[i], *file_, index_path(path_, i), tracks_).number();
   return v;
 }
 
@@ -133,7 +158,7 @@ std::vector<Value> Value::array() const {
   if (!j_->is_array()) expected("an array");
   std::vector<Value> out;
   out.reserve(j_->size());
-  for (std::size_t i = 0; i < j_->size(); ++i) out.emplace_back((*j_)[i], *file_, index_path(path_, i));
+  for (std::size_t i = 0; i < j_->size(); ++i) out.emplace_back((*j_)[i], *file_, index_path(path_, i), tracks_);
   return out;
 }
 
@@ -156,12 +181,13 @@ std::vector<Vec3> Value::points() const {
   return out;
 }
 
-Object Value::object() const { return Object(*j_, *file_, path_); }
+Object Value::object() const { return Object(*j_, *file_, path_, tracks_); }
 
 // ---------------------------------------------------------------------------------------------
 
-Object::Object(const nlohmann::json& j, const std::string& file, std::string path)
-    : j_(&j), file_(&file), path_(std::move(path)) {
+Object::Object(const nlohmann::json& j, const std::string& file, std::string path,
+               const TrackContext* tracks)
+    : j_(&j), file_(&file), path_(std::move(path)), tracks_(tracks) {
   if (!j.is_object()) Value(j, file, path_).expected("an object");
 }
 
@@ -181,7 +207,7 @@ std::optional<Value> Object::get(const char* key) {
   read_.emplace_back(key);
   auto it = j_->find(key);
   if (it == j_->end()) return std::nullopt;
-  return Value(*it, *file_, path(key));
+  return Value(*it, *file_, path(key), tracks_);
 }
 
 double Object::number(const char* key, double fallback) {

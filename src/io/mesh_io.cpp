@@ -105,6 +105,8 @@ const char* upper_name(MeshFormat f) {
       return "STL";
     case MeshFormat::off:
       return "OFF";
+    case MeshFormat::gltf:
+      return "glTF";
   }
   return "?";
 }
@@ -130,6 +132,7 @@ std::vector<std::string> losses(const Mesh& mesh, MeshFormat target) {
   std::vector<double> scratch;
   switch (target) {
     case MeshFormat::obj:
+    case MeshFormat::gltf:  // vertices are split where corners differ (write_gltf_fresh)
       break;
     case MeshFormat::stl: {
       add(mesh.uv_binding != AttributeBinding::none, uv_name);
@@ -208,6 +211,8 @@ const char* format_name(MeshFormat format) {
       return "stl";
     case MeshFormat::off:
       return "off";
+    case MeshFormat::gltf:
+      return "gltf";
   }
   return "?";
 }
@@ -224,8 +229,9 @@ MeshFormat format_from_path(const std::string& path) {
   if (ext == "ply") return MeshFormat::ply;
   if (ext == "stl") return MeshFormat::stl;
   if (ext == "off") return MeshFormat::off;
-  throw InputError::in_file(path,
-                            "unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
+  if (ext == "gltf" || ext == "glb") return MeshFormat::gltf;
+  throw InputError::in_file(
+      path, "unknown mesh format (the name must end in .obj, .ply, .stl, .off, .gltf or .glb)");
 }
 
 namespace {
@@ -249,6 +255,9 @@ Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source
       break;
     case MeshFormat::off:
       parse_off(mesh, *source);
+      break;
+    case MeshFormat::gltf:
+      parse_gltf(mesh, *source);
       break;
   }
   mesh.encoding = !source->binary      ? "ascii"
@@ -299,7 +308,10 @@ void check_finite(const Mesh& mesh) {
 
 }  // namespace
 
-std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
+namespace {
+
+/// serialize_mesh; `glb`: a glTF is written binary (.glb), else as .gltf text.
+std::string serialize(const Mesh& mesh, MeshFormat format, bool glb) {
   check_finite(mesh);
   if (lossless_path(mesh, format)) {
     switch (format) {
@@ -311,6 +323,8 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
         return write_stl_lossless(mesh);
       case MeshFormat::off:
         return write_off_lossless(mesh);
+      case MeshFormat::gltf:
+        return write_gltf_lossless(mesh, glb);
     }
   }
   const std::vector<std::string> lost = losses(mesh, format);
@@ -340,15 +354,27 @@ std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
       return write_stl_fresh(mesh);
     case MeshFormat::off:
       return write_off_fresh(mesh);
+    case MeshFormat::gltf:
+      return write_gltf_fresh(mesh, glb);
   }
   return {};
+}
+
+}  // namespace
+
+std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
+  // A glTF goes back into the container it came from; a fresh one is a .glb.
+  return serialize(mesh, format, !(mesh.source && mesh.source->format == MeshFormat::gltf) ||
+                                     mesh.source->binary);
 }
 
 void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run) {
   const MeshFormat format = format_from_path(path);
   std::string bytes;
   try {
-    bytes = serialize_mesh(mesh, format);
+    const bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
+                                          path.compare(path.size() - 4, 4, ".GLB") == 0);
+    bytes = serialize(mesh, format, glb);
   } catch (const LossError& e) {
     throw LossError(path + ": " + e.what());
   }

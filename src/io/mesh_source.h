@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,8 +44,13 @@ enum PlySlot { kX, kY, kZ, kNx, kNy, kNz, kU, kV, kSlotCount };
 
 }  // namespace mesh_io_detail
 
+namespace mesh_io_detail {
+struct GltfSource;  // gltf_format.cpp: the parsed model and where each vertex came from
+}
+
 struct MeshSource {
   MeshFormat format = MeshFormat::obj;
+  std::shared_ptr<const mesh_io_detail::GltfSource> gltf;  ///< glTF only
   bool binary = false;
   bool big_endian = false;
   std::string bytes;  ///< the file exactly as read
@@ -223,12 +229,14 @@ void parse_obj(Mesh& mesh, MeshSource& source);
 void parse_ply(Mesh& mesh, MeshSource& source);
 void parse_stl(Mesh& mesh, MeshSource& source);
 void parse_off(Mesh& mesh, MeshSource& source);
+void parse_gltf(Mesh& mesh, MeshSource& source);  ///< gltf_format.cpp (.gltf and .glb)
 
 /// Lossless writers: `mesh.source` is of their format and the faces are as read.
 std::string write_obj_lossless(const Mesh& mesh);
 std::string write_ply_lossless(const Mesh& mesh);
 std::string write_stl_lossless(const Mesh& mesh);
 std::string write_off_lossless(const Mesh& mesh);
+std::string write_gltf_lossless(const Mesh& mesh, bool binary);  ///< binary: .glb, else .gltf
 
 /// Fresh writers (a mesh built in code, or converted from another format; the loss checks are
 /// done): the whole file from the arrays, shortest round-trip numbers.
@@ -236,6 +244,9 @@ std::string write_obj_fresh(const Mesh& mesh);
 std::string write_ply_fresh(const Mesh& mesh);  ///< ascii, double properties
 std::string write_stl_fresh(const Mesh& mesh);  ///< ascii, fan-triangulated faces
 std::string write_off_fresh(const Mesh& mesh);
+/// A fresh glTF (`binary`: .glb): one node, one triangle primitive, vertices split where corners
+/// differ in normal or uv.
+std::string write_gltf_fresh(const Mesh& mesh, bool binary);
 
 /// The attribute (normals or uvs, `width` numbers each) of each vertex when every corner at a
 /// vertex carries the same values and every vertex has one; false otherwise.

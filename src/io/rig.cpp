@@ -5,6 +5,7 @@
 #include "io/deformer_registry.h"
 #include "io/json_reader.h"
 #include "io/json_writer.h"
+#include "io/rig_json.h"
 
 namespace warpkit {
 
@@ -28,8 +29,11 @@ Stage parse_stage(json::Object& deformer) {
   return stage;
 }
 
-Rig rig_from_json(const nlohmann::json& root, const std::string& file) {
-  json::Object top(root, file, "");
+}  // namespace
+
+Rig rig_detail::rig_from_json(const nlohmann::json& root, const std::string& file,
+                              const json::TrackContext* tracks) {
+  json::Object top(root, file, "", tracks);
   Rig rig;
   const json::Value list = top["deformers"];
   for (const json::Value& d : list.array()) {
@@ -45,6 +49,8 @@ Rig rig_from_json(const nlohmann::json& root, const std::string& file) {
   top.finish();
   return rig;
 }
+
+namespace {
 
 json::Ordered stage_json(const Stage& stage) {
   const std::string type = stage.warp->type();
@@ -108,10 +114,12 @@ std::vector<PathStep> split_path(std::string_view path, const std::string& file,
 }  // namespace
 
 Rig parse_rig(std::string_view text, const std::string& source_name) {
-  return rig_from_json(json::parse(text, source_name), source_name);
+  return rig_detail::rig_from_json(json::parse(text, source_name), source_name, nullptr);
 }
 
-Rig read_rig(const std::string& path) { return rig_from_json(json::parse_file(path), path); }
+Rig read_rig(const std::string& path) {
+  return rig_detail::rig_from_json(json::parse_file(path), path, nullptr);
+}
 
 std::string serialize_rig(const Rig& rig) { return json::canonical_text(rig_json(rig)); }
 

@@ -67,8 +67,22 @@ void transform_normals(Mesh& mesh, const std::vector<Mat3>& jacobians) {
   }
 }
 
+/// Tangents (glTF TANGENT) t ← J·t / |J·t|, w kept: a tangent is a direction in the surface,
+/// carried by J like any vector (mesh.h). Exactly the identity J keeps the bits; zero stays zero.
+void transform_tangents(Mesh& mesh, const std::vector<Mat3>& jacobians) {
+  for (std::size_t i = 0; 4 * i + 3 < mesh.tangents.size() && i < jacobians.size(); ++i) {
+    const Vec3 t(mesh.tangents[4 * i], mesh.tangents[4 * i + 1], mesh.tangents[4 * i + 2]);
+    if (jacobians[i] == Mat3::Identity()) continue;
+    const Vec3 mapped = jacobians[i] * t;
+    const double length = mapped.norm();
+    const Vec3 unit = length > 0 && std::isfinite(length) ? Vec3(mapped / length) : Vec3::Zero();
+    for (int k = 0; k < 3; ++k) mesh.tangents[4 * i + static_cast<std::size_t>(k)] = unit[k];
+  }
+}
+
 bool has_normals(const Mesh& mesh) {
-  return mesh.normal_binding != AttributeBinding::none && !mesh.normals.empty();
+  return (mesh.normal_binding != AttributeBinding::none && !mesh.normals.empty()) ||
+         !mesh.tangents.empty();
 }
 
 }  // namespace
@@ -93,7 +107,10 @@ void deform_mesh(Mesh& mesh, const Warp& warp) {
     if (!jacobians.empty()) warp.jacobian(rest, jacobians.data());
     warp.apply(rest, PointsView(moved.data(), moved.rows(), 3));
   }
-  if (!jacobians.empty()) transform_normals(mesh, jacobians);
+  if (!jacobians.empty()) {
+    if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
+    transform_tangents(mesh, jacobians);
+  }
   std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
 }
 
@@ -107,7 +124,10 @@ void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptio
   std::vector<Mat3> jacobians(has_normals(mesh) ? n : 0);
   deform(rig, binding, PointsView(moved.data(), moved.rows(), 3),
          jacobians.empty() ? nullptr : jacobians.data(), run);
-  if (!jacobians.empty()) transform_normals(mesh, jacobians);
+  if (!jacobians.empty()) {
+    if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
+    transform_tangents(mesh, jacobians);
+  }
   std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
 }
 

@@ -31,7 +31,7 @@ class Rig;
 struct RigBinding;
 
 /// The mesh file formats warpkit reads and writes.
-enum class MeshFormat { obj, ply, stl, off };
+enum class MeshFormat { obj, ply, stl, off, gltf };  ///< gltf: .gltf and .glb
 
 /// How an attribute (normals, texture coordinates) is attached to the mesh.
 enum class AttributeBinding {
@@ -55,6 +55,9 @@ struct Mesh {
       positions;  ///< 3·V vertex positions x0 y0 z0 x1…, model units (STL: 3 per facet)
   std::vector<double> normals;  ///< 3·M normals (OBJ vn, PLY nx ny nz, NOFF normals)
   std::vector<double> uvs;      ///< 2·T texture coordinates u v (OBJ vt, PLY u v / s t)
+  /// 4·V per-vertex tangents x y z w (glTF TANGENT; w = ±1 the bitangent's sign), or empty;
+  /// a vertex without one has (0, 0, 0, 0). deform_mesh maps xyz by J and renormalises.
+  std::vector<double> tangents;
   AttributeBinding normal_binding = AttributeBinding::none;
   AttributeBinding uv_binding = AttributeBinding::none;
 

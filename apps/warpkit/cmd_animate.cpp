@@ -1,0 +1,181 @@
+// `warpkit animate RIG IN OUT --frames START:END[:STEP]` (docs/animation.md): the rig's tracks
+// read at each frame's time, the mesh deformed through one binding, one file per frame
+// (OUT a %04d-style pattern, each exactly `warpkit deform` with the rig at that time) or one
+// glTF file with a morph target per frame (OUT ending in .glb or .gltf). Every file is written
+// atomically, so Ctrl-C leaves only complete frames.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "commands.h"
+#include "interrupt.h"
+#include "progress_printer.h"
+#include "warpkit/core/errors.h"
+#include "warpkit/io/animation.h"
+#include "warpkit/io/gltf.h"
+#include "warpkit/io/mesh_io.h"
+
+namespace warpkit::cli {
+
+namespace {
+
+struct AnimateArgs {
+  std::string rig, input, output, frames;
+  double fps = 24;
+  unsigned jobs = 1;
+  long long sample_every = 1;
+};
+
+/// The frame loop: frame `index` of `frames` made by `make(animator, index, run)` on `jobs`
+/// threads, each with its own copy of the bound animator; progress "frames" reported from this
+/// thread after each completed frame. The first error stops the others and is rethrown.
+template <class Make>
+void run_frames(MeshAnimator& animator, std::size_t count, unsigned jobs, const RunOptions& run,
+                const Make& make) {
+  std::atomic<bool> stop{false};
+  const RunOptions frame_run{{}, &stop};
+  if (jobs <= 1 || count <= 1) {
+    const RunOptions one{{}, run.cancel};
+    for (std::size_t i = 0; i < count; ++i) {
+      run.check_cancel();
+      make(animator, i, one);
+      run.report(static_cast<double>(i + 1) / static_cast<double>(count), "frames");
+    }
+    run.check_cancel();
+    return;
+  }
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::size_t done = 0;
+  std::exception_ptr error;
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> workers;
+  const unsigned n = static_cast<unsigned>(std::min<std::size_t>(jobs, count));
+  for (unsigned w = 0; w < n; ++w)
+    workers.emplace_back([&, copy = animator]() mutable {
+      for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < count;) {
+        try {
+          make(copy, i, frame_run);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error && !stop.load()) error = std::current_exception();
+          stop.store(true);
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        changed.notify_all();
+      }
+    });
+  std::size_t reported = 0;
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mutex);
+    changed.wait_for(lock, std::chrono::milliseconds(50));
+    if (run.cancelled()) stop.store(true);
+    const std::size_t now = done;
+    const bool finished = now == count || stop.load();
+    lock.unlock();
+    if (now > reported && !stop.load()) {
+      reported = now;
+      run.report(static_cast<double>(now) / static_cast<double>(count), "frames");
+    }
+    if (finished) break;
+  }
+  for (std::thread& t : workers) t.join();
+  run.check_cancel();
+  if (error) std::rethrow_exception(error);
+}
+
+/// check_rig_domain of one frame, the frame named in the message.
+void check_frame_domain(const Rig& rig, MeshAnimator& animator, long long frame,
+                        const std::string& rig_path, const GlobalOptions& global) {
+  try {
+    check_rig_domain(rig, animator.rest(), rig_path, global, &animator.binding());
+  } catch (const InputError& e) {
+    throw InputError::at_path(e.file(), e.location(),
+                              e.message() + " (at frame " + std::to_string(frame) + ")");
+  }
+}
+
+}  // namespace
+
+void add_animate_command(CLI::App& app, const GlobalOptions& global) {
+  auto args = std::make_shared<AnimateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "animate", "Deform a mesh by a keyframed rig, frame after frame (docs/animation.md)");
+  cmd->add_option("RIG", args->rig, "Rig file with tracks (JSON, docs/rig-format.md)")->required();
+  cmd->add_option("IN", args->input, "Input mesh (.obj .ply .stl .off .gltf .glb)")->required();
+  cmd->add_option("OUT", args->output,
+                  "A pattern with the frame number (out/frame_%04d.obj), one mesh per frame; or "
+                  "a .glb/.gltf file with one morph target per frame")
+      ->required();
+  cmd->add_option("--frames", args->frames, "START:END[:STEP], whole frame numbers, END inclusive")
+      ->required();
+  cmd->add_option("--fps", args->fps, "Frames per second: frame F is at time F / fps seconds")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", args->jobs, "Frames deformed on N threads at once")
+      ->check(CLI::Range(1u, 256u));
+  cmd->add_option("--sample-every", args->sample_every,
+                  "glTF only: a morph target every K frames (and at the last), weights "
+                  "interpolated between them")
+      ->check(CLI::Range(1LL, 1000000LL));
+  cmd->callback([args, cmd, &global]() {
+    const FrameRange range = parse_frame_range(args->frames, args->fps, "--frames");
+    const std::vector<long long> frames = range.frames();
+    const bool pattern = has_frame_pattern(args->output);
+    if (!pattern && !is_gltf_path(args->output))
+      throw InputError::in_file(args->output,
+                                "OUT must hold a frame number (out/frame_%04d.obj) or end in "
+                                ".glb or .gltf");
+    if (pattern && cmd->count("--sample-every") > 0)
+      throw CLI::ValidationError("--sample-every", "is for glTF output (OUT ending in .glb or .gltf)");
+    std::vector<std::string> paths;
+    if (pattern)
+      for (long long f : frames) {
+        paths.push_back(frame_path(args->output, f));
+        format_from_path(paths.back());  // an unknown extension fails before any work
+        refuse_to_overwrite_inputs(paths.back(), {args->input, args->rig});
+      }
+    else
+      refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
+
+    const AnimatedRig rig = read_animated_rig(args->rig);
+    Mesh mesh = read_mesh(args->input);
+    warn_if_empty(mesh, global);
+    ProgressPrinter printer(global);
+    const RunOptions run = run_options(&printer);
+    MeshAnimator animator(rig, std::move(mesh), range.time(frames.front()), run);
+
+    if (pattern) {
+      run_frames(animator, frames.size(), args->jobs, run,
+                 [&](MeshAnimator& a, std::size_t i, const RunOptions& frame_run) {
+                   const Rig at = a.rig_at(range.time(frames[i]));
+                   check_frame_domain(at, a, frames[i], args->rig, global);
+                   write_mesh(a.deform(at, frame_run), paths[i], frame_run);
+                 });
+      printer.clear();
+      return;
+    }
+    // glTF: the frames that become morph targets, every K-th and the last.
+    std::vector<std::size_t> targets;
+    for (std::size_t i = 0; i < frames.size(); i += static_cast<std::size_t>(args->sample_every))
+      targets.push_back(i);
+    if (targets.back() != frames.size() - 1) targets.push_back(frames.size() - 1);
+    std::vector<MorphFrame> morphs(targets.size());
+    run_frames(animator, targets.size(), args->jobs, run,
+               [&](MeshAnimator& a, std::size_t k, const RunOptions& frame_run) {
+                 const long long frame = frames[targets[k]];
+                 const Rig at = a.rig_at(range.time(frame));
+                 check_frame_domain(at, a, frame, args->rig, global);
+                 Mesh deformed = a.deform(at, frame_run);
+                 morphs[k] = {range.time(frame), std::move(deformed.positions),
+                              std::move(deformed.normals)};
+               });
+    printer.clear();
+    write_gltf_animation(animator.rest(), morphs, args->output, run);
+  });
+}
+
+}  // namespace warpkit::cli
