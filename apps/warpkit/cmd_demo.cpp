@@ -4,6 +4,7 @@
 // written as the JSON text that was parsed, so a user can edit one and re-run it with
 // `warpkit deform` / `warpkit render` on the undeformed inputs written beside them.
 #if WARPKIT_HAS_RENDER
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -13,12 +14,15 @@
 #include "commands.h"
 #include "picture.h"
 #include "warpkit/implicit/polygonize.h"
+#include "warpkit/io/animation.h"
 #include "warpkit/io/atomic_file.h"
+#include "warpkit/io/gltf.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
 #include "warpkit/io/scene_json.h"
 #include "warpkit/mesh/mesh.h"
 #include "warpkit/mesh/primitives.h"
+#include "warpkit/render/image.h"
 
 namespace warpkit::cli {
 
@@ -41,6 +45,35 @@ const char* const kSphereWire = R"({
           "deformed":  {"type": "bspline", "degree": 3,
                         "points": [[0.62, -0.81, 0.29], [1.25, -0.3, 0.45], [1.75, 0.2, 0.5],
                                    [1.9, 0.85, 0.4], [1.5, 1.3, 0.25]]},
+          "radius": 0.8,
+          "rotation": 1
+        }
+      ]
+    }
+  ]
+}
+)";
+
+// A wire lying over the sphere's front, its middle pulled out and up over 2 s (48 frames at
+// 24 fps): the deformed curve's inner points are tracks of points (docs/animation.md).
+const char* const kWirePull = R"({
+  "deformers": [
+    {
+      "type": "wires",
+      "wires": [
+        {
+          "reference": {"type": "bspline", "degree": 3,
+                        "points": [[0.62, -0.81, 0.29], [0.87, -0.45, 0.41], [0.96, 0, 0.45],
+                                   [0.87, 0.45, 0.41], [0.62, 0.81, 0.29]]},
+          "deformed":  {"type": "bspline", "degree": 3,
+                        "points": [[0.62, -0.81, 0.29],
+                                   {"keys": [[0, [0.87, -0.45, 0.41]], [2, [1.2, -0.4, 0.6]]],
+                                    "interp": "smooth"},
+                                   {"keys": [[0, [0.96, 0, 0.45]], [2, [1.7, 0, 0.9]]],
+                                    "interp": "smooth"},
+                                   {"keys": [[0, [0.87, 0.45, 0.41]], [2, [1.2, 0.4, 0.6]]],
+                                    "interp": "smooth"},
+                                   [0.62, 0.81, 0.29]]},
           "radius": 0.8,
           "rotation": 1
         }
@@ -190,6 +223,7 @@ class Demo {
     };
     for (const DemoItem& item : items) mesh_item(item);
     implicit_item();
+    animation_item();
     progress_.clear();
     const std::string rig = path("sphere_wire.json");
     std::printf(
@@ -271,6 +305,41 @@ class Demo {
     render::parse_view("iso", options.render);
     write_picture(std::move(object), *rig, options, path("implicit_twist.png"), progress_);
     wrote("implicit_twist", {"implicit_twist.png", "implicit_twist.obj", "implicit_twist.json"});
+  }
+
+  /// wire_pull.glb: 48 frames of kWirePull as morph targets (what `warpkit animate` writes),
+  /// and 6 of the frames side by side in wire_pull_strip.png.
+  void animation_item() {
+    progress_.stage("wire_pull");
+    const std::string rig_path = path("wire_pull.json");
+    write_file_atomically(rig_path, kWirePull);
+    const AnimatedRig rig = parse_animated_rig(kWirePull, rig_path);
+    constexpr int kFrames = 48;
+    constexpr double kFps = 24;
+    MeshAnimator animator(rig, read_mesh(path("sphere.obj")), 1 / kFps);
+    std::vector<MorphFrame> frames;
+    const int shown[] = {1, 10, 20, 29, 39, 48};
+    std::vector<render::Image> pictures;
+    PictureOptions options = options_;
+    render::parse_view("20,15", options.render);
+    options.render.width = options.render.height = std::max(120, options_.render.height / 2);
+    for (int f = 1; f <= kFrames; ++f) {
+      const Rig at = animator.rig_at(f / kFps);
+      check_rig_domain(at, animator.rest(), rig_path, global_, &animator.binding());
+      Mesh mesh = animator.deform(at);
+      if (std::find(std::begin(shown), std::end(shown), f) != std::end(shown))
+        pictures.push_back(
+            render::render_rig(triangulate(mesh), at, options.overlay, options.render));
+      frames.push_back({f / kFps, std::move(mesh.positions), std::move(mesh.normals)});
+    }
+    write_gltf_animation(animator.rest(), frames, path("wire_pull.glb"));
+    render::Image strip(pictures[0].width * static_cast<int>(pictures.size()), pictures[0].height);
+    for (std::size_t k = 0; k < pictures.size(); ++k)
+      for (int y = 0; y < strip.height; ++y)
+        std::copy(pictures[k].pixel(0, y), pictures[k].pixel(0, y) + 4 * pictures[k].width,
+                  strip.pixel(static_cast<int>(k) * pictures[k].width, y));
+    render::write_png(strip, path("wire_pull_strip.png"));
+    wrote("wire_pull", {"wire_pull.glb", "wire_pull_strip.png", "wire_pull.json"});
   }
 
   std::filesystem::path dir_;

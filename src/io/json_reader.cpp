@@ -1,5 +1,7 @@
 #include "io/json_reader.h"
 
+#include "core/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -108,7 +110,8 @@ double Value::number() const {
 
 double Value::positive_number() const {
   const double v = number();
-  if (!(v > 0)) fail("must be > 0, got " + describe(*j_));
+  // A track's value is quoted as the number it gave at this time.
+  if (!(v > 0)) fail("must be > 0, got " + (is_track() ? number_text(v) : describe(*j_)));
   return v;
 }
 

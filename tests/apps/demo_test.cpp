@@ -92,6 +92,25 @@ TEST(CliDemoTest, writes_every_file_and_the_rigs_reproduce_the_meshes) {
     ASSERT_EQ(d.exit_code, 0) << item.name << ": " << d.err;
     EXPECT_TRUE(read_text(redo) == read_text(out / (std::string(item.name) + ".obj"))) << item.name;
   }
+  // The animation: 48 frames as morph targets on the sphere, the same as `warpkit animate`
+  // gives for the written rig (frames 1..48 at 24 fps), and the 6-frame strip.
+  const auto anim = run_cli("animate " + q(out / "wire_pull.json") + " " + q(out / "sphere.obj") +
+                            " " + q(dir / "wire_pull_again.glb") + " --frames 1:48");
+  ASSERT_EQ(anim.exit_code, 0) << anim.err;
+  EXPECT_TRUE(read_text(dir / "wire_pull_again.glb") == read_text(out / "wire_pull.glb"));
+  EXPECT_EQ(read_mesh((out / "wire_pull.glb").string()).vertex_count(),
+            read_mesh((out / "sphere.obj").string()).vertex_count());
+  const std::string glb = read_text(out / "wire_pull.glb");
+  std::size_t targets = 0;
+  for (std::size_t at = glb.find("\"POSITION\""); at != std::string::npos;
+       at = glb.find("\"POSITION\"", at + 1))
+    ++targets;
+  EXPECT_EQ(targets, 49u);  // the rest mesh's attribute and one per frame
+  const render::Image strip = render::read_png((out / "wire_pull_strip.png").string());
+  EXPECT_EQ(strip.width, 6 * 120);
+  EXPECT_EQ(strip.height, 120);
+  EXPECT_GT(object_share(strip), kMinObjectShare);
+
   // `warpkit render` with the README's options draws the demo's picture, pixel for pixel.
   const std::string again = (dir / "sphere_wire_again.png").string();
   const auto w = run_cli("render " + q(out / "sphere_wire.json") + " " + q(out / "sphere.obj") +

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "core/number_text.h"
 #include "error_of.h"
@@ -54,13 +56,13 @@ TEST(AnimatedRigTest, smooth_and_step_tracks_follow_the_keys_interpolation) {
   const std::vector<Key> keys = {{0, 0.0}, {1, 1.0}, {2, 1.5}, {4, 0.5}};
   for (const KeyInterp interp : {KeyInterp::smooth, KeyInterp::step}) {
     const AnimatedRig rig = parse_animated_rig(
-        rig_text(std::string(R"({"type": "bend", "axis": "z", "rate": {"keys": [[0, 0], [1, 1],
+        rig_text(std::string(R"({"type": "bend", "axis": "z", "toward": "x", "rate": {"keys": [[0, 0], [1, 1],
           [2, 1.5], [4, 0.5]], "interp": ")") + key_interp_name(interp) + "\"}}"),
         "rig.json");
     const KeyTrack track(keys, interp, -10, 10);
     for (double t : {0.3, 1.0, 1.7, 3.2}) {
       const std::string expected = serialize_rig(parse_rig(
-          rig_text(R"({"type": "bend", "axis": "z", "rate": )" + number_text(track.value(t)) + "}"),
+          rig_text(R"({"type": "bend", "axis": "z", "toward": "x", "rate": )" + number_text(track.value(t)) + "}"),
           "rig.json"));
       EXPECT_EQ(serialize_rig(rig.at(t)), expected) << key_interp_name(interp) << " t = " << t;
     }
@@ -75,9 +77,10 @@ TEST(AnimatedRigTest, point_tracks_and_coordinate_tracks) {
         {"keys": [[0, [-1, 0, 0]], [2, [-1, 0, 2]]]},
         [1, {"keys": [[0, 0], [2, -4]]}, 0]]}}]})"),
                                              "rig.json");
-  EXPECT_EQ(rig.tracks(), (std::vector<std::string>{"deformers[0].wires[0].radius",
-                                                    "deformers[0].wires[0].deformed.points[0]",
-                                                    "deformers[0].wires[0].deformed.points[1][1]"}));
+  // In the parser's reading order.
+  EXPECT_EQ(rig.tracks(), (std::vector<std::string>{"deformers[0].wires[0].deformed.points[0]",
+                                                    "deformers[0].wires[0].deformed.points[1][1]",
+                                                    "deformers[0].wires[0].radius"}));
   EXPECT_EQ(serialize_rig(rig.at(1)), canonical(R"({"type": "wires", "wires": [{"radius": 1,
       "reference": {"type": "polyline", "points": [[-1, 0, 0], [1, 0, 0]]},
       "deformed": {"type": "polyline", "points": [[-1, 0, 1], [1, -2, 0]]}}]})"));
@@ -114,7 +117,8 @@ TEST(AnimatedRigTest, tracks_where_none_may_be_are_located_errors) {
        "rig.json: deformers[0].rate.ease: unknown field"},
       // A radius keyed through 0: the parser's own message, at the first key time.
       {R"({"type": "wires", "wires": [{"radius": {"keys": [[0, -1], [1, 1]]},
-         "reference": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}}]})",
+         "reference": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]},
+         "deformed": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}}]})",
        "rig.json: deformers[0].wires[0].radius: must be > 0, got -1"},
   };
   for (const TrackErrorCase& c : cases)
@@ -136,10 +140,30 @@ TEST(AnimatedRigTest, value_out_of_range_between_keys_is_reported_at_that_time) 
   // that is invalid is found at load time; here the middle key makes the radius 0 at t = 1.
   const std::string d = R"({"type": "wires", "wires": [{"radius": {"keys": [[0, 1], [1, 0],
       [2, 1]], "interp": "step"},
-      "reference": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}}]})";
+      "reference": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]},
+      "deformed": {"type": "polyline", "points": [[0, 0, 0], [1, 0, 0]]}}]})";
   const AnimatedRig rig = parse_animated_rig(rig_text(d), "rig.json");
   EXPECT_EQ(error_of([&] { rig.at(1.5); }),
             "rig.json: deformers[0].wires[0].radius: must be > 0, got 0");
+}
+
+// The rig examples of docs/animation.md read as animated rigs (docs cannot drift).
+TEST(AnimatedRigTest, docs_examples_parse) {
+  const std::string data = WARPKIT_TEST_DATA;
+  std::ifstream in(data.substr(0, data.rfind("/tests/data")) + "/docs/animation.md");
+  ASSERT_TRUE(in);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  int parsed = 0;
+  for (std::size_t at = all.find("```json\n"); at != std::string::npos;
+       at = all.find("```json\n", at + 1)) {
+    const std::size_t begin = at + 8, end = all.find("```", begin);
+    EXPECT_NO_THROW(EXPECT_TRUE(parse_animated_rig(all.substr(begin, end - begin), "animation.md")
+                                    .animated()));
+    ++parsed;
+  }
+  EXPECT_EQ(parsed, 1);
 }
 
 TEST(FrameRangeTest, parses_start_end_step_and_times) {

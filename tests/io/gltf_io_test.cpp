@@ -302,8 +302,7 @@ TEST(GltfIoTest, deformed_positions_go_back_in_the_local_frame) {
   for (std::size_t i = 0; i < 7; ++i) {
     const Eigen::Affine3d& t = i < 4 ? root : child;
     const Eigen::Vector3d w(rest.positions[3 * i], rest.positions[3 * i + 1], rest.positions[3 * i + 2]);
-    Vec3 moved;
-    twist.apply(ConstPointsView(w.data(), 1, 3), PointsView(moved.data(), 1, 3));
+    const Vec3 moved = twist.apply(Vec3(w));
     const Eigen::Vector3d local = t.inverse() * Eigen::Vector3d(moved);
     for (int c = 0; c < 3; ++c) {
       const float written = i < 4 ? quad[3 * i + c] : tri[3 * (i - 4) + c];
