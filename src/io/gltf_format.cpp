@@ -294,7 +294,6 @@ void parse_gltf(warpkit::Mesh& mesh, MeshSource& source) {
         np.first_vertex = base;
         const AccessorData pd = accessor_data(model, position, file);
         np.count = pd.count;
-        const Matrix4 normal_matrix = Matrix4::Identity();
         const Eigen::Matrix3d linear = world.topLeftCorner<3, 3>();
         const Eigen::Matrix3d cofactor = linear.inverse().transpose();
         for (std::size_t i = 0; i < pd.count; ++i) {
@@ -307,7 +306,6 @@ void parse_gltf(warpkit::Mesh& mesh, MeshSource& source) {
           const Eigen::Vector4d w = world * local;
           mesh.positions.insert(mesh.positions.end(), {w[0], w[1], w[2]});
         }
-        (void)normal_matrix;
         const auto read_vectors = [&](int accessor, int width, bool is_normal) {
           const AccessorData d = accessor_data(model, accessor, file);
           if (d.count != pd.count)
@@ -419,7 +417,7 @@ void parse_gltf(warpkit::Mesh& mesh, MeshSource& source) {
   if (!model.textures.empty()) mesh.extra_data.push_back("glTF textures");
   if (model.nodes.size() > 1) mesh.extra_data.push_back("glTF node hierarchy");
   if (!model.extensionsUsed.empty()) mesh.extra_data.push_back("glTF extensions");
-  if (!tangents.empty() || !mesh.tangents.empty()) mesh.extra_data.push_back("glTF tangents");
+  if (!mesh.tangents.empty()) mesh.extra_data.push_back("glTF tangents");
   source.gltf = std::move(gltf_source);
 }
 

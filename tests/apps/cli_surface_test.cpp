@@ -165,7 +165,7 @@ INSTANTIATE_TEST_SUITE_P(
             "DIR/surf.json: surfaces[0].points: expected 4 points (size 2 x 2), got 1"},
         BadSurfaceRun{
             "--mode control", nullptr, "out.xyz", 1,
-            "DIR/out.xyz: unknown mesh format (the name must end in .obj, .ply, .stl or .off)"}));
+            "DIR/out.xyz: unknown mesh format (the name must end in .obj, .ply, .stl, .off, .gltf or .glb)"}));
 
 TEST(CliSurfaceTest, taper_undefined_on_the_surface_is_an_error) {
   Files f;

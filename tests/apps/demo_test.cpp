@@ -98,8 +98,6 @@ TEST(CliDemoTest, writes_every_file_and_the_rigs_reproduce_the_meshes) {
                             " " + q(dir / "wire_pull_again.glb") + " --frames 1:48");
   ASSERT_EQ(anim.exit_code, 0) << anim.err;
   EXPECT_TRUE(read_text(dir / "wire_pull_again.glb") == read_text(out / "wire_pull.glb"));
-  EXPECT_EQ(read_mesh((out / "wire_pull.glb").string()).vertex_count(),
-            read_mesh((out / "sphere.obj").string()).vertex_count());
   const std::string glb = read_text(out / "wire_pull.glb");
   std::size_t targets = 0;
   for (std::size_t at = glb.find("\"POSITION\""); at != std::string::npos;

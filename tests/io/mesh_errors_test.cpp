@@ -264,15 +264,15 @@ TEST(MeshErrorsTest, unknown_extension_and_missing_file) {
     return std::string("no error");
   };
   EXPECT_EQ(message([] { format_from_path("mesh.txt"); }),
-            "mesh.txt: unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
+            "mesh.txt: unknown mesh format (the name must end in .obj, .ply, .stl, .off, .gltf or .glb)");
   EXPECT_EQ(message([] { format_from_path("dir.obj/mesh"); }),
-            "dir.obj/mesh: unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
+            "dir.obj/mesh: unknown mesh format (the name must end in .obj, .ply, .stl, .off, .gltf or .glb)");
   EXPECT_EQ(message([] { read_mesh("/nonexistent/missing.obj"); }),
             "/nonexistent/missing.obj: cannot open: No such file or directory");
   testing::ScratchDir dir;
   EXPECT_EQ(message([&] { write_mesh(Mesh(), dir.file("out.xyz")); }),
             dir.file("out.xyz") +
-                ": unknown mesh format (the name must end in .obj, .ply, .stl or .off)");
+                ": unknown mesh format (the name must end in .obj, .ply, .stl, .off, .gltf or .glb)");
   EXPECT_TRUE(dir.files().empty());
 }
 
