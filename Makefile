@@ -28,6 +28,10 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	# issue 10 §1: one wire plain, with twist keys, with twist keys and frame rmf, beside the twist above
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_plain_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_rmf_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 
 test-asan: deps
 	@cmake --preset asan >/dev/null

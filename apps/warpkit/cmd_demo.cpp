@@ -149,6 +149,60 @@ const char* const kMultiWire = R"({
 }
 )";
 
+// Issue 10: the bar laid along a helix (a cubic B-spline through 1¼ turns) with a quarter twist,
+// fitted to the whole curve; its rotation-minimising frame does not flip.
+const char* const kPathHelix = R"({
+  "deformers": [
+    {
+      "type": "path",
+      "curve": {"type": "bspline", "degree": 3,
+                "points": [[1, -1.3, 0], [0.823, -1.1, 0.5681], [0.3546, -0.9, 0.935], [-0.2393, -0.7, 0.9709], [-0.7485, -0.5, 0.6631], [-0.9927, -0.3, 0.1205], [-0.8855, -0.1, -0.4647], [-0.4647, 0.1, -0.8855], [0.1205, 0.3, -0.9927], [0.6631, 0.5, -0.7485], [0.9709, 0.7, -0.2393], [0.935, 0.9, 0.3546], [0.5681, 1.1, 0.823], [3.062e-16, 1.3, 1]]},
+      "axis": "y",
+      "mode": "fit",
+      "range": [-1.5, 1.5],
+      "twist_keys": [[0, 0], [1, 1.5707963267948966]]
+    }
+  ]
+}
+)";
+
+// Issue 10: a candy-wrapper twist, one straight wire whose twist keys roll the cylinder a full
+// turn from one end to the other, fading with the distance from the wire.
+const char* const kWireCandy = R"({
+  "deformers": [
+    {
+      "type": "wires",
+      "wires": [
+        {
+          "reference": {"type": "polyline", "points": [[0, -1.5, 0], [0, 1.5, 0]]},
+          "deformed": {"type": "polyline", "points": [[0, -1.5, 0], [0, 1.5, 0]]},
+          "radius": 0.9,
+          "twist_keys": [[0, 0], [1, 6.283185307179586]]
+        }
+      ]
+    }
+  ]
+}
+)";
+
+// Issue 10: a tube following an S-curve, fitted to it; "volume": "keep" thins the cross-section
+// where the axis stretches (by 1/sqrt(dσ/dα)).
+const char* const kPathS = R"({
+  "deformers": [
+    {
+      "type": "path",
+      "curve": {"type": "bspline", "degree": 3,
+                "points": [[-2, -1, 0], [-0.6, -1.2, 0], [-0.4, 0, 0], [0.4, 0, 0], [0.6, 1.2, 0], [2, 1, 0]]},
+      "axis": "y",
+      "mode": "fit",
+      "range": [-1.5, 1.5],
+      "up": [0, 0, 1],
+      "volume": "keep"
+    }
+  ]
+}
+)";
+
 /// Grid cells along the longest side for the implicit demo (also printed in its command line).
 constexpr int kImplicitResolution = 96;
 
@@ -166,6 +220,7 @@ struct DemoItem {
   bool influence;     ///< draw the radius of influence
   bool wire_frame;    ///< draw the mesh edges (shading alone hides low ridges seen from above)
   bool compare;       ///< undeformed beside deformed, each half as wide as high
+  bool frames = false;  ///< draw the frames along wires and paths (--frames)
 };
 
 class Demo {
@@ -187,6 +242,9 @@ class Demo {
         {"barr_bend", kBarrBend, "bar.obj", "30,25", false, false, false},
         {"multi_wire", kMultiWire, "plate.obj", "20,20", false, true, false},
         {"lattice_bar", kLatticeBar, "bar.obj", "front", false, false, false},
+        {"path_helix", kPathHelix, "bar.obj", "20,20", false, false, false, true},
+        {"wire_candy", kWireCandy, "cylinder.obj", "20,15", false, true, false, true},
+        {"path_s", kPathS, "tube.obj", "front", false, false, false, true},
     };
     for (const DemoItem& item : items) mesh_item(item);
     implicit_item();
@@ -230,8 +288,17 @@ class Demo {
     plate.cells_y = 2;
     plate.cells_z = 60;
     write_mesh(mesh_from_triangles(box_grid(plate)), path("plate.obj"));
+    CylinderOptions cylinder_options;
+    cylinder_options.axis = Axis::y;
+    cylinder_options.segments = 64;
+    cylinder_options.stacks = 60;
+    write_mesh(mesh_from_triangles(cylinder(cylinder_options)), path("cylinder.obj"));
+    cylinder_options.radius = 0.25;
+    cylinder_options.stacks = 120;
+    write_mesh(mesh_from_triangles(cylinder(cylinder_options)), path("tube.obj"));
     write_file_atomically(path("implicit_scene.json"), kImplicitScene);
-    wrote("inputs", {"sphere.obj", "bar.obj", "plate.obj", "implicit_scene.json"});
+    wrote("inputs",
+          {"sphere.obj", "bar.obj", "plate.obj", "cylinder.obj", "tube.obj", "implicit_scene.json"});
   }
 
   /// Writes NAME.json, then does what `warpkit deform` and `warpkit render` do with it.
@@ -247,6 +314,7 @@ class Demo {
     PictureOptions options = options_;
     render::parse_view(item.view, options.render);
     options.overlay.influence = item.influence;
+    options.overlay.frames = item.frames;
     options.render.wire_frame = item.wire_frame;
     PictureObject object{TriangleMesh{}, triangulate(mesh)};
     if (item.compare) {

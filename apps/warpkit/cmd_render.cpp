@@ -1,5 +1,5 @@
 // `warpkit render RIG IN OUT.png [--size WxH] [--view V] [--wire-frame] [--no-rig] [--compare]
-// [--influence] [--resolution N]`: a headless picture of IN deformed by RIG, the rig drawn over
+// [--influence] [--frames] [--resolution N]`: a headless picture of IN deformed by RIG, the rig drawn over
 // it (docs/rendering.md). OUT is written atomically; nothing is written on any error.
 #if WARPKIT_HAS_RENDER
 #include <memory>
@@ -18,6 +18,7 @@ struct RenderArgs {
   std::string size = "640x480";
   std::string view = "iso";
   bool wire_frame = false, no_rig = false, compare = false, influence = false;
+  bool frames = false;  // issue 10: frame ticks along wires and paths
   int resolution = 96;
 };
 
@@ -30,6 +31,7 @@ void run_render(const RenderArgs& args, const GlobalOptions& global) {
   options.compare = args.compare;
   options.overlay.reference = options.overlay.deformed = !args.no_rig;
   options.overlay.influence = args.influence && !args.no_rig;
+  options.overlay.frames = args.frames && !args.no_rig;
   render::check_renderer();  // fail before reading and deforming a big object
   const Rig rig = read_rig(args.rig);
   ProgressPrinter progress(global);
@@ -62,6 +64,8 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--compare", args->compare, "Undeformed (left) and deformed (right) side by side");
   cmd->add_flag("--influence", args->influence,
                 "Draw each radius of influence as a faint tube or sphere");
+  cmd->add_flag("--frames", args->frames,
+                "Draw the frames along wires and paths as short N and B ticks");
   cmd->add_option("--resolution", args->resolution,
                   "Implicit scenes: grid cells along the longest side")
       ->capture_default_str()

@@ -104,6 +104,24 @@ void add_lattice_cage(const DeformerControls::LatticeCage& l, const RigOverlayOp
     }
 }
 
+/// Frame ticks along one curve: N of a tenth of the curve's length (the polyline through the
+/// tick points), B half as long; grey on a reference curve, orange on a deformed one.
+void add_frame_ticks(const DeformerControls::FrameTicks& f, const RigOverlayOptions& options,
+                     Scene& scene, std::vector<Polyline>& on_top) {
+  if (f.deformed ? !options.deformed : !options.reference) return;
+  double length = 0;
+  for (std::size_t i = 1; i < f.points.size(); ++i) length += (f.points[i] - f.points[i - 1]).norm();
+  const double tick = 0.1 * length;
+  for (std::size_t i = 0; i < f.points.size(); ++i)
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 end = f.points[i] + (k == 0 ? tick : tick / 2) * (k == 0 ? f.normals[i] : f.binormals[i]);
+      Polyline p = f.deformed ? deformed_curve(to_matrix({f.points[i], end}))
+                              : reference_curve(to_matrix({f.points[i], end}));
+      p.width = 2.0;
+      (f.deformed ? on_top : scene.polylines).push_back(std::move(p));
+    }
+}
+
 /// The handles of every enabled stage, from the deformer registry (io/deformer_registry.h), in
 /// rig order.
 void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
@@ -120,6 +138,9 @@ void collect(const Rig& rig, const RigOverlayOptions& options, Scene& scene,
       add_surface_pair(s, options, scene, curves_on_top);
     for (const DeformerControls::LatticeCage& l : c.lattices)
       add_lattice_cage(l, options, scene, curves_on_top);
+    if (options.frames)
+      for (const DeformerControls::FrameTicks& f : c.frames)
+        add_frame_ticks(f, options, scene, curves_on_top);
   }
 }
 

@@ -12,6 +12,7 @@
 #include "warpkit/core/binding.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/run_options.h"
+#include "warpkit/curves/frames.h"
 
 namespace warpkit::local {
 
@@ -46,11 +47,15 @@ inline bool turn(const Vec3& r, const Vec3& w, Vec3& axis, double& angle) {
   return true;
 }
 
-/// Δp of one reference set (issue 3):
-/// p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·[(1 + (s − 1)·F)·(p − R_p)], Δp = p' − p.
+/// Δp of one reference set (issue 3, with issue 10's roll of wires):
+/// p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·Rot(t̂_R, ρ·F·roll)·[(1 + (s − 1)·F)·(p − R_p)],
+/// Δp = p' − p; roll = ψ + τ(t*) (radians, 0 for every deformer but keyed or framed wires).
 inline Vec3 displacement(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr,
-                         const Vec3& tw, double f, double scale, double rotation) {
+                         const Vec3& tw, double f, double scale, double rotation,
+                         double roll = 0) {
   Vec3 arm = (1 + (scale - 1) * f) * (p - rp);
+  if (roll != 0 && rotation > 0 && tr.squaredNorm() > 0)
+    arm = rotate(tr, rotation * f * roll, arm);
   Vec3 axis;
   double angle = 0;
   if (rotation > 0 && turn(tr, tw, axis, angle)) arm = rotate(axis, rotation * angle * f, arm);
@@ -126,7 +131,77 @@ struct DisplacementDerivatives {
   Vec3 falloff = Vec3::Zero();              ///< ∂F/∂p
   Mat3 reference_direction = Mat3::Zero();  ///< ∂t_R/∂p (∂n_R/∂p)
   Mat3 deformed_direction = Mat3::Zero();   ///< ∂t_W/∂p (∂n_W/∂p)
+  /// Keyed or framed wires only (issue 10 §1): whether the roll and scale below take part,
+  /// ∂roll/∂p = ∂(ψ + τ(t*))/∂p and ∂s/∂p = s'(t*)·∂t*/∂p (1/model units).
+  bool keyed = false;
+  Vec3 roll = Vec3::Zero();
+  Vec3 scale = Vec3::Zero();
 };
+
+/// The coefficients (k₁, k₂) of the left Jacobian of the rotation vector φ·â,
+/// J_l = I + k₁·[â]× + k₂·[â]×², k₁ = (1 − cos φ)/φ, k₂ = 1 − sin φ/φ (Rot(ω + δ) ≈
+/// Rot(J_l·δ)·Rot(ω)); the series where |φ| is small (terms below 1e-20 relative dropped).
+inline Mat3 left_jacobian(const Vec3& axis, double phi) {
+  double k1, k2;
+  if (std::abs(phi) < 1e-4) {
+    const double phi2 = phi * phi;
+    k1 = phi * (0.5 - phi2 / 24);
+    k2 = phi2 * (1.0 / 6 - phi2 / 120);
+  } else {
+    k1 = (1 - std::cos(phi)) / phi;
+    k2 = 1 - std::sin(phi) / phi;
+  }
+  const Mat3 ax = cross_matrix(axis);
+  return Mat3::Identity() + k1 * ax + k2 * ax * ax;
+}
+
+/// ψ of issue 10 §1: the signed angle about t̂_W from M = Rot(â, θ)·N_R (R's normal carried by
+/// the tangent rotation of turn(), anti-parallel rule included) to N_W, in (−π, π]:
+/// ψ = atan2(−M·B_W, M·N_W), B_W = t̂_W × N_W. `m` receives M.
+inline double frame_roll(const Vec3& tr, const Vec3& tw, const Vec3& nr, const Vec3& nw,
+                         Vec3* m = nullptr) {
+  Vec3 axis;
+  double angle = 0;
+  const Vec3 carried = turn(tr, tw, axis, angle) ? rotate(axis, angle, nr) : nr;
+  if (m) *m = carried;
+  return std::atan2(-carried.dot(tw.cross(nw)), carried.dot(nw));
+}
+
+/// ∂ψ/∂p of frame_roll() given the Jacobians of t̂_R, t̂_W, N_R, N_W. Away from anti-parallel
+/// tangents M is Rodrigues' minimal rotation M = c·N + k × N + (k·N)/(1 + c)·k, k = t̂_R × t̂_W,
+/// c = t̂_R·t̂_W (frames.h minimal_rotation), differentiated as it stands; anti-parallel, the
+/// axis of turn() is fixed and M = Rot(â, π)·N_R moves with N_R only. Then with
+/// cos ψ = M·N_W, sin ψ = −M·B_W: ∂ψ = cos ψ·∂sin ψ − sin ψ·∂cos ψ (divided by cos² + sin²).
+inline Vec3 frame_roll_gradient(const Vec3& tr, const Vec3& tw, const Vec3& nr, const Vec3& nw,
+                                const Mat3& dtr, const Mat3& dtw, const Mat3& dnr,
+                                const Mat3& dnw) {
+  const double c = tr.dot(tw);
+  const Vec3 k = tr.cross(tw);
+  Vec3 m;
+  Mat3 dm;
+  if (k.norm() > parallel_tolerance || c > 0) {
+    m = minimal_rotation(tr, tw, nr, nr);
+    const Eigen::RowVector3d dc = tw.transpose() * dtr + tr.transpose() * dtw;
+    const Mat3 dk = -cross_matrix(tw) * dtr + cross_matrix(tr) * dtw;
+    const double kn = k.dot(nr);
+    const Eigen::RowVector3d dkn = nr.transpose() * dk + k.transpose() * dnr;
+    dm = nr * dc + c * dnr - cross_matrix(nr) * dk + cross_matrix(k) * dnr +
+         k * (dkn / (1 + c) - (kn / ((1 + c) * (1 + c))) * dc) + (kn / (1 + c)) * dk;
+  } else {
+    Vec3 axis;
+    double angle = 0;
+    turn(tr, tw, axis, angle);
+    const Mat3 rot = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    m = rot * nr;
+    dm = rot * dnr;
+  }
+  const Vec3 bw = tw.cross(nw);
+  const Mat3 dbw = -cross_matrix(nw) * dtw + cross_matrix(tw) * dnw;
+  const double cosine = m.dot(nw), sine = -m.dot(bw);
+  const Eigen::RowVector3d dcos = nw.transpose() * dm + m.transpose() * dnw;
+  const Eigen::RowVector3d dsin = -(bw.transpose() * dm + m.transpose() * dbw);
+  return ((cosine * dsin - sine * dcos) / (cosine * cosine + sine * sine)).transpose();
+}
 
 /// ∂p'/∂p of displacement()'s p' = R_p + F·(W_p − R_p) + Rot(ω)·[(1 + (s − 1)·F)·(p − R_p)]
 /// with ω = ρ·F·θ·â (docs/jacobians.md):
@@ -138,14 +213,31 @@ struct DisplacementDerivatives {
 /// d = t_R·t_W: ∂(θ·â) = [d/(s² + d²)·ââᵀ + θ/s·(I − ââᵀ)]·∂c − s/(s² + d²)·â·∂d, s = |c|.
 /// Parallel tangents (no rotation): ∂(θ·â) = ∂c/d, the limit. Anti-parallel (angle π about
 /// the fixed axis of turn()): ∂(θ·â) = 0. No direction on either side: no rotation term.
+/// With dd.keyed (wires with keys or frames), arm₀ is first rolled: arm₀ ← Rot(t̂_R, ρ·F·roll)·
+/// [(1 + (s − 1)·F)·(p − R_p)], ∂ by the left Jacobian of ω_t = ρ·F·roll·t̂_R, and ∂s enters ∂a.
 inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr,
                                   const Vec3& tw, double f, double scale, double rotation,
-                                  const DisplacementDerivatives& dd) {
+                                  const DisplacementDerivatives& dd, double roll = 0) {
   const Mat3 I = Mat3::Identity();
   const Vec3 v = p - rp;
   const double a = 1 + (scale - 1) * f;
-  const Vec3 arm0 = a * v;
-  const Mat3 darm0 = (scale - 1) * v * dd.falloff.transpose() + a * (I - dd.closest);
+  Vec3 arm0 = a * v;
+  Mat3 darm0 = (scale - 1) * v * dd.falloff.transpose() + a * (I - dd.closest);
+  if (dd.keyed) {
+    // Scale keys: ∂a = (s − 1)·∂F + F·∂s. Roll: arm₀ ← Rot(ω_t)·arm₀ with ω_t = φ_t·t̂_R,
+    // φ_t = ρ·F·roll, ∂ω_t = t̂_R·∂φ_tᵀ + φ_t·∂t̂_R (the rotation by its left Jacobian).
+    darm0 += f * v * dd.scale.transpose();
+    if (rotation > 0 && tr.squaredNorm() > 0) {
+      const double phi = rotation * f * roll;
+      const Mat3 rot = Eigen::AngleAxisd(phi, tr).toRotationMatrix();
+      const Vec3 turned = rot * arm0;
+      const Mat3 domega =
+          tr * (rotation * roll * dd.falloff + rotation * f * dd.roll).transpose() +
+          phi * dd.reference_direction;
+      darm0 = rot * darm0 - cross_matrix(turned) * left_jacobian(tr, phi) * domega;
+      arm0 = roll != 0 ? rotate(tr, phi, arm0) : arm0;
+    }
+  }
   Mat3 j = dd.closest + (wp - rp) * dd.falloff.transpose() + f * (dd.deformed - dd.closest);
   if (!(rotation > 0) || tr.squaredNorm() == 0 || tw.squaredNorm() == 0) return j + darm0;
   const Vec3 c = tr.cross(tw);
@@ -181,19 +273,7 @@ inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp,
       (cosine / q * aa + angle / sine * (I - aa)) * dc - (sine / q) * axis * dcos;
   const Mat3 domega =
       (rotation * angle) * axis * dd.falloff.transpose() + rotation * f * dtheta_axis;
-  // Left Jacobian, with the series where φ is small (terms below 1e-20 relative dropped).
-  double k1, k2;
-  if (phi < 1e-4) {
-    const double phi2 = phi * phi;
-    k1 = phi * (0.5 - phi2 / 24);
-    k2 = phi2 * (1.0 / 6 - phi2 / 120);
-  } else {
-    k1 = (1 - std::cos(phi)) / phi;
-    k2 = 1 - std::sin(phi) / phi;
-  }
-  const Mat3 ax = cross_matrix(axis);
-  const Mat3 jl = I + k1 * ax + k2 * ax * ax;
-  return j + rot * darm0 - cross_matrix(arm) * jl * domega;
+  return j + rot * darm0 - cross_matrix(arm) * left_jacobian(axis, phi) * domega;
 }
 
 /// Blends d[0..n): biased p' = p + Σ Δ_i |Δ_i|^m / Σ |Δ_i|^m skipping |Δ_i| < skip (all

@@ -54,7 +54,8 @@ struct MeshItem {
 const MeshItem kMeshItems[] = {{"sphere_wire", "sphere.obj"}, {"sphere_point", "sphere.obj"},
                                {"barr_twist", "bar.obj"},     {"barr_taper", "bar.obj"},
                                {"barr_bend", "bar.obj"},      {"multi_wire", "plate.obj"},
-                               {"lattice_bar", "bar.obj"}};
+                               {"lattice_bar", "bar.obj"},    {"path_helix", "bar.obj"},
+                               {"wire_candy", "cylinder.obj"}, {"path_s", "tube.obj"}};
 
 TEST(CliDemoTest, writes_every_file_and_the_rigs_reproduce_the_meshes) {
   TempDir dir;

@@ -194,6 +194,28 @@ class RandomRigs {
     return s;
   }
 
+  /// Issue 10 §1's optional wire fields (twist, frame, radius and scale keys), each sometimes;
+  /// scale keys only where `options` gave no scale.
+  std::string wire_keys(const std::string& options) {
+    const char* interps[] = {"linear", "smooth", "step"};
+    std::string s;
+    if (coin())
+      s += ", \"twist_keys\": [[0, " + num(-3, 3) + "], [" + num(0.2, 0.8) + ", " + num(-7, 7) +
+           "]]";
+    if (pick(3) == 0) {
+      s += ", \"frame\": \"rmf\"";
+      if (coin()) s += ", \"up\": " + point();
+      if (coin()) s += ", \"deformed_up\": " + point();
+    }
+    if (coin())
+      s += std::string(", \"radius_keys\": {\"keys\": [[0, ") + num(0.5, 2) + "], [1, " +
+           num(0.5, 2) + "]], \"interp\": \"" + interps[pick(3)] + "\"}";
+    if (options.find("scale") == std::string::npos && coin())
+      s += ", \"scale_keys\": [[" + num(0, 0.5) + ", " + num(0.2, 2) + "], [1, " + num(0.2, 2) +
+           "]]";
+    return s;
+  }
+
   std::string stage() {
     std::string head = "{";
     if (coin()) head += "\"name\": \"s" + std::to_string(serial_++) + "\", ";
@@ -217,8 +239,9 @@ class RandomRigs {
         const int n = 1 + pick(2);
         for (int i = 0; i < n; ++i) {
           const auto [r, w] = curves();
+          const std::string options = local_options();
           s += (i ? ", " : "") + std::string("{\"reference\": ") + r + ", \"deformed\": " + w +
-               ", \"radius\": " + num(0.2, 1.5) + local_options();
+               ", \"radius\": " + num(0.2, 1.5) + options + wire_keys(options);
           if (pick(4) == 0) s += ", \"holder\": " + curves().first;
           s += "}";
         }

@@ -45,6 +45,11 @@ struct Influence {
   /// ∂F/∂p = f'(x)·∂x/∂p at the bound point, 1/model units (holders included: the term of
   /// the max that is larger).
   Vec3 falloff_gradient = Vec3::Zero();
+  /// Wires (issue 10 §1): t*, the arc-length fraction of R at the closest point, and R's frame
+  /// normal N_R there (frame rmf only; in a corner's wedge turned with the blended tangent).
+  /// 0 for the other deformers.
+  double arc = 0;
+  Vec3 normal = Vec3::Zero();
 };
 
 /// The bound state of a set of points: their rest positions and, per point, the influences
@@ -78,7 +83,8 @@ class BoundDeformer : public Warp {
   virtual void deform(const Binding& binding, PointsView out, Mat3* jacobians = nullptr) const = 0;
 
   /// A hash of everything bind() depends on (the reference set, radii, falloff, holder, mode,
-  /// reference tangents) and of nothing else (not W, scale, rotation or blend): a binding made
+  /// reference tangents; wires: radius keys, frame and up) and of nothing else (not W, scale,
+  /// rotation or blend; wires: not twist keys, scale keys or deformed_up): a binding made
   /// by one deformer is valid for another with the same fingerprint.
   std::uint64_t bind_fingerprint() const { return fingerprint_; }
 

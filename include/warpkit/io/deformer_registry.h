@@ -44,10 +44,17 @@ struct DeformerControls {
     std::array<int, 3> divisions{};         ///< l, m, n points per axis
     std::vector<Vec3> reference, deformed;  ///< l·m·n points each, i fastest
   };
+  /// Frames along a curve (issue 10: `warpkit render --frames`): points with unit N and B,
+  /// drawn as short ticks, grey on a reference curve, orange on a deformed one.
+  struct FrameTicks {
+    std::vector<Vec3> points, normals, binormals;
+    bool deformed = false;
+  };
   std::vector<CurvePair> curves;
   std::vector<PointSet> points;
   std::vector<SurfacePair> surfaces;
   std::vector<LatticeCage> lattices;
+  std::vector<FrameTicks> frames;
 };
 
 /// Every registered type, in registration order.

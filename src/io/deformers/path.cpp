@@ -75,6 +75,29 @@ void path_controls(const Warp& warp, DeformerControls& controls) {
   const Path& p = dynamic_cast<const MapWarp<Path>&>(warp).map();
   // The curve the object is laid along; it does not move, and there is no radius.
   controls.curves.push_back({p.curve(), p.curve(), 0.0});
+  // The frame the object follows, twist and scale keys included: at arc lengths σ = L·i/24 the
+  // images of the axis point q (α where σ lands) and of q + e_b, q + e_c (p' is affine in β, γ,
+  // so the differences are exactly k·Rot(T, τ)·N and k·Rot(T, τ)·B), normalised.
+  const Path::Options& o = p.options();
+  const int a = static_cast<int>(o.axis), b = (a + 1) % 3, c = (a + 2) % 3;
+  DeformerControls::FrameTicks ticks;
+  ticks.deformed = true;
+  constexpr int kTicks = 24;
+  for (int i = 0; i <= kTicks; ++i) {
+    const double sigma = p.length() * i / kTicks;
+    double alpha = (sigma - o.offset) / o.stretch;
+    if (o.mode == PathMode::fit && o.range)
+      alpha = o.range->lo +
+              (sigma - o.offset) * (o.range->hi - o.range->lo) / (o.stretch * p.length());
+    const Vec3 q = o.origin + alpha * Vec3::Unit(a);
+    const Vec3 at = p.apply(q);
+    const Vec3 n = p.apply(q + Vec3::Unit(b)) - at, bn = p.apply(q + Vec3::Unit(c)) - at;
+    if (!(n.norm() > 0) || !(bn.norm() > 0)) continue;  // scale keys at 0: no frame to draw
+    ticks.points.push_back(at);
+    ticks.normals.push_back(n.normalized());
+    ticks.binormals.push_back(bn.normalized());
+  }
+  controls.frames.push_back(std::move(ticks));
 }
 
 }  // namespace

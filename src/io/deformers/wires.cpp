@@ -1,12 +1,26 @@
 #include "warpkit/warps/wires.h"
 
+#include "core/number_text.h"
 #include "io/curve_json.h"
 #include "io/deformer_registry.h"
+#include "io/keys_json.h"
 
 // The `wires` rig entry (warps/wires.h; docs/rig-format.md "wires").
 namespace warpkit::rig_detail {
 
 namespace {
+
+/// radius_keys: KEYS whose values are all > 0, refused at the offending value's JSON path (the
+/// object form's list is under `.keys`) with the library's message.
+KeyTrack parse_radius_keys(const json::Value& value) {
+  KeyTrack track = parse_keys(value);
+  const std::string list = value.path() + (value.is_object() ? ".keys" : "");
+  for (std::size_t i = 0; i < track.keys().size(); ++i)
+    if (!(track.keys()[i].value > 0))
+      throw InputError::at_path(value.file(), list + "[" + std::to_string(i) + "][1]",
+                                "must be > 0, got " + number_text(track.keys()[i].value));
+  return track;
+}
 
 std::shared_ptr<Warp> parse_wires(json::Object& deformer) {
   WiresOptions options;
@@ -42,6 +56,24 @@ std::shared_ptr<Warp> parse_wires(json::Object& deformer) {
     o.rotation = parse_rotation(w);
     o.falloff = parse_falloff(w);
     if (const std::optional<json::Value> h = w.get("holder")) o.holder = parse_curve(*h);
+    // Issue 10 §1: keys and frames along the wire (warps/wires.h).
+    if (const std::optional<json::Value> k = w.get("twist_keys")) o.twist_keys = parse_keys(*k);
+    if (const std::optional<json::Value> f = w.get("frame")) {
+      const std::string name = f->string();
+      if (name == "tangent")
+        o.frame = WireFrame::tangent;
+      else if (name == "rmf")
+        o.frame = WireFrame::rmf;
+      else
+        f->fail("unknown frame \"" + name + "\" (expected tangent or rmf)");
+    }
+    if (const std::optional<json::Value> u = w.get("up")) o.up = u->vec3();
+    if (const std::optional<json::Value> u = w.get("deformed_up")) o.deformed_up = u->vec3();
+    if (const std::optional<json::Value> k = w.get("radius_keys")) o.radius_keys = parse_radius_keys(*k);
+    if (const std::optional<json::Value> k = w.get("scale_keys")) {
+      if (w.has("scale")) k->fail("cannot be given with scale (scale_keys replaces it)");
+      o.scale_keys = parse_keys(*k);
+    }
     w.finish();
     wires.push_back(Wire{std::move(reference), std::move(deformed), std::move(o)});
   }
@@ -78,6 +110,12 @@ void write_wires(const Warp& warp, json::Ordered& out) {
     if (w.options.rotation != 1) o["rotation"] = w.options.rotation;
     if (w.options.falloff != Falloff::smooth) o["falloff"] = falloff_name(w.options.falloff);
     if (w.options.holder) o["holder"] = write_curve(*w.options.holder);
+    if (w.options.twist_keys) o["twist_keys"] = write_keys(*w.options.twist_keys);
+    if (w.options.frame != WireFrame::tangent) o["frame"] = "rmf";
+    if (w.options.up) o["up"] = json::vec3(*w.options.up);
+    if (w.options.deformed_up) o["deformed_up"] = json::vec3(*w.options.deformed_up);
+    if (w.options.radius_keys) o["radius_keys"] = write_keys(*w.options.radius_keys);
+    if (w.options.scale_keys) o["scale_keys"] = write_keys(*w.options.scale_keys);
     wires.push_back(std::move(o));
   }
   out["wires"] = std::move(wires);
@@ -90,6 +128,19 @@ void wires_controls(const Warp& warp, DeformerControls& controls) {
   for (std::size_t i = 0; i < d.wire_count(); ++i) {
     const Wire& w = d.wire(i);
     controls.curves.push_back({w.reference, w.deformed, w.options.radius});
+    // R's frame and its image on W (WireDeformer::frames), eight ticks per span.
+    DeformerControls::FrameTicks reference, deformed;
+    deformed.deformed = true;
+    for (const auto& [r, wf] : d.frames(i, 8)) {
+      reference.points.push_back(r.point);
+      reference.normals.push_back(r.normal);
+      reference.binormals.push_back(r.binormal);
+      deformed.points.push_back(wf.point);
+      deformed.normals.push_back(wf.normal);
+      deformed.binormals.push_back(wf.binormal);
+    }
+    controls.frames.push_back(std::move(reference));
+    controls.frames.push_back(std::move(deformed));
   }
 }
 
