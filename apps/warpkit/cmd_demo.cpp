@@ -290,10 +290,11 @@ class Demo {
     write_mesh(mesh_from_triangles(box_grid(plate)), path("plate.obj"));
     CylinderOptions cylinder_options;
     cylinder_options.axis = Axis::y;
-    cylinder_options.segments = 64;
-    cylinder_options.stacks = 60;
+    cylinder_options.segments = 24;  // coarse: its edges show the candy-wrapper twist
+    cylinder_options.stacks = 30;
     write_mesh(mesh_from_triangles(cylinder(cylinder_options)), path("cylinder.obj"));
     cylinder_options.radius = 0.25;
+    cylinder_options.segments = 64;
     cylinder_options.stacks = 120;
     write_mesh(mesh_from_triangles(cylinder(cylinder_options)), path("tube.obj"));
     write_file_atomically(path("implicit_scene.json"), kImplicitScene);

@@ -104,14 +104,14 @@ void add_lattice_cage(const DeformerControls::LatticeCage& l, const RigOverlayOp
     }
 }
 
-/// Frame ticks along one curve: N of a tenth of the curve's length (the polyline through the
+/// Frame ticks along one curve: N of 6% of the curve's length (the polyline through the
 /// tick points), B half as long; grey on a reference curve, orange on a deformed one.
 void add_frame_ticks(const DeformerControls::FrameTicks& f, const RigOverlayOptions& options,
                      Scene& scene, std::vector<Polyline>& on_top) {
   if (f.deformed ? !options.deformed : !options.reference) return;
   double length = 0;
   for (std::size_t i = 1; i < f.points.size(); ++i) length += (f.points[i] - f.points[i - 1]).norm();
-  const double tick = 0.1 * length;
+  const double tick = 0.06 * length;
   for (std::size_t i = 0; i < f.points.size(); ++i)
     for (int k = 0; k < 2; ++k) {
       const Vec3 end = f.points[i] + (k == 0 ? tick : tick / 2) * (k == 0 ? f.normals[i] : f.binormals[i]);

@@ -21,7 +21,7 @@ struct RigOverlayOptions {
   bool influence =
       false;  ///< faint tubes / spheres of each radius of influence around the reference
   /// `--frames` (issue 10): the frames along wires (R's grey, their image on W orange) and paths
-  /// (orange) as short ticks: N one tenth of the curve's length, B half that.
+  /// (orange) as short ticks: N 6% of the curve's length, B half that.
   bool frames = false;
   int samples_per_span = 32;  ///< polyline points per curved Bézier span, ≥ 2 (straight spans: 2)
   int surface_lines = 3;  ///< iso-parameter lines per patch and direction between its edges, ≥ 0
