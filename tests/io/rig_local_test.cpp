@@ -158,7 +158,7 @@ TEST(RigLocalTest, docs_examples_parse) {
       ++parsed;
     }
   }
-  EXPECT_EQ(parsed, 9);  // one example per deformer type
+  EXPECT_EQ(parsed, 10);  // one example per deformer type, and wires with keys (issue 10)
 }
 
 // The benchmark rig (bench/data/wires_1m.json, written by warpkit_wires_bench --write) parses.
