@@ -29,6 +29,10 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_masked_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	# issue 10 §1: one wire plain, with twist keys, with twist keys and frame rmf, beside the twist above
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_plain_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_rmf_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 
 # The whole suite under clang's AddressSanitizer + UBSan + LeakSanitizer, and every fuzz target
 # replaying its seed corpus (tests/fuzz: ctest's fuzz.* tests) in the same build.
