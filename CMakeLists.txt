@@ -10,6 +10,8 @@ option(WARPKIT_RENDER "Build the OSMesa renderer (warpkit_render) and `warpkit r
 option(WARPKIT_TESTS "Build the tests" ON)
 option(WARPKIT_BENCH "Build the benchmarks" ON)
 option(WARPKIT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# The WebAssembly build of the editor (web/, docs/editor.md) needs the library only.
+option(WARPKIT_CLI "Build the command-line tool (apps/warpkit) and the examples" ON)
 
 if(WARPKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -60,8 +62,13 @@ if(WARPKIT_RENDER)
   target_compile_options(warpkit_render PRIVATE -Wall -Wextra)
 endif()
 
-add_subdirectory(apps/warpkit)
-add_subdirectory(examples)
+if(WARPKIT_CLI)
+  add_subdirectory(apps/warpkit)
+  add_subdirectory(examples)
+endif()
+if(EMSCRIPTEN)
+  add_subdirectory(web/core)  # the editor's WebAssembly module (docs/editor.md)
+endif()
 
 if(WARPKIT_TESTS)
   enable_testing()
@@ -85,4 +92,6 @@ configure_package_config_file(cmake/warpkitConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/warpkitConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/warpkitConfig.cmake ${PROJECT_BINARY_DIR}/warpkitConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/warpkit)
-install(TARGETS warpkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(WARPKIT_CLI)
+  install(TARGETS warpkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -23,7 +23,9 @@ class Fingerprint {
     for (std::size_t i = 0; i < size; ++i) hash_ = (hash_ ^ p[i]) * 0x100000001b3ull;
     return *this;
   }
-  Fingerprint& add(std::string_view s) { return add(s.size()).bytes(s.data(), s.size()); }
+  Fingerprint& add(std::string_view s) {
+    return add(static_cast<std::uint64_t>(s.size())).bytes(s.data(), s.size());
+  }
   Fingerprint& add(double v) { return bytes(&v, sizeof v); }
   Fingerprint& add(std::uint64_t v) { return bytes(&v, sizeof v); }
   Fingerprint& add(int v) { return add(static_cast<std::uint64_t>(v)); }

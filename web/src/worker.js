@@ -1,0 +1,73 @@
+// The editor's Web Worker: owns the WebAssembly core's Scene (web/core/warpkit_core.cpp) and
+// answers the page's requests {id, op, args} with {id, ...result} or {id, error}. Every result
+// carries copies (transferred, not shared) of what the view needs after the call.
+import createWarpkitCore from './warpkit_core.mjs';
+
+let scene;
+const ready = createWarpkitCore().then((core) => {
+  scene = new core.Scene();
+});
+
+const copy = (view) => view.slice();
+
+// The rig's state after an edit: canonical text, deformed positions, what each stage draws.
+function rigState(withInfluence) {
+  const controls = [];
+  for (let s = 0; s < scene.stageCount(); ++s) controls.push(scene.controls(s, 64));
+  const state = { rig: scene.rigText(), positions: copy(scene.positions()), controls };
+  if (withInfluence) state.influence = copy(scene.influence());
+  return state;
+}
+
+function check(message) {
+  if (message) throw new Error(message);
+}
+
+function loadMesh(name, bytes) {
+  check(scene.loadMesh(name, new Uint8Array(bytes)));
+  return { mesh: { name, format: scene.format(), rest: copy(scene.rest()), triangles: copy(scene.triangles()) },
+           ...rigState(true) };
+}
+
+const ops = {
+  loadMesh,
+  demo(name) {
+    check(scene.demoMesh(name));
+    return loadMesh(`${name}.obj`, copy(scene.bytes()));
+  },
+  setRig(text) {
+    check(scene.setRig(text));
+    return rigState(true);
+  },
+  // One drag frame: set_parameter + deform through the binding, timed here (deform_ms).
+  setParameter(stage, path, value) {
+    const t0 = performance.now();
+    check(scene.setParameter(stage, path, value));
+    const positions = copy(scene.positions());
+    const deform_ms = performance.now() - t0;
+    const controls = [];
+    for (let s = 0; s < scene.stageCount(); ++s) controls.push(scene.controls(s, 64));
+    return { rig: scene.rigText(), positions, controls, deform_ms };
+  },
+  exportMesh() {
+    check(scene.exportMesh());
+    return { bytes: copy(scene.bytes()), name: scene.sourceName(), format: scene.format() };
+  },
+  getRig() {
+    return { rig: scene.rigText() };
+  },
+};
+
+self.onmessage = async (event) => {
+  const { id, op, args } = event.data;
+  try {
+    await ready;
+    const result = ops[op](...args);
+    const transfer = [];
+    for (const v of [result.positions, result.influence, result.bytes, result.mesh?.rest, result.mesh?.triangles])
+      if (v) transfer.push(v.buffer);
+    self.postMessage({ id, ...result }, transfer);
+  } catch (e) {
+    self.postMessage({ id, error: e.message ?? String(e) });
+  }
+};
