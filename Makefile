@@ -2,7 +2,7 @@
 # Both install missing Debian packages first, then build with CMake presets.
 JOBS ?= $(shell nproc)
 BUILD_RELEASE := build/release
-.PHONY: run test deps build bench test-asan fuzz clean format
+.PHONY: run test deps build bench test-asan fuzz clean format wasm editor editor-build test-editor bench-editor
 
 deps:
 	@./scripts/install-deps.sh
@@ -16,6 +16,7 @@ run: build
 
 test: build
 	ctest --preset release -j $(JOBS)
+	@$(MAKE) --no-print-directory test-editor
 
 # Benchmarks (docs/performance.md): Google Benchmark suites, then `warpkit bench` on the
 # million-vertex sphere and 8-wire rig written by the wires benchmark.
@@ -42,3 +43,31 @@ clean:
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cpp')
+
+# The browser editor (web/, docs/editor.md): the library built with Emscripten into one
+# WebAssembly module (build/wasm), bundled with three.js by esbuild (npm ci, web/package-lock.json).
+BUILD_WASM := build/wasm
+wasm: deps
+	@NODE_PATH=/usr/share/nodejs emcmake cmake -S . -B $(BUILD_WASM) -DCMAKE_BUILD_TYPE=Release \
+	  -DWARPKIT_RENDER=OFF -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_CLI=OFF \
+	  -DCMAKE_PROJECT_INCLUDE=$(CURDIR)/web/core/wasm.cmake -Wno-dev >/dev/null
+	@NODE_PATH=/usr/share/nodejs cmake --build $(BUILD_WASM) -j $(JOBS)
+
+web/node_modules/.package-lock.json: web/package-lock.json
+	cd web && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund
+
+editor-build: wasm web/node_modules/.package-lock.json
+	@cd web && node build.mjs ../$(BUILD_WASM)/web/core
+
+editor: editor-build
+	@cd web && node serve.mjs 8080
+
+# Node: the wasm core against `warpkit deform`; Playwright: the page in Debian's chromium.
+test-editor: build editor-build
+	WARPKIT_CLI=$(CURDIR)/$(BUILD_RELEASE)/apps/warpkit/warpkit WARPKIT_CORE=$(CURDIR)/$(BUILD_WASM)/web/core/warpkit_core.mjs \
+	  node --test web/tests/
+	cd web && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 WARPKIT_CLI=$(CURDIR)/$(BUILD_RELEASE)/apps/warpkit/warpkit npx playwright test
+
+# Frame times and wasm vs native deform (docs/performance.md, "Editor").
+bench-editor: build editor-build
+	cd web && WARPKIT_CLI=$(CURDIR)/$(BUILD_RELEASE)/apps/warpkit/warpkit node bench/bench_editor.mjs

@@ -13,7 +13,13 @@ packages=(
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
+  emscripten           # the editor's WebAssembly core (web/core; ships its prebuilt system libraries)
+  nodejs               # the editor's bundle (esbuild, three.js from npm ci) and its tests
+  chromium             # the editor's browser tests (Playwright drives it; WebGL on SwiftShader)
 )
+# npm for `npm ci` in web/: Debian's package unless an npm is already there (NodeSource's nodejs
+# bundles one and conflicts with Debian's npm package).
+command -v npm >/dev/null || packages+=(npm)
 if [ "${WARPKIT_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do

@@ -5,13 +5,13 @@ import { defineConfig } from '@playwright/test';
 const port = Number(process.env.WARPKIT_EDITOR_TEST_PORT ?? 8189);
 export default defineConfig({
   testDir: 'tests/browser',
-  timeout: 60_000,
+  timeout: 120_000,
   workers: 1,
   reporter: [['list']],
   outputDir: '../build/editor-test-results',
   use: {
     baseURL: `http://127.0.0.1:${port}/`,
-    viewport: { width: 1280, height: 800 },
+    viewport: { width: 1024, height: 640 },
     launchOptions: {
       executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
       args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],

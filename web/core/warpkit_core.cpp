@@ -6,6 +6,7 @@
 // Every call that can fail returns "" or the library's one-line message (InputError::what()),
 // and leaves the scene as it was before the call.
 #include <emscripten/bind.h>
+#include <emscripten/emscripten.h>
 #include <emscripten/val.h>
 
 #include <algorithm>
@@ -203,6 +204,19 @@ class Scene {
     return out;
   }
 
+  /// The median over `repeat` runs of deform() through the binding alone, ms (what
+  /// `warpkit bench` reports as deform_ms; for `make bench-editor`).
+  double bench_deform(int repeat) {
+    std::vector<double> out(mesh_.positions.size()), ms;
+    for (int k = 0; k < repeat; ++k) {
+      const double t0 = emscripten_get_now();
+      deform(rig_, binding_, points_view(out.data(), mesh_.vertex_count()));
+      ms.push_back(emscripten_get_now() - t0);
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms.empty() ? 0.0 : ms[ms.size() / 2];
+  }
+
   emscripten::val positions() const { return view(deformed_); }
   emscripten::val rest() const { return view(mesh_.positions); }
   emscripten::val triangles() const { return view(triangles_); }
@@ -248,6 +262,7 @@ EMSCRIPTEN_BINDINGS(warpkit_core) {
       .function("setParameter", &Scene::set_parameter)
       .function("exportMesh", &Scene::export_mesh)
       .function("controls", &Scene::controls)
+      .function("benchDeform", &Scene::bench_deform)
       .function("influence", &Scene::influence)
       .function("positions", &Scene::positions)
       .function("rest", &Scene::rest)

@@ -18,6 +18,11 @@ if(_warpkit_fmt_targets)
 endif()
 list(APPEND CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES /usr/include)
 add_compile_options(-idirafter /usr/include -fexceptions)
+# Bit for bit with the native build: Eigen sums a fixed-size reduction (a Vec3's dot or norm) as
+# (x0 + x1) + x2 with SSE2 (x86-64) but, unrolled without SIMD, as x0 + (x1 + x2); the last bit
+# of a distance then differs (e.g. a wire's falloff on a slanted segment). Without unrolling its
+# scalar loop sums left to right, the SSE2 order for 3-vectors (docs/editor.md, "What is checked").
+add_compile_definitions(EIGEN_UNROLLING_LIMIT=0)
 add_link_options(-fexceptions)
 # -O2: the deform loops gain nothing measurable from -O3 here, and -O2 compiles faster.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")

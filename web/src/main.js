@@ -337,18 +337,22 @@ async function pump() {
   d.inFlight = true;
   const { stage, path } = d.handle;
   try {
-    const r = await call('setParameter', stage, path, vecText(xyz));
-    const t0 = performance.now();
-    takeState(r);
-    render();  // the upload: positions into the GPU buffer and one frame drawn
-    frames.push({ deform_ms: r.deform_ms, upload_ms: performance.now() - t0 });
-    if (frames.length > kFramesKept) frames.shift();
+    frame(await call('setParameter', stage, path, vecText(xyz)));
   } catch (e) {
     showMessage(e.message, true);
   }
   d.inFlight = false;
   if (d.pending !== null) return pump();
   if (d.done) d.done();
+}
+// Shows one drag frame's result: the upload (positions into the GPU buffer, overlay, one frame
+// drawn) is timed here, the deform (set_parameter + deform through the binding) in the worker.
+function frame(r) {
+  const t0 = performance.now();
+  takeState(r);
+  render();
+  frames.push({ deform_ms: r.deform_ms, upload_ms: performance.now() - t0 });
+  if (frames.length > kFramesKept) frames.shift();
 }
 function endDrag() {
   const d = drag;
@@ -508,7 +512,9 @@ function buildStack() {
       button('↑', 'move up', () => move(s, -1)),
       button('↓', 'move down', () => move(s, +1)),
       button('×', 'remove (Delete)', () => removeStage(s)));
-    li.onclick = () => select(s, null);
+    // The row selects its stage; its own controls (mute, name, buttons) act without rebuilding
+    // the list under the click.
+    li.onclick = (e) => { if (!(e.target instanceof HTMLInputElement)) select(s, null); };
     list.append(li);
   });
 }
@@ -667,12 +673,23 @@ window.warpkit = {
   moveControlPoint: async (stage, wire, index, xyz) => {
     const st = state.rig.deformers[stage];
     if (!st) throw new Error(`no stage ${stage}`);
-    await setParameter(stage, controlPointPath(st, wire, index), vecText(xyz));
+    const before = state.rigText;
+    try {
+      frame(await call('setParameter', stage, controlPointPath(st, wire, index), vecText(xyz)));
+    } catch (e) {
+      showMessage(e.message, true);
+      throw e;
+    }
+    if (state.rigText !== before) {
+      undoStack.push(before);
+      redoStack.length = 0;
+    }
   },
   exportMesh: async () => (await exportMesh()).bytes,
   frameTimes: () => frames.map((f) => ({ ...f })),
   // Beyond the contract, for the tests and the benchmark:
   loadDemo,
+  benchDeform: async (repeat) => (await call('benchDeform', repeat)).deform_ms,
   undo,
   redo,
   ready: null,

@@ -53,6 +53,9 @@ const ops = {
     check(scene.exportMesh());
     return { bytes: copy(scene.bytes()), name: scene.sourceName(), format: scene.format() };
   },
+  benchDeform(repeat) {
+    return { deform_ms: scene.benchDeform(repeat) };
+  },
   getRig() {
     return { rig: scene.rigText() };
   },
