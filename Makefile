@@ -65,7 +65,7 @@ editor: editor-build
 # Node: the wasm core against `warpkit deform`; Playwright: the page in Debian's chromium.
 test-editor: build editor-build
 	WARPKIT_CLI=$(CURDIR)/$(BUILD_RELEASE)/apps/warpkit/warpkit WARPKIT_CORE=$(CURDIR)/$(BUILD_WASM)/web/core/warpkit_core.mjs \
-	  node --test web/tests/
+	  node --test web/tests/core_vs_cli.test.mjs
 	cd web && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 WARPKIT_CLI=$(CURDIR)/$(BUILD_RELEASE)/apps/warpkit/warpkit npx playwright test
 
 # Frame times and wasm vs native deform (docs/performance.md, "Editor").

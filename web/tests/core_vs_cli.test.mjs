@@ -5,7 +5,7 @@
 //    so equal bytes = equal doubles) and positions() must equal the CLI's vertices.
 //  - A rig with them (twist, bend, wires turning): every coordinate within 1e-12 of the bounding
 //    box diagonal (Emscripten links musl's libm, whose last bits differ from glibc's).
-// Run: node --test web/tests/ (WARPKIT_CLI and WARPKIT_CORE override the default paths).
+// Run: node --test web/tests/core_vs_cli.test.mjs (WARPKIT_CLI and WARPKIT_CORE override the default paths).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';

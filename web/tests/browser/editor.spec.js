@@ -160,11 +160,11 @@ test('draw a wire by clicking, drag a control point, undo/redo, save and reload'
   expect(await positions(page)).toEqual(rest);  // W = R: nothing moves yet
   const beforeDrag = await getRig(page);
 
-  // Drag the middle deformed control point 70 px up with real mouse events.
+  // Drag the middle deformed control point 120 px up with real mouse events.
   const at = await page.evaluate(() => window.warpkit.handleScreenPosition(0, 'wires[0].deformed.points[1]'));
   await page.mouse.move(at[0], at[1]);
   await page.mouse.down();
-  for (let k = 1; k <= 10; ++k) await page.mouse.move(at[0], at[1] - 7 * k);
+  for (let k = 1; k <= 12; ++k) await page.mouse.move(at[0], at[1] - 10 * k);
   await page.mouse.up();
   await expect.poll(async () => (await getRig(page)) !== beforeDrag).toBe(true);
   await page.waitForFunction(() => window.warpkit.frameTimes().length > 0);
@@ -175,7 +175,10 @@ test('draw a wire by clicking, drag a control point, undo/redo, save and reload'
   expect(moved[1]).toBeGreaterThan(drawn.wires[0].deformed.points[1][1]);  // up on screen: +y
   // The wire turns its neighbourhood (rotation 1: atan2), so the trigonometric bound applies.
   expectWithinTrig(dragged, cliDeform(afterDrag, meshFile));
-  await page.locator('#view').screenshot({ path: path.join(shots, 'editor_wire.png') });
+  await page.keyboard.press('Escape');  // the gizmo off, for the picture
+  await page.keyboard.press('h');       // the influence heat map on
+  await page.screenshot({ path: path.join(shots, 'editor_wire.png') });
+  await page.keyboard.press('h');
 
   // Undo / redo with the keyboard.
   await page.keyboard.press('Control+z');
