@@ -1,8 +1,8 @@
 // The WebAssembly core against the native CLI (docs/editor.md, "What is checked"): the same
 // mesh and rig through Scene (web/core/warpkit_core.cpp) and through `warpkit deform`.
 //  - A rig without sine, cosine or arctangent (taper, wires and points with rotation 0, a muted
-//    shear): the exported file must equal the CLI's byte for byte (shortest round-trip numbers,
-//    so equal bytes = equal doubles) and positions() must equal the CLI's vertices.
+//    shear): positions() must equal the CLI's vertices bit for bit, and the exported file the
+//    CLI's line for line, its normals (through the Jacobians) within kNormalTolerance.
 //  - A rig with them (twist, bend, wires turning): every coordinate within 1e-12 of the bounding
 //    box diagonal (Emscripten links musl's libm, whose last bits differ from glibc's).
 // Run: node --test web/tests/core_vs_cli.test.mjs (WARPKIT_CLI and WARPKIT_CORE override the default paths).
@@ -21,6 +21,23 @@ const corePath = process.env.WARPKIT_CORE ?? path.join(root, 'build/wasm/web/cor
 
 // Relative to the bounding-box diagonal: the issue's bound for results through musl's libm.
 const kTrigTolerance = 1e-12;
+// Unit normals, transformed by the rig's Jacobians: Eigen's 3×3 products reduce in another order
+// without SSE2 (docs/editor.md, "Reduction order"), so normals may differ in the last bits.
+const kNormalTolerance = 1e-12;
+
+// The exported OBJ against the CLI's: every line equal except `vn` lines, equal within
+// kNormalTolerance per component.
+function expectSameObj(exported, cliBytes) {
+  const a = exported.toString().split('\n'), b = cliBytes.toString().split('\n');
+  assert.equal(a.length, b.length);
+  for (let i = 0; i < a.length; ++i) {
+    if (a[i] === b[i]) continue;
+    assert.ok(a[i].startsWith('vn ') && b[i].startsWith('vn '), `line ${i + 1}: "${a[i]}", warpkit deform: "${b[i]}"`);
+    const x = a[i].split(/\s+/).slice(1).map(Number), y = b[i].split(/\s+/).slice(1).map(Number);
+    for (let k = 0; k < 3; ++k)
+      assert.ok(Math.abs(x[k] - y[k]) <= kNormalTolerance, `line ${i + 1}: "${a[i]}", warpkit deform: "${b[i]}"`);
+  }
+}
 
 const { default: createWarpkitCore } = await import(corePath);
 // Built for the web and workers only: Node hands it the .wasm bytes.
@@ -73,7 +90,7 @@ for (const demo of ['sphere', 'bar', 'plate']) {
     for (let i = 0; i < positions.length; ++i)
       if (!Object.is(positions[i], expected[i]))
         assert.fail(`positions()[${i}] = ${positions[i]}, warpkit deform: ${expected[i]}`);
-    assert.ok(exported.equals(cliBytes), 'exportMesh() differs from the file warpkit deform writes');
+    expectSameObj(exported, cliBytes);
   });
 
   test(`${demo}: with trigonometry, within 1e-12 of the diagonal`, () => {
