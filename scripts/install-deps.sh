@@ -14,8 +14,14 @@ packages=(
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
-  blender              # reference for the lattice test (Blender 3.4's Lattice modifier, headless)
+  blender              # the Blender add-on's tests and the Lattice modifier reference (Blender 3.4, headless)
+  emscripten           # the editor's WebAssembly core (web/core; ships its prebuilt system libraries)
+  nodejs               # the editor's bundle (esbuild, three.js from npm ci) and its tests
+  chromium             # the editor's browser tests (Playwright drives it; WebGL on SwiftShader)
 )
+# npm for `npm ci` in web/ and tests/gltf/: Debian's package unless an npm is already there
+# (NodeSource's nodejs bundles one and conflicts with Debian's npm package).
+command -v npm >/dev/null || packages+=(npm)
 # clang: the sanitizer build (`make test-asan`) and the libFuzzer targets (`make fuzz`)
 if [ "${WARPKIT_CLANG:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
