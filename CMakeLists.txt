@@ -26,8 +26,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(OpenMP)
-# glTF 2.0 reading and writing (src/io/gltf_format.cpp): Debian's libtinygltf-dev.
-find_package(TinyGLTF REQUIRED)
+# glTF 2.0 reading and writing (src/io/gltf_format.cpp): Debian's libtinygltf-dev, a shared
+# library, so the WebAssembly build goes without (src/io/gltf_absent.cpp: a clear error instead).
+option(WARPKIT_GLTF "glTF 2.0 reading and writing through tinygltf" ON)
+if(WARPKIT_GLTF)
+  find_package(TinyGLTF REQUIRED)
+endif()
 
 include(GNUInstallDirs)
 
@@ -37,6 +41,11 @@ file(GLOB_RECURSE WARPKIT_CORE_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp ${PROJECT_SOURCE_DIR}/src/warps/*.cpp
   ${PROJECT_SOURCE_DIR}/src/mesh/*.cpp ${PROJECT_SOURCE_DIR}/src/implicit/*.cpp
   ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+if(WARPKIT_GLTF)
+  list(FILTER WARPKIT_CORE_SOURCES EXCLUDE REGEX "/src/io/gltf_absent\\.cpp$")
+else()
+  list(FILTER WARPKIT_CORE_SOURCES EXCLUDE REGEX "/src/io/gltf_format\\.cpp$")
+endif()
 add_library(warpkit ${WARPKIT_CORE_SOURCES})
 add_library(warpkit::warpkit ALIAS warpkit)
 target_include_directories(warpkit PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -44,7 +53,10 @@ target_include_directories(warpkit PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(warpkit PUBLIC WARPKIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(warpkit PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json
-  fmt::fmt-header-only FastFloat::fast_float TinyGLTF::TinyGLTF)
+  fmt::fmt-header-only FastFloat::fast_float)
+if(WARPKIT_GLTF)
+  target_link_libraries(warpkit PRIVATE TinyGLTF::TinyGLTF)
+endif()
 if(OpenMP_CXX_FOUND)
   target_link_libraries(warpkit PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -57,7 +57,7 @@ format:
 BUILD_WASM := build/wasm
 wasm: deps
 	@NODE_PATH=/usr/share/nodejs emcmake cmake -S . -B $(BUILD_WASM) -DCMAKE_BUILD_TYPE=Release \
-	  -DWARPKIT_RENDER=OFF -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_CLI=OFF \
+	  -DWARPKIT_RENDER=OFF -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_CLI=OFF -DWARPKIT_GLTF=OFF \
 	  -DCMAKE_PROJECT_INCLUDE=$(CURDIR)/web/core/wasm.cmake -Wno-dev >/dev/null
 	@NODE_PATH=/usr/share/nodejs cmake --build $(BUILD_WASM) -j $(JOBS)
 

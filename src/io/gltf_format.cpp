@@ -679,15 +679,6 @@ std::string write_gltf_fresh(const warpkit::Mesh& mesh, bool binary) {
 
 using namespace mesh_io_detail;
 
-bool is_gltf_path(const std::string& path) {
-  const std::size_t dot = path.find_last_of('.');
-  const std::size_t slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return false;
-  std::string ext = path.substr(dot + 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == "gltf" || ext == "glb";
-}
-
 std::string serialize_gltf_animation(const warpkit::Mesh& rest,
                                      const std::vector<MorphFrame>& frames, bool binary) {
   if (frames.empty()) throw Error("serialize_gltf_animation: no frames");

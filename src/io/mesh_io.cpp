@@ -9,6 +9,7 @@
 
 #include "io/mesh_source.h"
 #include "warpkit/io/atomic_file.h"
+#include "warpkit/io/gltf.h"
 
 namespace warpkit {
 namespace mesh_io_detail {
@@ -379,6 +380,16 @@ void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run
     throw LossError(path + ": " + e.what());
   }
   write_file_atomically(path, bytes, run);
+}
+
+/// (io/gltf.h; here, not in gltf_format.cpp, so that builds without glTF have it too)
+bool is_gltf_path(const std::string& path) {
+  const std::size_t dot = path.find_last_of('.');
+  const std::size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return false;
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == "gltf" || ext == "glb";
 }
 
 }  // namespace warpkit
