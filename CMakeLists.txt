@@ -10,6 +10,9 @@ option(WARPKIT_RENDER "Build the OSMesa renderer (warpkit_render) and `warpkit r
 option(WARPKIT_TESTS "Build the tests" ON)
 option(WARPKIT_BENCH "Build the benchmarks" ON)
 option(WARPKIT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# The Python package (python/, docs/python.md); skipped when pybind11, Python 3 dev or numpy is
+# missing. Off in sanitizer builds: an ASan extension cannot load into a normal python.
+option(WARPKIT_PYTHON "Build the Python module warpkit._warpkit (pybind11, numpy)" ON)
 
 if(WARPKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -72,6 +75,9 @@ if(WARPKIT_BENCH)
 endif()
 if(WARPKIT_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+if(WARPKIT_PYTHON AND NOT WARPKIT_SANITIZE)
+  add_subdirectory(python)
 endif()
 
 # --- install + exported package config: find_package(warpkit) ---

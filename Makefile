@@ -2,7 +2,7 @@
 # Both install missing Debian packages first, then build with CMake presets.
 JOBS ?= $(shell nproc)
 BUILD_RELEASE := build/release
-.PHONY: run test deps build bench test-asan fuzz clean format
+.PHONY: run test deps build bench test-asan fuzz clean format python
 
 deps:
 	@./scripts/install-deps.sh
@@ -16,6 +16,11 @@ run: build
 
 test: build
 	ctest --preset release -j $(JOBS)
+
+# The Python package in place (docs/python.md): PYTHONPATH=build/release/python /usr/bin/python3
+python: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS) --target warpkit_python
 
 # Benchmarks (docs/performance.md): Google Benchmark suites, then `warpkit bench` on the
 # million-vertex sphere and 8-wire rig written by the wires benchmark.

@@ -13,6 +13,14 @@ packages=(
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev         # the Python module warpkit._warpkit (python/src)
+  python3-pybind11     # pybind11's Python side, for Debian's /usr/bin/python3
+  python3-dev          # Python headers for the module
+  python3-numpy        # arrays in and out of the Python module
+  python3-pytest       # the Python tests (tests/python, run by ctest)
+  python3-venv         # `pip install ./python` into a venv (docs/python.md)
+  python3-setuptools   # the package's build backend (python/pyproject.toml)
+  python3-wheel        # setuptools' wheel building for pip install
 )
 if [ "${WARPKIT_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
