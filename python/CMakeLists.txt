@@ -44,21 +44,18 @@ add_custom_target(warpkit_python_files ALL DEPENDS ${WARPKIT_PYTHON_COPIES})
 # `make python`: the module, its package and the CLI the tests compare with.
 add_custom_target(warpkit_python DEPENDS _warpkit warpkit_python_files warpkit_cli)
 
-# pytest (tests/python), one ctest per file so that ctest -j runs them side by side.
+# pytest (tests/python) in one ctest: one interpreter, so the CLI runs it compares with are
+# made once for all test files (tests/python/conftest.py, cli_deforms).
 if(WARPKIT_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
     RESULT_VARIABLE WARPKIT_NO_PYTEST OUTPUT_QUIET ERROR_QUIET)
   if(WARPKIT_NO_PYTEST)
     message(STATUS "warpkit: Python tests off (needs python3-pytest)")
   else()
-    file(GLOB WARPKIT_PYTHON_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
-    foreach(t ${WARPKIT_PYTHON_TESTS})
-      get_filename_component(name ${t} NAME_WE)
-      add_test(NAME python.${name}
-        COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
-        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-      set_tests_properties(python.${name} PROPERTIES ENVIRONMENT
-        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WARPKIT_CLI=$<TARGET_FILE:warpkit_cli>;PYTEST_DISABLE_PLUGIN_AUTOLOAD=1;PYTHONDONTWRITEBYTECODE=1")
-    endforeach()
+    add_test(NAME python.pytest
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider tests/python
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WARPKIT_CLI=$<TARGET_FILE:warpkit_cli>;PYTEST_DISABLE_PLUGIN_AUTOLOAD=1;PYTHONDONTWRITEBYTECODE=1")
   endif()
 endif()

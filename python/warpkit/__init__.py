@@ -12,13 +12,14 @@ from ._stages import Stage
 from ._warpkit import Binding, Mesh, Rig, __version__, parse_mesh, read_mesh, read_rig, write_mesh
 
 try:  # built with the renderer (OSMesa)
-    from ._warpkit import polygonize, render  # noqa: F401
+    from ._warpkit import Scene, polygonize, read_scene, render  # noqa: F401
 except ImportError:  # pragma: no cover
     pass
 
 __all__ = [
     "Binding", "Cancelled", "Error", "InputError", "LossError", "Mesh", "Rig", "Stage",
-    "parse_mesh", "polygonize", "read_mesh", "read_rig", "render", "write_mesh", "__version__",
+    "Scene", "parse_mesh", "polygonize", "read_mesh", "read_rig", "read_scene", "render",
+    "write_mesh", "__version__",
 ]
 
 

@@ -82,11 +82,18 @@ def read_rig(path: str) -> Rig: ...
 def read_mesh(path: str) -> Mesh: ...
 def parse_mesh(data: bytes, format: str, source_name: str = "<mesh>") -> Mesh: ...
 def write_mesh(mesh: Mesh, path: str, progress: Optional[Progress] = None) -> None: ...
-def polygonize(rig: Rig, scene: Any, resolution: int = 64, mode: str = "field",
+class Scene:
+    """An implicit scene (docs/implicit.md)."""
+    @staticmethod
+    def from_json(text: str, source_name: str = "<scene>") -> Scene: ...
+
+def read_scene(path: str) -> Scene: ...
+def polygonize(rig: Rig, scene: Union[Scene, str], resolution: int = 64, mode: str = "field",
                progress: Optional[Progress] = None
                ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
     """(V, 3) float64 vertices, (F, 3) int64 triangles of the warped implicit scene."""
-def render(rig: Rig, obj: Any, size: Tuple[int, int] = (800, 600),
+def render(rig: Rig, obj: Union[Mesh, Scene, str], size: Tuple[int, int] = (800, 600),
            view: Union[str, Tuple[float, float]] = "iso", compare: bool = False,
-           progress: Optional[Progress] = None) -> npt.NDArray[np.uint8]:
+           draw_rig: bool = True, influence: bool = False, wire_frame: bool = False,
+           resolution: int = 96, progress: Optional[Progress] = None) -> npt.NDArray[np.uint8]:
     """(H, W, 3) uint8 picture (W doubled with compare=True)."""

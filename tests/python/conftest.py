@@ -106,3 +106,26 @@ def long_rig():
     import warpkit
 
     return warpkit.read_rig(str(ROOT / "bench/data/wires_1m.json"))
+
+
+class CliDeform:
+    """One `warpkit deform RIG MESH OUT` run: the rig file, the mesh, and what the CLI did."""
+
+    def __init__(self, name, rig_path, mesh_path, out_path, result):
+        self.name, self.rig_path, self.mesh_path, self.out_path = name, rig_path, mesh_path, out_path
+        self.returncode, self.stderr = result.returncode, result.stderr.strip()
+
+
+@pytest.fixture(scope="session")
+def cli_deforms(tmp_path_factory, meshes):
+    """`warpkit deform` of every example rig (and a wire rig) on every test mesh, run once."""
+    tmp = tmp_path_factory.mktemp("cli")
+    runs = []
+    for k, (name, text) in enumerate([*example_rigs(), ("wire", wire_rig_json())]):
+        rig_path = tmp / f"rig{k}.json"
+        rig_path.write_text(text)
+        for m, mesh_path in enumerate(meshes):
+            out = tmp / f"out{k}_{m}{Path(mesh_path).suffix}"
+            result = run_cli("deform", str(rig_path), mesh_path, str(out))
+            runs.append(CliDeform(name, str(rig_path), mesh_path, str(out), result))
+    return runs

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import warpkit
-from conftest import ROOT, example_rigs, run_cli, wire_rig_json
+from conftest import ROOT, run_cli
 
 
 def test_positions_is_a_writable_view_that_keeps_the_mesh_alive(meshes):
@@ -46,32 +46,23 @@ def test_normals_are_the_files(tmp_path):
     np.testing.assert_array_equal(warpkit.read_mesh(str(path)).normals, [[0.0, 0.0, 1.0]])
 
 
-def test_deform_and_write_are_byte_identical_to_warpkit_deform(tmp_path, meshes):
-    rigs = example_rigs()
-    wire_path = tmp_path / "wire.json"
-    wire_path.write_text(wire_rig_json())
-    rigs.append(("wire", wire_rig_json()))
+def test_deform_and_write_are_byte_identical_to_warpkit_deform(tmp_path, cli_deforms):
     compared = 0
-    for name, text in rigs:
-        rig_path = tmp_path / "rig.json"
-        rig_path.write_text(text)
-        for mesh_path in meshes:
-            suffix = Path(mesh_path).suffix
-            cli_out = tmp_path / f"cli{suffix}"
-            py_out = tmp_path / f"py{suffix}"
-            result = run_cli("deform", str(rig_path), mesh_path, str(cli_out))
-            mesh = warpkit.read_mesh(mesh_path)
-            rig = warpkit.read_rig(str(rig_path))
-            if result.returncode != 0:
-                with pytest.raises(warpkit.InputError) as caught:
-                    mesh.deform(rig)
-                assert str(caught.value) == result.stderr.strip()
-                continue
-            mesh.deform(rig)
-            warpkit.write_mesh(mesh, str(py_out))
-            assert py_out.read_bytes() == cli_out.read_bytes(), (name, mesh_path)
-            assert mesh.to_bytes() == cli_out.read_bytes()
-            compared += 1
+    for run in cli_deforms:
+        mesh = warpkit.read_mesh(run.mesh_path)
+        rig = warpkit.read_rig(run.rig_path)
+        if run.returncode != 0:
+            with pytest.raises(warpkit.InputError) as caught:
+                mesh.deform(rig)
+            assert str(caught.value) == run.stderr
+            continue
+        mesh.deform(rig)
+        py_out = tmp_path / ("py" + Path(run.mesh_path).suffix)
+        warpkit.write_mesh(mesh, str(py_out))
+        expected = Path(run.out_path).read_bytes()
+        assert py_out.read_bytes() == expected, (run.name, run.mesh_path)
+        assert mesh.to_bytes() == expected
+        compared += 1
     assert compared >= 20
 
 

@@ -130,26 +130,24 @@ def test_set_deformed_equals_the_rig_with_those_points_and_keeps_the_binding(wir
 
 # --- apply against the CLI, float32, zero copy ---------------------------------------------
 
-def test_apply_equals_warpkit_deform_bit_for_bit_on_every_example_rig(tmp_path, meshes):
+def test_apply_equals_warpkit_deform_bit_for_bit_on_every_example_rig(cli_deforms):
     checked = 0
-    for name, text in example_rigs():
-        rig_path = tmp_path / "rig.json"
-        rig_path.write_text(text)
-        rig = warpkit.read_rig(str(rig_path))
-        for mesh_path in meshes[:2]:
-            out = tmp_path / ("out" + mesh_path[mesh_path.rfind("."):])
-            result = run_cli("deform", str(rig_path), mesh_path, str(out))
-            positions = warpkit.read_mesh(mesh_path).positions
-            if result.returncode != 0:
-                # The CLI refuses this rig on this mesh (a stage undefined there): so does Python.
-                with pytest.raises(warpkit.InputError) as caught:
-                    warpkit.read_mesh(mesh_path).deform(rig)
-                assert str(caught.value) == result.stderr.strip(), name
-                continue
-            expected = warpkit.read_mesh(str(out)).positions
-            np.testing.assert_array_equal(rig.apply(positions), expected, err_msg=name)
-            checked += 1
-    assert checked >= 10
+    for run in cli_deforms:
+        rig = warpkit.read_rig(run.rig_path)
+        positions = warpkit.read_mesh(run.mesh_path).positions
+        if run.returncode != 0:
+            # The CLI refuses this rig on this mesh (a stage undefined there): so does Python.
+            with pytest.raises(warpkit.InputError) as caught:
+                warpkit.read_mesh(run.mesh_path).deform(rig)
+            assert str(caught.value) == run.stderr, run.name
+            continue
+        expected = warpkit.read_mesh(run.out_path).positions
+        moved = rig.apply(positions)
+        if run.mesh_path.endswith(".ply"):  # stores float32: the CLI writes the rounded values
+            moved = moved.astype(np.float32).astype(np.float64)
+        np.testing.assert_array_equal(moved, expected, err_msg=run.name)
+        checked += 1
+    assert checked >= 20
 
 
 def test_float32_in_float32_out_within_the_bound(wire_rig):
@@ -322,3 +320,12 @@ def test_rig_copy_is_independent(wire_rig):
     copy["spin"].rate = 2.0
     assert wire_rig["spin"].rate == 0.5 and copy["spin"].rate == 2.0
     assert math.isclose(warpkit.Rig().apply(np.ones((1, 3)))[0, 0], 1.0)
+
+
+def test_the_stage_level_shortcut_is_only_for_a_single_wire(long_rig):
+    assert len(long_rig[0].wires) == 8
+    with pytest.raises(AttributeError):
+        long_rig[0].radius
+    assert long_rig[0].wires[7].radius == 0.13
+    assert "wires" in long_rig[0].field_names() and "wires" in dir(long_rig[0])
+    assert long_rig[0]["wires"][0]["radius"] == 0.13

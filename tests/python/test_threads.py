@@ -111,3 +111,15 @@ def test_binding_from_two_threads(wire_rig):
         t.join()
     for r in results:
         np.testing.assert_array_equal(r, expected)
+
+
+@pytest.mark.skipif(not hasattr(warpkit, "polygonize"), reason="built without the renderer")
+def test_ctrl_c_cancels_polygonize():
+    from conftest import ROOT
+
+    rig = warpkit.read_rig(str(ROOT / "examples/surfaces/twist.json"))
+    calls = []
+    with pytest.raises(KeyboardInterrupt):
+        warpkit.polygonize(rig, str(ROOT / "examples/surfaces/slab.json"), resolution=200,
+                           progress=interrupt_at_first_report(calls))
+    assert len(calls) == 1
