@@ -23,15 +23,19 @@ class CMakeExtension(Extension):
 
 class CMakeBuild(build_ext):
     def build_extension(self, ext: Extension) -> None:
-        build = Path(self.build_temp).resolve() / "cmake"
-        build.mkdir(parents=True, exist_ok=True)
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
-        subprocess.run([
-            "cmake", "-S", str(REPO), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-            "-DWARPKIT_TESTS=OFF", "-DWARPKIT_BENCH=OFF", "-DWARPKIT_PYTHON=ON",
-            # The interpreter running this build: the module loads only into it.
-            f"-DPython3_EXECUTABLE={sys.executable}",
-        ], check=True)
+        # WARPKIT_BUILD_DIR: an already configured build tree of the repository (for instance
+        # build/release after `make python`) is built and used as it is, not configured again.
+        reuse = os.environ.get("WARPKIT_BUILD_DIR")
+        build = Path(reuse).resolve() if reuse else Path(self.build_temp).resolve() / "cmake"
+        build.mkdir(parents=True, exist_ok=True)
+        if not reuse:
+            subprocess.run([
+                "cmake", "-S", str(REPO), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
+                "-DWARPKIT_TESTS=OFF", "-DWARPKIT_BENCH=OFF", "-DWARPKIT_PYTHON=ON",
+                # The interpreter running this build: the module loads only into it.
+                f"-DPython3_EXECUTABLE={sys.executable}",
+            ], check=True)
         subprocess.run(["cmake", "--build", str(build), "--target", "_warpkit", "-j", jobs],
                        check=True)
         built = next((build / "python" / "warpkit").glob("_warpkit*.so"))

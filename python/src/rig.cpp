@@ -32,8 +32,61 @@ std::size_t stage_index(const RigHandle& self, py::ssize_t index) {
 
 /// rig.apply: pure-map rigs through Rig::apply (in place when out is points); rigs with a
 /// bound stage through bind + deform, as `warpkit deform` does, so Ctrl-C can stop the bind.
+/// A C-contiguous, aligned, writable-if-asked (N, 3) float32 ndarray, or None.
+std::optional<py::array_t<float>> contiguous_float32(const py::handle& obj, bool writable) {
+  if (!py::isinstance<py::array>(obj)) return std::nullopt;
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  if (!a.dtype().is(py::dtype::of<float>()) || a.ndim() != 2 || a.shape(1) != 3 ||
+      !(a.flags() & py::array::c_style) || (writable && !a.writeable()) ||
+      reinterpret_cast<std::uintptr_t>(a.data()) % alignof(float) != 0)
+    return std::nullopt;
+  return py::reinterpret_borrow<py::array_t<float>>(obj);
+}
+
+/// float32 points through a pure-map rig, block by block without the GIL: each block widened
+/// to float64, applied in place (the same per-point Rig::apply as the float64 path, so the
+/// same numbers), rounded into `result`. Saves the whole-array conversions of the general path.
+/// Returns None when the arguments are not plain C-contiguous float32 arrays.
+py::object apply_float32_blocks(const Rig& rig, const py::handle& points, const py::object& out,
+                                PythonRun& run) {
+  const auto in = contiguous_float32(points, false);
+  if (!in) return py::none();
+  const std::size_t n = static_cast<std::size_t>(in->shape(0));
+  py::array_t<float> result;
+  if (out.is_none()) {
+    result = py::array_t<float>({static_cast<py::ssize_t>(n), py::ssize_t(3)});
+  } else {
+    const auto o = contiguous_float32(out, true);
+    if (!o || static_cast<std::size_t>(o->shape(0)) != n) return py::none();
+    result = *o;
+    const float* a = in->data();
+    const float* b = result.data();
+    if (a != b && a < b + 3 * n && b < a + 3 * n) return py::none();  // partly overlapping
+  }
+  const float* src = in->data();
+  float* dst = result.mutable_data();
+  run.call([&] {
+    constexpr std::size_t kBlock = 1 << 16;  // points per block: 1.5 MiB of doubles
+    PointMatrix buffer(static_cast<Eigen::Index>(std::min(n, kBlock)), 3);
+    for (std::size_t b0 = 0; b0 < n; b0 += kBlock) {
+      const std::size_t m = std::min(kBlock, n - b0);
+      double* d = buffer.data();
+      for (std::size_t k = 0; k < 3 * m; ++k) d[k] = src[3 * b0 + k];
+      rig.apply(points_view(static_cast<const double*>(d), m), points_view(d, m));
+      for (std::size_t k = 0; k < 3 * m; ++k) dst[3 * b0 + k] = static_cast<float>(d[k]);
+    }
+  });
+  return std::move(result);
+}
+
 py::object apply(const RigHandle& self, const py::handle& points, const py::object& out,
                  const py::object& progress) {
+  if (!has_bound_stage(self.rig)) {
+    const Rig rig = self.rig;
+    PythonRun run(progress);
+    py::object fast = apply_float32_blocks(rig, points, out, run);
+    if (!fast.is_none()) return fast;
+  }
   PointsArg in = points_arg(points, "points");
   PointsOut result(out, in.count(), in.float32);
   if (result.overlaps_partially(in.data()))

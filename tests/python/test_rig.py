@@ -158,6 +158,16 @@ def test_float32_in_float32_out_within_the_bound(wire_rig):
         reference = rig.apply(p32.astype(np.float64))
         error = np.abs(result.astype(np.float64) - reference).max()
         assert error <= FLOAT32_BOUND * diagonal(reference)
+        # C-contiguous float32 goes block by block, other layouts through one float64 buffer:
+        # both are the float64 result rounded once.
+        np.testing.assert_array_equal(result, reference.astype(np.float32))
+        np.testing.assert_array_equal(rig.apply(np.asfortranarray(p32)), result)
+        out32 = np.empty_like(p32)
+        assert rig.apply(p32, out=out32) is out32
+        np.testing.assert_array_equal(out32, result)
+        inplace = p32.copy()
+        assert rig.apply(inplace, out=inplace) is inplace
+        np.testing.assert_array_equal(inplace, result)
 
 
 def test_out_is_written_without_a_copy(wire_rig):
