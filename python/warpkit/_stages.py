@@ -263,4 +263,5 @@ class Stage(_Object):
         return self._rig._stage_json(self._index)
 
     def __repr__(self) -> str:
-        return f"<warpkit stage {self._index} ({self.type}): {self.to_json()[:200]}>"
+        compact = json.dumps(json.loads(self.to_json()))
+        return f"<warpkit stage {self._index} ({self.type}): {compact[:200]}>"
