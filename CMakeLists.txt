@@ -12,6 +12,9 @@ option(WARPKIT_BENCH "Build the benchmarks" ON)
 option(WARPKIT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 # The WebAssembly build of the editor (web/, docs/editor.md) needs the library only.
 option(WARPKIT_CLI "Build the command-line tool (apps/warpkit) and the examples" ON)
+# The Python package (python/, docs/python.md); skipped when pybind11, Python 3 dev or numpy is
+# missing. Off in sanitizer builds: an ASan extension cannot load into a normal python.
+option(WARPKIT_PYTHON "Build the Python module warpkit._warpkit (pybind11, numpy)" ON)
 
 if(WARPKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -93,6 +96,9 @@ if(WARPKIT_BENCH)
 endif()
 if(WARPKIT_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+if(WARPKIT_PYTHON AND NOT WARPKIT_SANITIZE)
+  add_subdirectory(python)
 endif()
 
 # --- install + exported package config: find_package(warpkit) ---

@@ -2,7 +2,7 @@
 # Both install missing Debian packages first, then build with CMake presets.
 JOBS ?= $(shell nproc)
 BUILD_RELEASE := build/release
-.PHONY: run test deps build bench test-asan fuzz clean format wasm editor editor-build test-editor bench-editor
+.PHONY: run test deps build bench test-asan fuzz clean format wasm editor editor-build test-editor bench-editor python
 
 deps:
 	@./scripts/install-deps.sh
@@ -17,6 +17,11 @@ run: build
 test: build
 	ctest --preset release -j $(JOBS)
 	@$(MAKE) --no-print-directory test-editor
+
+# The Python package in place (docs/python.md): PYTHONPATH=build/release/python /usr/bin/python3
+python: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS) --target warpkit_python
 
 # Benchmarks (docs/performance.md): Google Benchmark suites, then `warpkit bench` on the
 # million-vertex sphere and 8-wire rig written by the wires benchmark.
@@ -57,7 +62,7 @@ format:
 BUILD_WASM := build/wasm
 wasm: deps
 	@NODE_PATH=/usr/share/nodejs emcmake cmake -S . -B $(BUILD_WASM) -DCMAKE_BUILD_TYPE=Release \
-	  -DWARPKIT_RENDER=OFF -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_CLI=OFF -DWARPKIT_GLTF=OFF \
+	  -DWARPKIT_RENDER=OFF -DWARPKIT_TESTS=OFF -DWARPKIT_BENCH=OFF -DWARPKIT_CLI=OFF -DWARPKIT_GLTF=OFF -DWARPKIT_PYTHON=OFF \
 	  -DCMAKE_PROJECT_INCLUDE=$(CURDIR)/web/core/wasm.cmake -Wno-dev >/dev/null
 	@NODE_PATH=/usr/share/nodejs cmake --build $(BUILD_WASM) -j $(JOBS)
 

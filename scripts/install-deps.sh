@@ -18,6 +18,14 @@ packages=(
   emscripten           # the editor's WebAssembly core (web/core; ships its prebuilt system libraries)
   nodejs               # the editor's bundle (esbuild, three.js from npm ci) and its tests
   chromium             # the editor's browser tests (Playwright drives it; WebGL on SwiftShader)
+  pybind11-dev         # the Python module warpkit._warpkit (python/src)
+  python3-pybind11     # pybind11's Python side, for Debian's /usr/bin/python3
+  python3-dev          # Python headers for the module
+  python3-numpy        # arrays in and out of the Python module
+  python3-pytest       # the Python tests (tests/python, run by ctest)
+  python3-venv         # `pip install ./python` into a venv (docs/python.md)
+  python3-setuptools   # the package's build backend (python/pyproject.toml)
+  python3-wheel        # setuptools' wheel building for pip install
 )
 # npm for `npm ci` in web/ and tests/gltf/: Debian's package unless an npm is already there
 # (NodeSource's nodejs bundles one and conflicts with Debian's npm package).
