@@ -73,6 +73,7 @@ endif()
 if(WARPKIT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+add_subdirectory(blender)  # the Blender add-on's zip and tests (docs/blender.md)
 
 # --- install + exported package config: find_package(warpkit) ---
 install(TARGETS warpkit EXPORT warpkitTargets

@@ -2,7 +2,7 @@
 # Both install missing Debian packages first, then build with CMake presets.
 JOBS ?= $(shell nproc)
 BUILD_RELEASE := build/release
-.PHONY: run test deps build bench test-asan fuzz clean format
+.PHONY: run test deps build bench test-asan fuzz clean format blender-addon
 
 deps:
 	@./scripts/install-deps.sh
@@ -28,6 +28,11 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+
+# The Blender add-on with the compiled module, installable from Blender's Preferences
+# (docs/blender.md): build/release/warpkit_blender.zip.
+blender-addon: build
+	cmake --build --preset release --target blender_addon
 
 test-asan: deps
 	@cmake --preset asan >/dev/null

@@ -13,6 +13,7 @@ packages=(
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
+  blender              # the Blender add-on's tests run inside Blender 3.4 (tests/blender, docs/blender.md)
 )
 if [ "${WARPKIT_FUZZ:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 missing=()
