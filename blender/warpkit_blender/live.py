@@ -44,8 +44,7 @@ _busy = False
 def bind(obj):
     """Binds `obj`'s Wires setup on its rest positions, writes the live shape key and keeps
     the binding. Raises before changing anything on bad input."""
-    wkm = wk.module()
-    rig = wkm.Rig.from_json(setup.rig_text(setup.wires_rig(obj)))
+    rig = setup.parse(obj, setup.wires_rig(obj))
     rest = convert.rest_positions(obj)
     binding = rig.bind(rest)
     entry = Live(obj, rig, binding, len(rest))

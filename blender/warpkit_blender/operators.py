@@ -125,7 +125,7 @@ class WARPKIT_OT_wires_add(bpy.types.Operator):
         w.radius, w.scale, w.rotation = self.radius, self.scale, self.rotation
         w.falloff, w.twist_keys = self.falloff, self.twist_keys
         try:  # the whole setup must parse, exactly as the exported rig would
-            wk.module().Rig.from_json(setup.rig_text(setup.wires_rig(obj)))
+            setup.parse(obj, setup.wires_rig(obj))
         except _errors() as err:
             s.wires.remove(len(s.wires) - 1)
             return _fail(self, err)
@@ -180,7 +180,7 @@ def _current_rig(obj):
     if e is not None:
         live.push_deformed(obj, e)
         return e.rig
-    return wk.module().Rig.from_json(setup.rig_text(setup.wires_rig(obj)))
+    return setup.parse(obj, setup.wires_rig(obj))
 
 
 class WARPKIT_OT_bake(bpy.types.Operator):
@@ -257,12 +257,8 @@ class _GlobalWarp:
         return d
 
     def execute(self, context):
-        wkm = wk.module() if wk.warpkit is not None else None
-        if wkm is None:
-            return _fail(self, wk.ModuleMissing(wk.IMPORT_ERROR))
-
         def make(obj):
-            return wkm.Rig.from_json(json.dumps({"deformers": [self.stage(obj)]}))
+            return setup.parse(obj, {"deformers": [self.stage(obj)]})
         return apply_rig(self, context, make, self.warp_type, self.as_shape_key)
 
 
@@ -373,7 +369,7 @@ class WARPKIT_OT_path(bpy.types.Operator):
 
     def execute(self, context):
         def make(obj):
-            return wk.module().Rig.from_json(json.dumps({"deformers": [self.stage(obj)]}))
+            return setup.parse(obj, {"deformers": [self.stage(obj)]})
         return apply_rig(self, context, make, "path", self.as_shape_key)
 
 

@@ -113,8 +113,11 @@ def deformed_points(obj, index):
     return convert.curve_object_curve(wire.deformed, obj)["points"]
 
 
-def rig_text(rig):
-    return json.dumps(rig)
+def parse(obj, rig):
+    """A rig dict built from the scene, parsed by warpkit exactly like a rig file; its messages
+    name the mesh object where the CLI would name the file (`Sphere: deformers[0]…`)."""
+    from . import wk
+    return wk.module().Rig.from_json(json.dumps(rig), source_name=obj.name)
 
 
 def register():

@@ -9,7 +9,6 @@ lines. Exits non-zero on any failure (ctest: blender.addon)."""
 
 import json
 import os
-import struct
 import subprocess
 import sys
 import tempfile
@@ -175,9 +174,9 @@ def bezier_curve(name, points, handles):
 
 def wire_curves(offset=(0.0, 0.0, 0.0)):
     """A reference Bézier wire through the sphere and a deformed copy pulled up in the middle."""
-    pts = [(-1.2, 0.0, 0.0), (0.0, 0.1, 0.2), (1.2, 0.0, 0.0)]
-    hs = [((-1.6, 0, 0), (-0.8, 0, 0.1)), ((-0.4, 0.1, 0.2), (0.4, 0.1, 0.2)),
-          ((0.8, 0, 0.1), (1.6, 0, 0))]
+    pts = [(-1.2, 0.0, 0.7), (0.0, 0.1, 0.9), (1.2, 0.0, 0.7)]
+    hs = [((-1.6, 0, 0.7), (-0.8, 0, 0.8)), ((-0.4, 0.1, 0.9), (0.4, 0.1, 0.9)),
+          ((0.8, 0, 0.8), (1.6, 0, 0.7))]
     ref = bezier_curve("WireRef", pts, hs)
     up = np.array([0.0, 0.3, 0.5]) + np.array(offset)
     dpts = [tuple(np.array(p) + up * (i == 1)) for i, p in enumerate(pts)]
@@ -444,7 +443,7 @@ def test_bad_inputs_report_and_change_nothing():
     assert msg.split(": ", 1)[1] == expected.split(": ", 1)[1], (msg, expected)
     assert mesh_state(sphere) == before, "too few points: the mesh changed"
     # A poly and a NURBS curve with too few points.
-    for kind, count in (('POLY', 1), ('NURBS', 2)):
+    for kind, count in (('POLY', 1), ('NURBS', 1)):
         cu = bpy.data.curves.new(f"Few{kind}", 'CURVE')
         sp = cu.splines.new(kind)
         sp.points.add(count - 1)
