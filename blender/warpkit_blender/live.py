@@ -17,12 +17,14 @@ class Live:
 
     def __init__(self, obj, rig, binding, count):
         self.name = obj.name
+        self.pointer = obj.as_pointer()
         self.rig = rig
         self.binding = binding
         self.count = count
         self.out64 = np.empty((count, 3), dtype=np.float64)
         self.out32 = np.empty(3 * count, dtype=np.float32)
         self.error = ""
+        self.structure = structure(obj)
 
     def deform_and_write(self, obj):
         """Re-deform through the binding and write the live shape key (foreach_set)."""
@@ -35,6 +37,13 @@ class Live:
         else:
             key.data.foreach_set("co", self.out32)
             obj.data.update()
+
+
+def structure(obj):
+    """What a binding cannot follow by stage properties: the wires' curve objects and twist
+    keys. When it changes, refresh() binds again."""
+    return [(w.reference.name if w.reference else None, w.deformed.name if w.deformed else None,
+             w.twist_keys) for w in obj.warpkit.wires]
 
 
 _live = {}   # object name → Live
@@ -56,11 +65,19 @@ def bind(obj):
 
 
 def entry(obj):
+    """The binding of `obj`, or None. A binding of another object of the same name (a file
+    was loaded) or of a mesh whose vertex count changed since is dropped (Bind again)."""
     e = _live.get(obj.name)
-    if e is not None and len(obj.data.vertices) != e.count:
-        _live.pop(obj.name, None)  # the mesh changed under the binding: Bind again
+    if e is not None and (e.pointer != obj.as_pointer() or len(obj.data.vertices) != e.count):
+        _live.pop(obj.name, None)
         return None
     return e
+
+
+def current(obj):
+    """The binding of `obj` if it still matches the setup (the same curves and twist keys)."""
+    e = entry(obj)
+    return e if e is not None and e.structure == structure(obj) else None
 
 
 def unbind(obj):
@@ -100,9 +117,12 @@ def refresh(obj):
         return
     _busy = True
     try:
-        push_parameters(obj, e)
-        push_deformed(obj, e)
-        e.deform_and_write(obj)
+        if structure(obj) != e.structure:
+            e = bind(obj)
+        else:
+            push_parameters(obj, e)
+            push_deformed(obj, e)
+            e.deform_and_write(obj)
         e.error = ""
     except (convert.SetupError,) + wk.input_error_types() as err:
         e.error = str(err).strip()
@@ -134,10 +154,10 @@ def on_depsgraph_update(scene, depsgraph):
     try:
         for name, e in list(_live.items()):
             obj = bpy.data.objects.get(name)
-            if obj is None or obj.type != 'MESH':
+            if obj is None or obj.type != 'MESH' or entry(obj) is not e:
                 _live.pop(name, None)
                 continue
-            if not obj.warpkit.live or len(obj.data.vertices) != e.count:
+            if not obj.warpkit.live or e.structure != structure(obj):
                 continue
             hit = any(w.deformed is not None and ((True, w.deformed.name) in changed or
                                                   (False, w.deformed.data.name) in changed)
@@ -154,12 +174,23 @@ def on_depsgraph_update(scene, depsgraph):
         _busy = False
 
 
+@persistent
+def on_load(_file):
+    _live.clear()  # bindings belong to the objects of the file they were made in
+
+
 def register():
     if on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.append(on_depsgraph_update)
+    for handlers in (bpy.app.handlers.load_pre, bpy.app.handlers.load_factory_startup_post):
+        if on_load not in handlers:
+            handlers.append(on_load)
 
 
 def unregister():
     if on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.remove(on_depsgraph_update)
+    for handlers in (bpy.app.handlers.load_pre, bpy.app.handlers.load_factory_startup_post):
+        if on_load in handlers:
+            handlers.remove(on_load)
     _live.clear()

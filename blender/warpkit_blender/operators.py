@@ -176,7 +176,7 @@ class WARPKIT_OT_bind(bpy.types.Operator):
 def _current_rig(obj):
     """The rig the add-on shows for `obj`: the bound one (with the deformed curves as they are
     now), else one built from the setup."""
-    e = live.entry(obj)
+    e = live.current(obj)
     if e is not None:
         live.push_deformed(obj, e)
         return e.rig
@@ -196,7 +196,7 @@ class WARPKIT_OT_bake(bpy.types.Operator):
         if obj is None:
             return {'CANCELLED'}
         try:
-            e = live.entry(obj)
+            e = live.current(obj)
             if e is not None:
                 live.push_deformed(obj, e)
                 positions = e.binding.deform()
