@@ -483,6 +483,36 @@ def test_bad_inputs_report_and_change_nothing():
     assert empty.data.shape_keys is None and len(empty.data.vertices) == 0
 
 
+ZIP_CHECK = """
+import addon_utils, bpy, os, sys
+bpy.ops.preferences.addon_install(filepath=sys.argv[-1])
+addon_utils.enable("warpkit_blender", default_set=True)
+import warpkit
+assert os.path.realpath(warpkit.__file__).startswith(os.path.realpath(os.environ["BLENDER_USER_SCRIPTS"])), warpkit.__file__
+bpy.ops.mesh.primitive_uv_sphere_add()
+bpy.ops.object.warpkit_twist(axis='z', rate=1.0)
+assert bpy.context.active_object.data.shape_keys.key_blocks.keys() == ["Basis", "twist"]
+print("ZIP OK")
+"""
+
+
+def test_zip_installs():
+    """`make blender-addon`'s zip installs through Preferences ▸ Add-ons ▸ Install (the same
+    operator), enables, and runs on the module it carries (no PYTHONPATH), in a fresh Blender
+    with its own user scripts folder."""
+    zip_path = os.environ.get("WARPKIT_BLENDER_ZIP")
+    if not zip_path:
+        print("SKIP test_zip_installs (WARPKIT_BLENDER_ZIP not set)")
+        return
+    assert os.path.isfile(zip_path), f"{zip_path}: no zip (make blender-addon)"
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=os.path.join(TMP, "user_scripts"))
+    env.pop("PYTHONPATH", None)
+    r = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
+                        "--python-expr", ZIP_CHECK, "--", zip_path],
+                       capture_output=True, text=True, env=env, timeout=120)
+    assert r.returncode == 0 and "ZIP OK" in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]
+
+
 TESTS = [v for k, v in list(globals().items()) if k.startswith("test_")]
 # `blender … --python run_tests.py -- NAME…` runs only the tests whose names contain a NAME.
 _ONLY = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
