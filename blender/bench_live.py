@@ -16,7 +16,7 @@ import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import warpkit_blender  # noqa: E402
-from warpkit_blender import live  # noqa: E402
+from warpkit_blender import live, setup  # noqa: E402
 
 FRAMES = 50
 
@@ -50,21 +50,42 @@ t0 = time.perf_counter()
 bpy.ops.object.warpkit_bind()
 print(f"bind (incl. first deform and key write): {1e3 * (time.perf_counter() - t0):.1f} ms")
 
-handler, update, frames = [], [], []
+frames = []
 bp = dfm.data.splines[0].bezier_points[1]
 for f in range(FRAMES):
     z = 0.4 + 0.01 * (f % 10)
     t0 = time.perf_counter()
     bp.co = (0.0, 0.0, z)
-    bpy.context.view_layer.update()          # handler: foreach_get … deform … foreach_set
-    t1 = time.perf_counter()
-    bpy.context.view_layer.update()          # Blender evaluates the mesh with the new key
-    t2 = time.perf_counter()
-    frames.append(1e3 * (t2 - t0))
-    handler.append(1e3 * (t1 - t0))
-    update.append(1e3 * (t2 - t1))
+    # One depsgraph update: the curve, then the handler (foreach_get … deform … foreach_set,
+    # tagging the mesh), then Blender's second pass evaluating the mesh with the new key.
+    bpy.context.view_layer.update()
+    frames.append(1e3 * (time.perf_counter() - t0))
 e = live.entry(obj)
-assert e is not None and list(e.binding.rebound_stages) == [], "a frame rebound the wire"
-print(f"frame (edit + handler + depsgraph), median of {FRAMES}: {statistics.median(frames):.1f} ms "
-      f"(handler {statistics.median(handler):.1f} ms, mesh evaluation {statistics.median(update):.1f} ms); "
-      f"target 40 ms")
+assert e is not None, "the binding was dropped"
+
+
+def median_ms(step, n=FRAMES):
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        step()
+        times.append(1e3 * (time.perf_counter() - t0))
+    return statistics.median(times)
+
+
+key = obj.data.shape_keys.key_blocks[setup.LIVE_KEY]
+points = setup.deformed_points(obj, 0)
+parts = {
+    "read the curve (foreach_get)": lambda: setup.deformed_points(obj, 0),
+    "set_deformed": lambda: e.rig[setup.STAGE_NAME].set_deformed(0, points),
+    "Binding.deform": lambda: e.binding.deform(out=e.out64),
+    "float64 -> float32": lambda: e.out32.__setitem__(slice(None), e.out64.reshape(-1)),
+    "foreach_set of the shape key": lambda: key.data.foreach_set("co", e.out32),
+    "mesh evaluation (mesh.update + view_layer.update)":
+        lambda: (obj.data.update(), bpy.context.view_layer.update()),
+}
+print(f"frame (edit + depsgraph update incl. handler and mesh evaluation), median of {FRAMES}: "
+      f"{statistics.median(frames):.1f} ms; target 40 ms")
+for name, step in parts.items():
+    print(f"  {name}: {median_ms(step):.2f} ms")
+assert list(e.binding.rebound_stages) == [], "a frame rebound the wire"
