@@ -404,6 +404,22 @@ def test_editing_deformed_curve_updates_shape_key():
     assert np.abs(moved - after).max() > 0.01, "the shape key did not follow the moved curve"
     bpy.ops.object.warpkit_export_rig(filepath=rig)
     assert_close(moved, cli_deform(rig, obj, "wires_moved"), "after the move vs warpkit deform")
+    # An edit in the curve's Edit Mode (Blender's edit copy of the splines) is followed too.
+    bpy.ops.object.select_all(action='DESELECT')
+    dfm.select_set(True)
+    bpy.context.view_layer.objects.active = dfm
+    bpy.ops.object.mode_set(mode='EDIT')
+    bp = dfm.data.splines[0].bezier_points[1]
+    bp.co = (bp.co[0] + 0.2, bp.co[1], bp.co[2] + 0.1)
+    bpy.context.view_layer.update()
+    edited = key_positions(obj, "warpkit wires")
+    assert np.abs(edited - moved).max() > 0.01, "the shape key did not follow the Edit Mode edit"
+    bpy.ops.object.mode_set(mode='OBJECT')
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.warpkit_export_rig(filepath=rig)
+    assert_close(edited, cli_deform(rig, obj, "wires_editmode"), "after the Edit Mode edit vs warpkit deform")
+    assert live.entry(obj).binding is binding, "an edit made a new binding"
+    assert list(binding.rebound_stages) == [], f"an edit rebound {list(binding.rebound_stages)}"
 
 
 def test_bad_inputs_report_and_change_nothing():
