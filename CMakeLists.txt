@@ -100,6 +100,7 @@ endif()
 if(WARPKIT_PYTHON AND NOT WARPKIT_SANITIZE)
   add_subdirectory(python)
 endif()
+add_subdirectory(blender)  # the Blender add-on's zip and tests (docs/blender.md)
 
 # --- install + exported package config: find_package(warpkit) ---
 install(TARGETS warpkit EXPORT warpkitTargets

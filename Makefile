@@ -2,7 +2,7 @@
 # Both install missing Debian packages first, then build with CMake presets.
 JOBS ?= $(shell nproc)
 BUILD_RELEASE := build/release
-.PHONY: run test deps build bench test-asan fuzz clean format wasm editor editor-build test-editor bench-editor python
+.PHONY: run test deps build bench test-asan fuzz clean format wasm editor editor-build test-editor bench-editor python blender-addon
 
 deps:
 	@./scripts/install-deps.sh
@@ -39,6 +39,12 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_plain_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_rmf_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+
+# The Blender add-on with the compiled module, installable from Blender's Preferences
+# (docs/blender.md): build/release/warpkit_blender.zip.
+blender-addon: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS) --target blender_addon
 
 # The whole suite under clang's AddressSanitizer + UBSan + LeakSanitizer, and every fuzz target
 # replaying its seed corpus (tests/fuzz: ctest's fuzz.* tests) in the same build.
