@@ -20,7 +20,6 @@ test: build
 # Benchmarks (docs/performance.md): Google Benchmark suites, then `warpkit bench` on the
 # million-vertex sphere and 8-wire rig written by the wires benchmark.
 bench: build
-	$(BUILD_RELEASE)/bench/warpkit_warps_bench
 	$(BUILD_RELEASE)/bench/warpkit_io_bench
 	$(BUILD_RELEASE)/bench/warpkit_wires_bench
 	mkdir -p build/bench-inputs
@@ -28,6 +27,11 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	# Global warps (issue 11 targets 1, 2): warps bench + float32 + Blender SimpleDeform, into build/bench/results.json
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7 --float32
+	if command -v blender >/dev/null; then blender -b --factory-startup -noaudio --python-exit-code 1 \
+	  -P bench/blender_simpledeform.py -- --warpkit $(BUILD_RELEASE)/apps/warpkit/warpkit --out build/bench/blender.json; fi
+	python3 bench/global_warps_results.py $(BUILD_RELEASE)
 
 test-asan: deps
 	@cmake --preset asan >/dev/null

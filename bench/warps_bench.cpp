@@ -1,5 +1,8 @@
 // Global warps over a million points: apply and Jacobian, with a plain copy of the same buffer as
-// the baseline measured in the same run (memory bandwidth floor).
+// the baseline measured in the same run (memory bandwidth floor). Each warp runs on the vector
+// path (the best instruction set, warps/simd.h) and on the scalar per-point loops ("_scalar"),
+// in float64 and float32 ("_f32"), so the ratios of issue 11 come from one run: twist and bend
+// against the shear, vector against scalar, float32 against float64.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -7,6 +10,7 @@
 
 #include "warpkit/warps/barr.h"
 #include "warpkit/warps/shear.h"
+#include "warpkit/warps/simd.h"
 
 namespace {
 
@@ -42,6 +46,38 @@ void run_apply(benchmark::State& state, const W& warp) {
   state.SetItemsProcessed(static_cast<long>(state.iterations() * kPoints));
 }
 
+const std::vector<float>& points_f32() {
+  static const std::vector<float> p(points().begin(), points().end());
+  return p;
+}
+
+void BM_copy_baseline_f32(benchmark::State& state) {
+  std::vector<float> out(points_f32().size());
+  for (auto _ : state) {
+    std::copy(points_f32().begin(), points_f32().end(), out.begin());
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * kPoints));
+}
+
+template <class W>
+void run_apply_f32(benchmark::State& state, const W& warp) {
+  std::vector<float> out(points_f32().size());
+  for (auto _ : state) {
+    warp.apply(warpkit::points_view(points_f32().data(), kPoints), warpkit::points_view(out.data(), kPoints));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * kPoints));
+}
+
+/// Runs `f` with the scalar per-point loops selected, then restores the best target.
+template <class F>
+void scalar(benchmark::State& state, F&& f) {
+  warpkit::set_simd_target("scalar");
+  f(state);
+  warpkit::set_simd_target("");
+}
+
 template <class W>
 void run_jacobian(benchmark::State& state, const W& warp) {
   std::vector<warpkit::Mat3> out(kPoints);
@@ -60,16 +96,67 @@ warpkit::MapWarp<warpkit::Bend> bend() {
   return warpkit::MapWarp<warpkit::Bend>(warpkit::Bend(o));
 }
 
+warpkit::MapWarp<warpkit::Taper> taper() {
+  return warpkit::MapWarp<warpkit::Taper>(warpkit::Taper({warpkit::Axis::z, {0, 0, 0}, 0.4, {-1, 1}}));
+}
+warpkit::MapWarp<warpkit::Shear> shear() {
+  warpkit::Shear::Options o;
+  o.rate = 0.5;
+  o.range = {-1, 1};
+  return warpkit::MapWarp<warpkit::Shear>(warpkit::Shear(o));
+}
+
 void BM_twist_apply(benchmark::State& s) { run_apply(s, twist()); }
 void BM_twist_jacobian(benchmark::State& s) { run_jacobian(s, twist()); }
 void BM_bend_apply(benchmark::State& s) { run_apply(s, bend()); }
 void BM_bend_jacobian(benchmark::State& s) { run_jacobian(s, bend()); }
+void BM_taper_apply(benchmark::State& s) { run_apply(s, taper()); }
+void BM_taper_jacobian(benchmark::State& s) { run_jacobian(s, taper()); }
+void BM_shear_apply(benchmark::State& s) { run_apply(s, shear()); }
+void BM_shear_jacobian(benchmark::State& s) { run_jacobian(s, shear()); }
+void BM_shear_apply_in_place(benchmark::State& state) {
+  std::vector<double> p = points();
+  const auto w = shear();
+  for (auto _ : state) {
+    w.apply(warpkit::points_view(p.data(), kPoints), warpkit::points_view(p.data(), kPoints));
+    benchmark::DoNotOptimize(p.data());
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * kPoints));
+}
+
+void BM_twist_apply_f32(benchmark::State& s) { run_apply_f32(s, twist()); }
+void BM_bend_apply_f32(benchmark::State& s) { run_apply_f32(s, bend()); }
+void BM_taper_apply_f32(benchmark::State& s) { run_apply_f32(s, taper()); }
+void BM_shear_apply_f32(benchmark::State& s) { run_apply_f32(s, shear()); }
+
+void BM_twist_apply_scalar(benchmark::State& s) { scalar(s, [](auto& st) { run_apply(st, twist()); }); }
+void BM_twist_jacobian_scalar(benchmark::State& s) { scalar(s, [](auto& st) { run_jacobian(st, twist()); }); }
+void BM_bend_apply_scalar(benchmark::State& s) { scalar(s, [](auto& st) { run_apply(st, bend()); }); }
+void BM_bend_jacobian_scalar(benchmark::State& s) { scalar(s, [](auto& st) { run_jacobian(st, bend()); }); }
+void BM_taper_apply_scalar(benchmark::State& s) { scalar(s, [](auto& st) { run_apply(st, taper()); }); }
+void BM_shear_apply_scalar(benchmark::State& s) { scalar(s, [](auto& st) { run_apply(st, shear()); }); }
 
 }  // namespace
 
 BENCHMARK(BM_copy_baseline)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_copy_baseline_f32)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_shear_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_shear_apply_in_place)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_shear_jacobian)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_twist_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_twist_jacobian)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_bend_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_bend_jacobian)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_taper_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_taper_jacobian)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_shear_apply_f32)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_twist_apply_f32)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_bend_apply_f32)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_taper_apply_f32)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_shear_apply_scalar)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_twist_apply_scalar)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_twist_jacobian_scalar)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_bend_apply_scalar)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_bend_jacobian_scalar)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_taper_apply_scalar)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK_MAIN();

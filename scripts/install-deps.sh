@@ -10,6 +10,8 @@ packages=(
   libfmt-dev           # shortest round-trip number text ({fmt}, header-only; no float std::to_chars in Emscripten's libc++)
   libfast-float-dev    # number parsing in the mesh readers (no float std::from_chars in Emscripten's libc++)
   libcli11-dev         # command-line parsing
+  libhwy-dev           # Highway: the global warps' vector loops with run-time dispatch (optional at configure time)
+  libsleef-dev         # SLEEF: 1-ulp vector sin/cos for twist and bend (optional at configure time, with Highway)
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -111,6 +111,23 @@ void Rig::apply(ConstPointsView in, PointsView out) const {
   if (first && out.data() != in.data()) out = in;
 }
 
+void Rig::apply(ConstPointsViewF in, PointsViewF out) const {
+  const Stage* only = nullptr;
+  std::size_t enabled = 0;
+  for (const Stage& s : stages_) {
+    if (!s.enabled) continue;
+    only = &s;
+    ++enabled;
+  }
+  if (enabled == 0) {
+    if (out.data() != in.data()) out = in;
+  } else if (enabled == 1) {
+    only->warp->apply(in, out);
+  } else {
+    Warp::apply(in, out);
+  }
+}
+
 void Rig::jacobian(ConstPointsView in, Mat3* jacobians) const {
   RigBinding b;
   b.rest = in;

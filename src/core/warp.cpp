@@ -1,8 +1,10 @@
 #include "warpkit/core/warp.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace warpkit {
 
@@ -11,6 +13,22 @@ void Warp::inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimag
 }
 
 DomainReport Warp::check_domain(ConstPointsView) const { return {}; }
+
+void Warp::apply(ConstPointsViewF in, PointsViewF out) const {
+  // Blocks through one bounded float64 buffer, not a copy of the whole array; each block large
+  // enough for the float64 apply's own parallel loop and any per-call set-up (a bound
+  // deformer binds each block).
+  constexpr Eigen::Index kBlock = 65536;
+  const Eigen::Index n = in.rows();
+  std::vector<double> buffer(3 * static_cast<std::size_t>(std::min(kBlock, n)));
+  for (Eigen::Index start = 0; start < n; start += kBlock) {
+    const Eigen::Index count = std::min(kBlock, n - start);
+    PointsView view(buffer.data(), count, 3);
+    view = in.middleRows(start, count).cast<double>();
+    apply(ConstPointsView(buffer.data(), count, 3), view);
+    out.middleRows(start, count) = view.cast<float>();
+  }
+}
 
 Vec3 Warp::apply_point(const Vec3& p) const {
   Vec3 q;

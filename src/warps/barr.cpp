@@ -2,19 +2,47 @@
 
 #include <stdexcept>
 
+#include "global_batch.h"
 
 namespace warpkit {
 
 namespace {
 int third_axis(int a, int b) { return 3 - a - b; }
+
+simd::GlobalParams params_of(simd::Kind kind, const AxisIndices& ix, const Vec3& origin, double rate,
+                             const AxisRange& range) {
+  return simd::params(kind, ix.a, ix.b, ix.c, origin, rate, range);
+}
 }  // namespace
 
 Twist::Twist(const Options& options) : options_(options), ix_(options.axis) {
   check_axis_options(type_name, options.rate, options.range);
 }
 
+void Twist::apply(ConstPointsView in, PointsView out) const {
+  simd::apply_batch(*this, params_of(simd::Kind::twist, ix_, options_.origin, options_.rate, options_.range), in, out);
+}
+void Twist::apply(ConstPointsViewF in, PointsViewF out) const {
+  simd::apply_batch(*this, params_of(simd::Kind::twist, ix_, options_.origin, options_.rate, options_.range), in, out);
+}
+void Twist::jacobian(ConstPointsView in, Mat3* jacobians) const {
+  simd::jacobian_batch(*this, params_of(simd::Kind::twist, ix_, options_.origin, options_.rate, options_.range), in,
+                       jacobians);
+}
+
 Taper::Taper(const Options& options) : options_(options), ix_(options.axis) {
   check_axis_options(type_name, options.rate, options.range);
+}
+
+void Taper::apply(ConstPointsView in, PointsView out) const {
+  simd::apply_batch(*this, params_of(simd::Kind::taper, ix_, options_.origin, options_.rate, options_.range), in, out);
+}
+void Taper::apply(ConstPointsViewF in, PointsViewF out) const {
+  simd::apply_batch(*this, params_of(simd::Kind::taper, ix_, options_.origin, options_.rate, options_.range), in, out);
+}
+void Taper::jacobian(ConstPointsView in, Mat3* jacobians) const {
+  simd::jacobian_batch(*this, params_of(simd::Kind::taper, ix_, options_.origin, options_.rate, options_.range), in,
+                       jacobians);
 }
 
 DomainReport Taper::check_domain(ConstPointsView in) const {
@@ -37,6 +65,28 @@ Bend::Bend(const Options& options)
       ix_(third_axis(static_cast<int>(options.axis), static_cast<int>(options.toward))) {
   check_axis_options(type_name, options.rate, options.range);
   if (options.toward == options.axis) throw std::invalid_argument("bend: toward must differ from axis");
+}
+
+void Bend::apply(ConstPointsView in, PointsView out) const {
+  if (options_.rate == 0.0) {  // the k → 0 limit, exactly (as the per-point apply)
+    if (in.data() != out.data()) out = in;
+    return;
+  }
+  simd::apply_batch(*this, simd::params(simd::Kind::bend, iy_, iz_, ix_, options_.origin, options_.rate, options_.range),
+                    in, out);
+}
+void Bend::apply(ConstPointsViewF in, PointsViewF out) const {
+  if (options_.rate == 0.0) {
+    if (in.data() != out.data()) out = in;
+    return;
+  }
+  simd::apply_batch(*this, simd::params(simd::Kind::bend, iy_, iz_, ix_, options_.origin, options_.rate, options_.range),
+                    in, out);
+}
+void Bend::jacobian(ConstPointsView in, Mat3* jacobians) const {
+  simd::jacobian_batch(
+      *this, simd::params(simd::Kind::bend, iy_, iz_, ix_, options_.origin, options_.rate, options_.range), in,
+      jacobians);
 }
 
 std::optional<Vec3> Bend::inverse(const Vec3& p) const {

@@ -48,4 +48,21 @@ DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat,
   return t;
 }
 
+DeformTiming time_apply_float32(const Rig& rig, ConstPointsViewF points, int repeat) {
+  if (repeat < 1) throw std::invalid_argument("time_apply_float32: repeat must be >= 1");
+  std::vector<double> applies;
+  PointMatrixF out(points.rows(), 3);
+  for (int r = 0; r < repeat; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    rig.apply(points, PointsViewF(out.data(), out.rows(), 3));
+    applies.push_back(ms_since(start));
+  }
+  DeformTiming t;
+  t.deform_ms = median(applies);
+  t.total_ms = t.deform_ms;
+  t.vertices = static_cast<std::size_t>(points.rows());
+  t.repeat = repeat;
+  return t;
+}
+
 }  // namespace warpkit

@@ -82,6 +82,7 @@ class BoundDeformer : public Warp {
   /// by one deformer is valid for another with the same fingerprint.
   std::uint64_t bind_fingerprint() const { return fingerprint_; }
 
+  using Warp::apply;  // and the float32 overload
   void apply(ConstPointsView in, PointsView out) const override;
   void jacobian(ConstPointsView in, Mat3* jacobians) const override;
 

@@ -66,6 +66,10 @@ class Rig final : public Warp {
 
   std::string type() const override { return "rig"; }
   void apply(ConstPointsView in, PointsView out) const override;
+  /// float32 points: one enabled stage reads and writes them itself (a global warp in place,
+  /// no copy); several go through float64 blocks (Warp's default), so the points are rounded
+  /// to float once, not after every stage.
+  void apply(ConstPointsViewF in, PointsViewF out) const override;
   /// The chain rule over the enabled stages, J = J_n(p_{n−1}) ⋯ J_1(p_0), one bind per bound
   /// stage.
   void jacobian(ConstPointsView in, Mat3* jacobians) const override;

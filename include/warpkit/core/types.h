@@ -30,6 +30,25 @@ inline ConstPointsView points_view(const double* xyz, std::size_t count) {
 /// Read-only view of the same points (Eigen does not convert Map<T> to Map<const T> itself).
 inline ConstPointsView as_const(const PointsView& v) { return ConstPointsView(v.data(), v.rows(), 3); }
 
+/// float32 points, x0 y0 z0 x1 … as Blender, three.js and glTF hold them (Warp::apply's float
+/// overload reads and writes them in place, without a float64 copy).
+using PointMatrixF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+/// A mutable view of N contiguous float32 points.
+using PointsViewF = Eigen::Map<PointMatrixF>;
+/// A read-only view of N contiguous float32 points.
+using ConstPointsViewF = Eigen::Map<const PointMatrixF>;
+
+/// View `count` float32 points stored as 3·count contiguous floats.
+inline PointsViewF points_view(float* xyz, std::size_t count) {
+  return PointsViewF(xyz, static_cast<Eigen::Index>(count), 3);
+}
+/// Read-only view of `count` float32 points stored as 3·count contiguous floats.
+inline ConstPointsViewF points_view(const float* xyz, std::size_t count) {
+  return ConstPointsViewF(xyz, static_cast<Eigen::Index>(count), 3);
+}
+/// Read-only view of the same float32 points.
+inline ConstPointsViewF as_const(const PointsViewF& v) { return ConstPointsViewF(v.data(), v.rows(), 3); }
+
 /// Coordinate axis, used by the global warps' `axis`, `toward` and `direction` fields.
 enum class Axis { x = 0, y = 1, z = 2 };
 

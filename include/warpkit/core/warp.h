@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <type_traits>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -41,6 +42,15 @@ class Warp {
 
   /// out.row(i) = D(in.row(i)). \pre in.rows() == out.rows(); in and out may be the same buffer.
   virtual void apply(ConstPointsView in, PointsView out) const = 0;
+
+  /// float32 points in and out (Blender's, three.js's and glTF's positions), computed in float64
+  /// and rounded once: every coordinate within 2⁻²² of the result's bounding-box diagonal of the
+  /// float64 apply (half an ulp of float32 where that box holds the origin). The global warps
+  /// (MapWarp) read and write the floats in place; this default runs blocks of 65536 points
+  /// through one float64 buffer (no copy of the whole array). The entry point for the
+  /// float32 buffers of the Python and browser bindings.
+  /// \pre in.rows() == out.rows(); in and out may be the same buffer.
+  virtual void apply(ConstPointsViewF in, PointsViewF out) const;
 
   /// jacobians[i] = ∂D/∂p at in.row(i) (exact where the warp has a closed form).
   /// \pre jacobians has in.rows() entries.
@@ -84,6 +94,28 @@ void invert_numerically(const Warp& warp, ConstPointsView in, PointsView out,
 void jacobian_by_differences(const Warp& warp, ConstPointsView in, Mat3* jacobians,
                              double relative_step = 1e-6);
 
+namespace detail {
+// Whether a pure map has its own batch loops (the global warps' vectorised ones) besides the
+// per-point apply/jacobian.
+template <class T, class = void>
+struct has_batch_apply : std::false_type {};
+template <class T>
+struct has_batch_apply<T, std::void_t<decltype(std::declval<const T&>().apply(std::declval<ConstPointsView>(),
+                                                                               std::declval<PointsView>()))>>
+    : std::true_type {};
+template <class T, class = void>
+struct has_batch_apply_f32 : std::false_type {};
+template <class T>
+struct has_batch_apply_f32<T, std::void_t<decltype(std::declval<const T&>().apply(
+                                  std::declval<ConstPointsViewF>(), std::declval<PointsViewF>()))>>
+    : std::true_type {};
+template <class T, class = void>
+struct has_batch_jacobian : std::false_type {};
+template <class T>
+struct has_batch_jacobian<T, std::void_t<decltype(std::declval<const T&>().jacobian(
+                                 std::declval<ConstPointsView>(), std::declval<Mat3*>()))>> : std::true_type {};
+}  // namespace detail
+
 /// Adapts a pure map value type T (with inline apply/jacobian/inverse/type, and optionally
 /// check_domain) into the batch interface: one tight loop per batch, parallel over points.
 template <class T>
@@ -97,14 +129,33 @@ class MapWarp final : public Warp {
   std::string type() const override { return T::type_name; }
 
   void apply(ConstPointsView in, PointsView out) const override {
-    const Eigen::Index n = in.rows();
+    if constexpr (detail::has_batch_apply<T>::value) {
+      map_.apply(in, out);
+    } else {
+      const Eigen::Index n = in.rows();
 #pragma omp parallel for schedule(static) if (n > 4096)
-    for (Eigen::Index i = 0; i < n; ++i) out.row(i) = map_.apply(in.row(i).transpose()).transpose();
+      for (Eigen::Index i = 0; i < n; ++i) out.row(i) = map_.apply(in.row(i).transpose()).transpose();
+    }
+  }
+  /// float32 in place: each point widened to float64 in registers, warped, rounded back.
+  void apply(ConstPointsViewF in, PointsViewF out) const override {
+    if constexpr (detail::has_batch_apply_f32<T>::value) {
+      map_.apply(in, out);
+    } else {
+      const Eigen::Index n = in.rows();
+#pragma omp parallel for schedule(static) if (n > 4096)
+      for (Eigen::Index i = 0; i < n; ++i)
+        out.row(i) = map_.apply(in.row(i).transpose().template cast<double>()).transpose().template cast<float>();
+    }
   }
   void jacobian(ConstPointsView in, Mat3* jacobians) const override {
-    const Eigen::Index n = in.rows();
+    if constexpr (detail::has_batch_jacobian<T>::value) {
+      map_.jacobian(in, jacobians);
+    } else {
+      const Eigen::Index n = in.rows();
 #pragma omp parallel for schedule(static) if (n > 4096)
-    for (Eigen::Index i = 0; i < n; ++i) jacobians[i] = map_.jacobian(in.row(i).transpose());
+      for (Eigen::Index i = 0; i < n; ++i) jacobians[i] = map_.jacobian(in.row(i).transpose());
+    }
   }
   void inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage) const override {
     const Eigen::Index n = in.rows();

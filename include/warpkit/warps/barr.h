@@ -74,6 +74,13 @@ class Twist {
     return r;
   }
   DomainReport check_domain(ConstPointsView) const { return {}; }
+  /// Batch loops (MapWarp calls them): vectorised with run-time dispatch (warps/simd.h) where
+  /// the build has Highway and SLEEF, else the per-point formulas above, in parallel. Within
+  /// 1e-15 of the bounding box of the per-point results; the same bits for any thread count.
+  /// \pre in.rows() == out.rows() (in and out may be the same buffer); jacobians has in.rows().
+  void apply(ConstPointsView in, PointsView out) const;
+  void apply(ConstPointsViewF in, PointsViewF out) const;
+  void jacobian(ConstPointsView in, Mat3* jacobians) const;
 
  private:
   Options options_;
@@ -132,6 +139,13 @@ class Taper {
   }
   /// invalid: points where s < 0.
   DomainReport check_domain(ConstPointsView in) const;
+  /// Batch loops (MapWarp calls them): vectorised with run-time dispatch (warps/simd.h) where
+  /// the build has Highway and SLEEF, else the per-point formulas above, in parallel. Within
+  /// 1e-15 of the bounding box of the per-point results; the same bits for any thread count.
+  /// \pre in.rows() == out.rows() (in and out may be the same buffer); jacobians has in.rows().
+  void apply(ConstPointsView in, PointsView out) const;
+  void apply(ConstPointsViewF in, PointsViewF out) const;
+  void jacobian(ConstPointsView in, Mat3* jacobians) const;
 
  private:
   Options options_;
@@ -194,6 +208,13 @@ class Bend {
   std::optional<Vec3> inverse(const Vec3& p) const;
   /// folded: points inside the range with k·z ≥ 1.
   DomainReport check_domain(ConstPointsView in) const;
+  /// Batch loops (MapWarp calls them): vectorised with run-time dispatch (warps/simd.h) where
+  /// the build has Highway and SLEEF, else the per-point formulas above, in parallel. Within
+  /// 1e-15 of the bounding box of the per-point results; the same bits for any thread count.
+  /// \pre in.rows() == out.rows() (in and out may be the same buffer); jacobians has in.rows().
+  void apply(ConstPointsView in, PointsView out) const;
+  void apply(ConstPointsViewF in, PointsViewF out) const;
+  void jacobian(ConstPointsView in, Mat3* jacobians) const;
 
  private:
   static double sinc(double t) {

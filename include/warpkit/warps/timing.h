@@ -24,4 +24,10 @@ struct DeformTiming {
 DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat,
                          const RunOptions& run = {});
 
+/// Times rig.apply on float32 points (`warpkit bench --float32`): the float overload of
+/// Warp::apply, from `points` into a buffer allocated once; deform_ms and total_ms are its
+/// median, bind_ms is 0 (a bound stage binds inside apply, so its bind is in deform_ms).
+/// \pre repeat ≥ 1. \throw std::invalid_argument when repeat < 1.
+DeformTiming time_apply_float32(const Rig& rig, ConstPointsViewF points, int repeat);
+
 }  // namespace warpkit

@@ -1,0 +1,118 @@
+"""Blender 3.4's SimpleDeform modifier (twist, bend) against `warpkit bench` on the same vertices.
+
+Run headless (Debian's `blender`):
+  blender -b --factory-startup -noaudio --python-exit-code 1 -P bench/blender_simpledeform.py -- \
+      --warpkit build/release/apps/warpkit/warpkit --out build/bench/blender.json
+
+Blender builds a UV sphere of about a million vertices and writes it as an OBJ, so both sides
+warp the same points. Each round times, in this order: Blender's depsgraph evaluation of the
+object with a twist modifier, then with a bend modifier, then with the modifier disabled (the
+evaluation's fixed cost, subtracted), each after a parameter change so the modifier really
+runs; then `warpkit bench` of the matching twist and bend rigs in float64 and float32 (one
+process per figure, its own median of --repeat). Interleaving the rounds spreads a busy
+machine's noise over both sides. Prints and writes medians over the rounds and the ratios
+Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import bpy  # noqa: E402  (only inside Blender)
+
+
+def parse_args():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    p = argparse.ArgumentParser()
+    p.add_argument("--warpkit", required=True, help="path of the warpkit executable")
+    p.add_argument("--out", required=True, help="JSON file to write")
+    p.add_argument("--segments", type=int, default=1000, help="UV sphere segments = rings (1000: ~1M vertices)")
+    p.add_argument("--rounds", type=int, default=7)
+    p.add_argument("--repeat", type=int, default=5, help="warpkit bench --repeat per round")
+    return p.parse_args(argv)
+
+
+def make_sphere(segments):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=segments, ring_count=segments, radius=1.0)
+    return bpy.context.active_object
+
+
+def write_obj(obj, path):
+    # The vertices only: `warpkit bench` warps the positions; faces do not enter the timing.
+    with open(path, "w") as f:
+        f.writelines("v %.9g %.9g %.9g\n" % tuple(v.co) for v in obj.data.vertices)
+
+
+def evaluation_ms(obj, modifier, angle):
+    modifier.angle = angle  # a change, so the depsgraph re-evaluates the modifier
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    start = time.perf_counter()
+    depsgraph.update()
+    evaluated = obj.evaluated_get(depsgraph)
+    evaluated.data.vertices[0].co  # the evaluated mesh is complete
+    return 1000.0 * (time.perf_counter() - start)
+
+
+def warpkit_ms(exe, rig, mesh, repeat, float32):
+    cmd = [exe, "bench", rig, mesh, "--repeat", str(repeat)] + (["--float32"] if float32 else [])
+    out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+    return out["deform_ms"]
+
+
+def main():
+    args = parse_args()
+    obj = make_sphere(args.segments)
+    vertices = len(obj.data.vertices)
+    work = tempfile.mkdtemp(prefix="warpkit-blender-")
+    mesh = os.path.join(work, "sphere.obj")
+    write_obj(obj, mesh)
+    # SimpleDeform twist of angle A about Z over the object's extent (limits 0..1 of the bound
+    # box, height 2): warpkit's twist rate A / 2 on z in [-1, 1]; bend likewise, rate A / 2.
+    angle = 0.8
+    rigs = {}
+    for kind in ("twist", "bend"):
+        rigs[kind] = os.path.join(work, kind + ".json")
+        stage = {"type": kind, "axis": "z", "rate": angle / 2, "range": [-1, 1]}
+        with open(rigs[kind], "w") as f:
+            json.dump({"deformers": [stage]}, f)
+
+    modifier = obj.modifiers.new("deform", "SIMPLE_DEFORM")
+    modifier.deform_axis = "Z"
+    samples = {k: [] for k in ("blender_twist", "blender_bend", "blender_none",
+                               "warpkit_twist_f64", "warpkit_twist_f32", "warpkit_bend_f64", "warpkit_bend_f32")}
+    for r in range(args.rounds):
+        jitter = 1e-4 * (r + 1)
+        modifier.show_viewport = True
+        modifier.deform_method = "TWIST"
+        samples["blender_twist"].append(evaluation_ms(obj, modifier, angle + jitter))
+        modifier.deform_method = "BEND"
+        samples["blender_bend"].append(evaluation_ms(obj, modifier, angle - jitter))
+        modifier.show_viewport = False
+        samples["blender_none"].append(evaluation_ms(obj, modifier, angle))
+        for kind in ("twist", "bend"):
+            samples["warpkit_%s_f64" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, False))
+            samples["warpkit_%s_f32" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, True))
+
+    med = {k: statistics.median(v) for k, v in samples.items()}
+    result = {"vertices": vertices, "rounds": args.rounds, "blender": bpy.app.version_string,
+              "median_ms": med, "samples_ms": samples}
+    ratios = {}
+    for kind in ("twist", "bend"):
+        modifier_ms = med["blender_" + kind] - med["blender_none"]
+        result["blender_%s_modifier_ms" % kind] = modifier_ms
+        for precision in ("f64", "f32"):
+            ratios["blender_%s_over_warpkit_%s" % (kind, precision)] = modifier_ms / med["warpkit_%s_%s" % (kind, precision)]
+    result["ratios"] = ratios
+    result["targets"] = {"float32": 5.0, "float64": 3.0}
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    with open(args.out, "w") as f:
+        json.dump(result, f, indent=2)
+    print(json.dumps({"vertices": vertices, "median_ms": med, "ratios": ratios}, indent=2))
+
+
+main()

@@ -1,0 +1,429 @@
+// The vectorised batch loops of the global warps, compiled once per x86 instruction set by
+// Highway's foreach_target (AVX-512, AVX2, SSE4, SSSE3 and EMU128, which GCC compiles to the
+// SSE2 every x86-64 has) and dispatched at run time (HWY_DYNAMIC_DISPATCH), with SLEEF's
+// 1-ulp sincos of the same width. Every formula is the scalar one of barr.h / shear.h; where a
+// line differs it says why. Without Highway and SLEEF (WARPKIT_HAVE_SIMD undefined, e.g. the
+// WebAssembly build) only the target bookkeeping is compiled and the scalar loops run.
+
+#include "global_simd.h"
+
+#include <algorithm>
+#include <atomic>
+#include <stdexcept>
+
+#include "warpkit/warps/simd.h"
+
+#if WARPKIT_HAVE_SIMD
+
+#include <cmath>
+#include <cstring>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "warps/global_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#if HWY_ARCH_X86
+#include <immintrin.h>
+#endif
+
+// SLEEF's declarations of its AVX and AVX-512 entry points are guarded by __AVX__ /
+// __AVX512F__, which Highway's per-function target attributes do not define; these are the
+// same C declarations with the same struct layout (two vectors), visible to the targets that
+// call them.
+#ifndef WARPKIT_SLEEF_WIDE_DECLARED
+#define WARPKIT_SLEEF_WIDE_DECLARED
+#include <sleef.h>
+#if HWY_ARCH_X86
+extern "C" {
+struct WarpkitSleefPair256 {
+  __m256d x, y;
+};
+struct WarpkitSleefPair512 {
+  __m512d x, y;
+};
+}
+#endif
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace warpkit::simd {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)
+extern "C" WarpkitSleefPair512 Sleef_sincosd8_u10avx512f(__m512d);
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_AVX2
+extern "C" WarpkitSleefPair256 Sleef_sincosd4_u10avx2(__m256d);
+#endif
+
+using D = hn::ScalableTag<double>;
+using V = hn::Vec<D>;
+
+// SLEEF's u10 functions are 1-ulp accurate for |t| ≤ 1e299; beyond (and for inf, NaN) each
+// lane takes libm's sin and cos, as the scalar path does.
+constexpr double kSleefRange = 1e299;
+
+/// (sin t, cos t) of every lane, within 1 ulp.
+HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
+  const auto valid = hn::Abs(t) <= hn::Set(d, kSleefRange);
+  const bool all_valid = hn::AllTrue(d, valid);
+  // Invalid lanes go to SLEEF as 0 (no floating-point exception from inf or NaN) and are
+  // replaced below.
+  const V t_safe = all_valid ? t : hn::IfThenElseZero(valid, t);
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)
+  const WarpkitSleefPair512 r = Sleef_sincosd8_u10avx512f(t_safe.raw);
+  sn = V{r.x};
+  cs = V{r.y};
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_AVX2
+  const WarpkitSleefPair256 r = Sleef_sincosd4_u10avx2(t_safe.raw);
+  sn = V{r.x};
+  cs = V{r.y};
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSE4
+  const Sleef___m128d_2 r = Sleef_sincosd2_u10sse4(t_safe.raw);
+  sn = V{r.x};
+  cs = V{r.y};
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSSE3
+  const Sleef___m128d_2 r = Sleef_sincosd2_u10sse2(t_safe.raw);
+  sn = V{r.x};
+  cs = V{r.y};
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_EMU128
+  // Highway's portable 128-bit target, compiled to the SSE2 of every x86-64: SLEEF's SSE2 sincos.
+  HWY_ALIGN double lanes[2], s_lanes[2], c_lanes[2];
+  hn::Store(t_safe, d, lanes);
+  const Sleef___m128d_2 r = Sleef_sincosd2_u10sse2(_mm_load_pd(lanes));
+  _mm_store_pd(s_lanes, r.x);
+  _mm_store_pd(c_lanes, r.y);
+  sn = hn::Load(d, s_lanes);
+  cs = hn::Load(d, c_lanes);
+#else
+  // Any other target: SLEEF's scalar function lane by lane.
+  HWY_ALIGN double lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
+  hn::Store(t_safe, d, lanes);
+  for (size_t i = 0; i < hn::Lanes(d); ++i) {
+    const Sleef_double2 r = Sleef_sincos_u10(lanes[i]);
+    s_lanes[i] = r.x;
+    c_lanes[i] = r.y;
+  }
+  sn = hn::Load(d, s_lanes);
+  cs = hn::Load(d, c_lanes);
+#endif
+  if (!all_valid) {
+    HWY_ALIGN double lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
+    hn::Store(t, d, lanes);
+    hn::Store(sn, d, s_lanes);
+    hn::Store(cs, d, c_lanes);
+    for (size_t i = 0; i < hn::Lanes(d); ++i) {
+      if (std::fabs(lanes[i]) <= kSleefRange) continue;
+      s_lanes[i] = std::sin(lanes[i]);
+      c_lanes[i] = std::cos(lanes[i]);
+    }
+    sn = hn::Load(d, s_lanes);
+    cs = hn::Load(d, c_lanes);
+  }
+}
+
+/// clamp(a, lo, hi) as AxisRange::clamp computes it: std::min(std::max(a, lo), hi), whose
+/// NaN handling differs from the instructions' min/max.
+HWY_INLINE V clamp(V a, V lo, V hi) {
+  const V m = hn::IfThenElse(a < lo, lo, a);
+  return hn::IfThenElse(hi < m, hi, m);
+}
+/// AxisRange::contains: lo ≤ a ≤ hi.
+HWY_INLINE auto contains(V a, V lo, V hi) { return hn::And(a >= lo, a <= hi); }
+
+/// sin t / t, with the two-term series below |t| = 1e-4 (Bend::sinc).
+HWY_INLINE V sinc(D d, V t, V sin_t) {
+  const auto small = hn::Abs(t) < hn::Set(d, 1e-4);
+  const V series = hn::NegMulAdd(hn::Mul(t, t), hn::Set(d, 1.0 / 6.0), hn::Set(d, 1.0));
+  // The quotient's lanes under the series are divided by 1, not 0 (no 0/0 exception).
+  const V quotient = hn::Div(sin_t, hn::IfThenElse(small, hn::Set(d, 1.0), t));
+  return hn::IfThenElse(small, series, quotient);
+}
+
+/// One vector of points p (xyz[0..2], by coordinate) through the warp, in place.
+HWY_INLINE void apply_vector(D d, const GlobalParams& g, V* p) {
+  const V lo = hn::Set(d, g.lo), hi = hn::Set(d, g.hi), k = hn::Set(d, g.rate);
+  switch (g.kind) {
+    case Kind::twist: {
+      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      const V qb = hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]));
+      const V qc = hn::Sub(p[g.c], hn::Set(d, g.origin[g.c]));
+      const V theta = hn::Mul(k, clamp(qa, lo, hi));
+      V s2, c2;
+      sincos(d, hn::Mul(hn::Set(d, 0.5), theta), s2, c2);
+      // cos θ − 1 = −2 sin²(θ/2) as the scalar path; sin θ = 2 sin(θ/2) cos(θ/2) from the same
+      // sincos (within 2 ulp of libm's sin θ).
+      const V cm1 = hn::Mul(hn::Set(d, -2.0), hn::Mul(s2, s2));
+      const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
+      const V db = hn::Sub(hn::Mul(qb, cm1), hn::Mul(qc, sn));
+      const V dc = hn::Add(hn::Mul(qb, sn), hn::Mul(qc, cm1));
+      p[g.b] = hn::Add(p[g.b], db);
+      p[g.c] = hn::Add(p[g.c], dc);
+      return;
+    }
+    case Kind::taper: {
+      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      const V ds = hn::Mul(k, clamp(qa, lo, hi));
+      p[g.b] = hn::Add(p[g.b], hn::Mul(ds, hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]))));
+      p[g.c] = hn::Add(p[g.c], hn::Mul(ds, hn::Sub(p[g.c], hn::Set(d, g.origin[g.c]))));
+      return;
+    }
+    case Kind::bend: {
+      // Barr's bend without 1/k (Bend::apply): y along the axis, z toward the centre.
+      const V oy = hn::Set(d, g.origin[g.a]), oz = hn::Set(d, g.origin[g.b]), ox = hn::Set(d, g.origin[g.c]);
+      const V y = hn::Sub(p[g.a], oy), z = hn::Sub(p[g.b], oz);
+      const V yh = clamp(y, lo, hi);
+      const V theta = hn::Mul(k, yh);
+      const V half = hn::Mul(hn::Set(d, 0.5), theta);
+      V s2, c2;
+      sincos(d, half, s2, c2);
+      const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
+      const V cs = hn::NegMulAdd(hn::Set(d, 2.0), hn::Mul(s2, s2), hn::Set(d, 1.0));
+      const V dy = hn::Sub(y, yh);
+      const V ry = hn::Add(hn::Add(hn::Mul(hn::Neg(sn), z), hn::Mul(yh, sinc(d, theta, sn))), hn::Mul(cs, dy));
+      const V rz = hn::Add(hn::Add(hn::Mul(cs, z), hn::Mul(yh, hn::Mul(s2, sinc(d, half, s2)))), hn::Mul(sn, dy));
+      p[g.a] = hn::Add(ry, oy);
+      p[g.b] = hn::Add(rz, oz);
+      p[g.c] = hn::Add(hn::Sub(p[g.c], ox), ox);  // (p − o) + o, as the scalar r = q … + origin
+      return;
+    }
+    case Kind::shear: {
+      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      p[g.b] = hn::MulAdd(k, clamp(qa, lo, hi), p[g.b]);
+      return;
+    }
+  }
+}
+
+/// The Jacobians of one vector of points, written as 9 vectors j[col·3 + row].
+HWY_INLINE void jacobian_vector(D d, const GlobalParams& g, const V* p, V* j) {
+  const V lo = hn::Set(d, g.lo), hi = hn::Set(d, g.hi), k = hn::Set(d, g.rate);
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+  for (int e = 0; e < 9; ++e) j[e] = zero;
+  auto at = [&](int row, int col) -> V& { return j[col * 3 + row]; };
+  switch (g.kind) {
+    case Kind::twist: {
+      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      const V qb = hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]));
+      const V qc = hn::Sub(p[g.c], hn::Set(d, g.origin[g.c]));
+      V sn, cs;
+      sincos(d, hn::Mul(k, clamp(qa, lo, hi)), sn, cs);
+      const V dtheta = hn::IfThenElseZero(contains(qa, lo, hi), k);
+      at(g.a, g.a) = one;
+      at(g.b, g.b) = cs;
+      at(g.b, g.c) = hn::Neg(sn);
+      at(g.c, g.b) = sn;
+      at(g.c, g.c) = cs;
+      at(g.b, g.a) = hn::Neg(hn::Mul(dtheta, hn::Add(hn::Mul(qb, sn), hn::Mul(qc, cs))));
+      at(g.c, g.a) = hn::Mul(dtheta, hn::Sub(hn::Mul(qb, cs), hn::Mul(qc, sn)));
+      return;
+    }
+    case Kind::taper: {
+      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      const V s = hn::Add(one, hn::Mul(k, clamp(qa, lo, hi)));
+      const V ds = hn::IfThenElseZero(contains(qa, lo, hi), k);
+      at(g.a, g.a) = one;
+      at(g.b, g.b) = s;
+      at(g.c, g.c) = s;
+      at(g.b, g.a) = hn::Mul(ds, hn::Sub(p[g.b], hn::Set(d, g.origin[g.b])));
+      at(g.c, g.a) = hn::Mul(ds, hn::Sub(p[g.c], hn::Set(d, g.origin[g.c])));
+      return;
+    }
+    case Kind::bend: {
+      const V y = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      const V z = hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]));
+      V sn, cs;
+      sincos(d, hn::Mul(k, clamp(y, lo, hi)), sn, cs);
+      const V stretch = hn::IfThenElse(contains(y, lo, hi), hn::NegMulAdd(k, z, one), one);
+      at(g.c, g.c) = one;
+      at(g.a, g.a) = hn::Mul(cs, stretch);
+      at(g.b, g.a) = hn::Mul(sn, stretch);
+      at(g.a, g.b) = hn::Neg(sn);
+      at(g.b, g.b) = cs;
+      return;
+    }
+    case Kind::shear: {
+      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
+      at(0, 0) = one;
+      at(1, 1) = one;
+      at(2, 2) = one;
+      at(g.b, g.a) = hn::IfThenElseZero(contains(qa, lo, hi), k);
+      return;
+    }
+  }
+}
+
+// Each loop runs whole vectors, then the last n mod Lanes points through the same vector code
+// on a zero-padded copy: every point is computed by the same instructions in the same lane
+// grouping whatever the block split, so the bits do not depend on the thread count.
+
+void ApplyDouble(const GlobalParams& g, const double* in, double* out, size_t n) {
+  const D d;
+  const size_t lanes = hn::Lanes(d);
+  V p[3];
+  size_t i = 0;
+  for (; i + lanes <= n; i += lanes) {
+    hn::LoadInterleaved3(d, in + 3 * i, p[0], p[1], p[2]);
+    apply_vector(d, g, p);
+    hn::StoreInterleaved3(p[0], p[1], p[2], d, out + 3 * i);
+  }
+  if (i == n) return;
+  HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
+  std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(double));
+  hn::LoadInterleaved3(d, tail, p[0], p[1], p[2]);
+  apply_vector(d, g, p);
+  hn::StoreInterleaved3(p[0], p[1], p[2], d, tail);
+  std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(double));
+}
+
+void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
+  const D d;
+  const hn::Rebind<float, D> df;  // as many float lanes as double lanes
+  const size_t lanes = hn::Lanes(d);
+  hn::Vec<decltype(df)> f[3];
+  V p[3];
+  auto run = [&](const float* src, float* dst) {
+    hn::LoadInterleaved3(df, src, f[0], f[1], f[2]);
+    for (int e = 0; e < 3; ++e) p[e] = hn::PromoteTo(d, f[e]);
+    apply_vector(d, g, p);
+    for (int e = 0; e < 3; ++e) f[e] = hn::DemoteTo(df, p[e]);
+    hn::StoreInterleaved3(f[0], f[1], f[2], df, dst);
+  };
+  size_t i = 0;
+  for (; i + lanes <= n; i += lanes) run(in + 3 * i, out + 3 * i);
+  if (i == n) return;
+  HWY_ALIGN float tail[3 * hn::MaxLanes(d)] = {};
+  std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(float));
+  run(tail, tail);
+  std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(float));
+}
+
+void Jacobian(const GlobalParams& g, const double* in, double* jacobians, size_t n) {
+  const D d;
+  const size_t lanes = hn::Lanes(d);
+  V p[3], j[9];
+  HWY_ALIGN double lane_values[9][hn::MaxLanes(d)];
+  HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
+  for (size_t i = 0; i < n; i += lanes) {
+    const size_t count = std::min(lanes, n - i);
+    if (count == lanes) {
+      hn::LoadInterleaved3(d, in + 3 * i, p[0], p[1], p[2]);
+    } else {
+      std::memcpy(tail, in + 3 * i, 3 * count * sizeof(double));
+      hn::LoadInterleaved3(d, tail, p[0], p[1], p[2]);
+    }
+    jacobian_vector(d, g, p, j);
+    // Mat3 is column-major: lane l's 9 entries are contiguous, j[e] holds entry e of each lane.
+    for (int e = 0; e < 9; ++e) hn::Store(j[e], d, lane_values[e]);
+    for (size_t l = 0; l < count; ++l)
+      for (int e = 0; e < 9; ++e) jacobians[9 * (i + l) + e] = lane_values[e][l];
+  }
+}
+
+// Highway's own name for the instruction set this copy was compiled for.
+int64_t CompiledTarget() { return HWY_TARGET; }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace warpkit::simd
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace warpkit::simd {
+HWY_EXPORT(ApplyDouble);
+HWY_EXPORT(ApplyFloat);
+HWY_EXPORT(Jacobian);
+HWY_EXPORT(CompiledTarget);
+
+namespace {
+std::atomic<bool> scalar_selected{false};
+// Blocks a multiple of every target's lane count, so the lane grouping is the same for any split.
+constexpr std::size_t kBlock = 4096;
+
+template <class F>
+void in_blocks(std::size_t n, F&& f) {
+  const std::ptrdiff_t blocks = static_cast<std::ptrdiff_t>((n + kBlock - 1) / kBlock);
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    const std::size_t start = static_cast<std::size_t>(b) * kBlock;
+    f(start, std::min(kBlock, n - start));
+  }
+}
+}  // namespace
+
+bool vector_path() { return !scalar_selected.load(std::memory_order_relaxed); }
+
+void apply(const GlobalParams& g, const double* in, double* out, std::size_t n) {
+  in_blocks(n, [&](std::size_t s, std::size_t c) { HWY_DYNAMIC_DISPATCH(ApplyDouble)(g, in + 3 * s, out + 3 * s, c); });
+}
+void apply(const GlobalParams& g, const float* in, float* out, std::size_t n) {
+  in_blocks(n, [&](std::size_t s, std::size_t c) { HWY_DYNAMIC_DISPATCH(ApplyFloat)(g, in + 3 * s, out + 3 * s, c); });
+}
+void jacobian(const GlobalParams& g, const double* in, double* jacobians, std::size_t n) {
+  in_blocks(n, [&](std::size_t s, std::size_t c) { HWY_DYNAMIC_DISPATCH(Jacobian)(g, in + 3 * s, jacobians + 9 * s, c); });
+}
+}  // namespace warpkit::simd
+
+namespace warpkit {
+namespace {
+std::string target_name(int64_t target) { return target == HWY_EMU128 ? "SSE2" : hwy::TargetName(target); }
+}  // namespace
+
+std::vector<std::string> simd_targets() {
+  std::vector<std::string> names;
+  for (int64_t t : hwy::SupportedAndGeneratedTargets()) names.push_back(target_name(t));
+  names.push_back("scalar");
+  return names;
+}
+
+std::string simd_target() {
+  if (simd::scalar_selected.load()) return "scalar";
+  return target_name(HWY_DYNAMIC_DISPATCH(simd::CompiledTarget)());
+}
+
+void set_simd_target(const std::string& name) {
+  if (name.empty() || name == "scalar") {
+    hwy::SetSupportedTargetsForTest(0);
+    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+    simd::scalar_selected = name == "scalar";
+    return;
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  for (int64_t t : hwy::SupportedAndGeneratedTargets()) {
+    if (target_name(t) != name) continue;
+    hwy::SetSupportedTargetsForTest(t);
+    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+    simd::scalar_selected = false;
+    return;
+  }
+  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+  throw std::invalid_argument("set_simd_target: '" + name + "' is not one of this CPU's targets");
+}
+}  // namespace warpkit
+#endif  // HWY_ONCE
+
+#else  // !WARPKIT_HAVE_SIMD: the scalar loops only
+
+namespace warpkit::simd {
+bool vector_path() { return false; }
+void apply(const GlobalParams&, const double*, double*, std::size_t) {
+  throw std::logic_error("warpkit built without its SIMD library");
+}
+void apply(const GlobalParams&, const float*, float*, std::size_t) {
+  throw std::logic_error("warpkit built without its SIMD library");
+}
+void jacobian(const GlobalParams&, const double*, double*, std::size_t) {
+  throw std::logic_error("warpkit built without its SIMD library");
+}
+}  // namespace warpkit::simd
+
+namespace warpkit {
+std::vector<std::string> simd_targets() { return {"scalar"}; }
+std::string simd_target() { return "scalar"; }
+void set_simd_target(const std::string& name) {
+  if (!name.empty() && name != "scalar")
+    throw std::invalid_argument("set_simd_target: '" + name + "' is not one of this build's targets (scalar only)");
+}
+}  // namespace warpkit
+
+#endif  // WARPKIT_HAVE_SIMD
