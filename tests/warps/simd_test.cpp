@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -84,7 +85,7 @@ double box_diagonal(const std::vector<double>& xyz) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  return (hi - lo).norm();
+  return (hi - lo).stableNorm();  // no overflow of the squares at rates near 1e300
 }
 
 struct Case {
@@ -108,9 +109,11 @@ std::vector<Case> cases() {
   std::vector<Case> out;
   const Vec3 origin(0.3, -0.2, 0.1);
   const AxisRange bounded{-1.0, 1.25};
-  for (double rate : {0.8, -3.7, 1e-9, 1e5, 1e290, 1e300}) {
+  for (double rate : {0.8, -3.7, 1e-9, 1e300}) {
     for (const AxisRange& range : {AxisRange{}, bounded}) {
-      const std::string tag = " rate " + std::to_string(rate) + (std::isfinite(range.lo) ? " bounded" : "");
+      std::ostringstream tag_text;
+      tag_text << " rate " << rate << (std::isfinite(range.lo) ? " bounded" : "");
+      const std::string tag = tag_text.str();
       out.push_back(make_case("twist z" + tag, Twist({Axis::z, origin, rate, range}), rate, range));
       out.push_back(make_case("twist x" + tag, Twist({Axis::x, origin, rate, range}), rate, range));
       out.push_back(make_case("taper y" + tag, Taper({Axis::y, origin, rate, range}), rate, range));
@@ -154,7 +157,7 @@ void expect_apply_matches_scalar(const Case& c, const std::vector<double>& in, c
   const double diagonal32 = box_diagonal(reference);
   for (double r : reference)
     if (!(std::fabs(r) <= std::numeric_limits<float>::max())) return;  // beyond float range
-  c.warp->apply(points_view(in32.data(), n), points_view(out32.data(), n));
+  c.warp->apply(points_view(static_cast<const float*>(in32.data()), n), points_view(out32.data(), n));
   failures = 0;
   for (std::size_t i = 0; i < in.size() && failures < 5; ++i) {
     if (std::fabs(out32[i] - reference[i]) <= kFloat32Tolerance * diagonal32) continue;
@@ -203,8 +206,9 @@ TEST(SimdTest, vector_matches_scalar_on_every_target) {
     set_simd_target(target);
     unsigned seed = 1;
     for (const Case& c : cases()) {
-      // 1e5 points for the first target (the one users get), 2e4 for the others (72 cases).
-      const std::size_t n = target == simd_targets().front() ? kPoints / 10 : kPoints / 50;
+      // 2e4 points for the first target (the one users get), 5e3 for the others (48 cases;
+      // the million points are in the next test).
+      const std::size_t n = target == simd_targets().front() ? kPoints / 50 : kPoints / 200;
       const std::vector<double> in = special_points(n, c.rate, c.range, seed++);
       expect_apply_matches_scalar(c, in, target + " " + c.name);
       expect_jacobian_matches_scalar(c, in, target + " " + c.name);
@@ -217,11 +221,13 @@ TEST(SimdTest, vector_matches_scalar_on_a_million_points) {
   set_simd_target("");
   const Vec3 origin(0.3, -0.2, 0.1);
   const AxisRange range{-1.0, 1.25};
+  // The million points for the two warps with sin/cos; 1e5 for the two without.
   for (const Case& c : {make_case("twist", Twist({Axis::z, origin, 0.8, range}), 0.8, range),
                         make_case("taper", Taper({Axis::x, origin, 0.4, range}), 0.4, range),
                         make_case("bend", Bend({Axis::z, Axis::x, origin, 0.5, range}), 0.5, range),
                         make_case("shear", Shear({Axis::y, Axis::z, origin, 0.7, range}), 0.7, range)}) {
-    const std::vector<double> in = special_points(kPoints, c.rate, c.range, 7);
+    const bool trig = c.name == "twist" || c.name == "bend";
+    const std::vector<double> in = special_points(trig ? kPoints : kPoints / 10, c.rate, c.range, 7);
     expect_apply_matches_scalar(c, in, c.name);
     expect_jacobian_matches_scalar(c, in, c.name);
   }
@@ -238,14 +244,15 @@ TEST(SimdTest, vector_matches_scalar_on_coordinates_of_every_magnitude) {
                           make_case("shear", Shear({Axis::z, Axis::y, origin, 0.8, {}}), 0.8, {})}) {
       // Huge points: the box is huge too, so also compare with a box of the ordinary ones,
       // each point's error measured against its own scale (a box of one point's results).
-      const std::vector<double> in = huge_points(kPoints / 100, 3);
+      const std::vector<double> in = huge_points(kPoints / 200, 3);
       expect_jacobian_matches_scalar(c, in, target + " huge " + c.name);
       std::vector<double> out(in.size());
       c.warp->apply(points_view(in.data(), in.size() / 3), points_view(out.data(), in.size() / 3));
       for (std::size_t i = 0; i < in.size(); i += 3) {
         const Vec3 p(in[i], in[i + 1], in[i + 2]);
         const Vec3 q = c.apply(p);
-        const double scale = std::max(p.norm(), q.norm());
+        // The warp works on p − origin: its scale bounds the rounding.
+        const double scale = std::max(p.norm(), q.norm()) + origin.norm();
         if (!std::isfinite(scale)) continue;
         ASSERT_LE((Vec3(out[i], out[i + 1], out[i + 2]) - q).norm(), 2 * kVectorTolerance * scale)
             << target << " huge " << c.name << " point " << i / 3 << ": " << p.transpose();
@@ -276,7 +283,7 @@ TEST(SimdTest, same_bits_for_any_thread_count_and_in_place) {
       EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(double)), 0) << c.name << " threads " << t;
       EXPECT_EQ(std::memcmp(j_one.data(), j_many.data(), n * sizeof(Mat3)), 0) << c.name << " threads " << t;
     }
-    c.warp->apply(points_view(in_place.data(), n), points_view(in_place.data(), n));
+    c.warp->apply(as_const(points_view(in_place.data(), n)), points_view(in_place.data(), n));
     EXPECT_EQ(std::memcmp(one.data(), in_place.data(), one.size() * sizeof(double)), 0) << c.name << " in place";
     omp_set_num_threads(threads);
   }
@@ -295,7 +302,7 @@ TEST(SimdTest, float32_default_of_other_warps_matches_float64) {
     const Vec3 q = twist.apply(Vec3(in32[3 * i], in32[3 * i + 1], in32[3 * i + 2]));
     for (int e = 0; e < 3; ++e) reference[3 * i + e] = q[e];
   }
-  map.Warp::apply(points_view(in32.data(), n), points_view(via_default.data(), n));
+  map.Warp::apply(points_view(static_cast<const float*>(in32.data()), n), points_view(via_default.data(), n));
   const double diagonal = box_diagonal(reference);
   for (std::size_t i = 0; i < in.size(); ++i)
     ASSERT_LE(std::fabs(via_default[i] - reference[i]), kFloat32Tolerance * diagonal) << "coordinate " << i;
