@@ -28,7 +28,7 @@ find_package(OpenMP)
 # 1-ulp sin/cos, both optional: without them (the WebAssembly build) the scalar loops run.
 option(WARPKIT_SIMD "Vectorise the global warps with Highway and SLEEF where both are found" ON)
 set(WARPKIT_HAVE_SIMD OFF)
-if(WARPKIT_SIMD)
+if(WARPKIT_SIMD AND NOT EMSCRIPTEN)  # host x86 libraries are no use to a wasm build
   find_package(hwy 1.0 CONFIG QUIET)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)

@@ -16,6 +16,7 @@ Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -54,8 +55,14 @@ def evaluation_ms(obj, modifier, angle):
     start = time.perf_counter()
     depsgraph.update()
     evaluated = obj.evaluated_get(depsgraph)
-    evaluated.data.vertices[0].co  # the evaluated mesh is complete
-    return 1000.0 * (time.perf_counter() - start)
+    probe = evaluated.data.vertices[len(evaluated.data.vertices) // 3].co.copy()
+    ms = 1000.0 * (time.perf_counter() - start)
+    # The modifier really ran: a vertex off the axis moved (or, disabled, stayed).
+    moved = (probe - obj.data.vertices[len(obj.data.vertices) // 3].co).length > 1e-6
+    if moved != modifier.show_viewport:
+        raise RuntimeError("SimpleDeform %s: the evaluated mesh %s" % (
+            modifier.deform_method, "did not move" if modifier.show_viewport else "moved while disabled"))
+    return ms
 
 
 def warpkit_ms(exe, rig, mesh, repeat, float32):
@@ -78,6 +85,8 @@ def main():
     for kind in ("twist", "bend"):
         rigs[kind] = os.path.join(work, kind + ".json")
         stage = {"type": kind, "axis": "z", "rate": angle / 2, "range": [-1, 1]}
+        if kind == "bend":
+            stage["toward"] = "x"  # SimpleDeform's bend about Z curves the object in the XZ plane
         with open(rigs[kind], "w") as f:
             json.dump({"deformers": [stage]}, f)
 
@@ -98,6 +107,7 @@ def main():
             samples["warpkit_%s_f64" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, False))
             samples["warpkit_%s_f32" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, True))
 
+    shutil.rmtree(work)
     med = {k: statistics.median(v) for k, v in samples.items()}
     result = {"vertices": vertices, "rounds": args.rounds, "blender": bpy.app.version_string,
               "median_ms": med, "samples_ms": samples}

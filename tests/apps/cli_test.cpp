@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "warpkit/warps/simd.h"
+
 namespace warpkit {
 namespace {
 
@@ -284,6 +286,31 @@ TEST(CliBenchTest, prints_the_documented_fields_and_their_relations) {
   EXPECT_NEAR(two["median_ms"].get<double>(),
               two["bind_ms"].get<double>() + two["deform_ms"].get<double>(),
               kRounding * two["median_ms"].get<double>());
+}
+
+// `warpkit bench --float32 [--simd T]`: the fields, the precision, the instruction set asked for
+// (or the best one the library reports), and bind_ms 0 with the median equal to deform_ms.
+TEST(CliBenchTest, float32_reports_its_precision_and_instruction_set) {
+  TempDir dir;
+  write_text(dir / "cube.obj", kCube);
+  write_text(dir / "twist.json", kTwistRig);
+  for (const std::string& simd : {std::string(), std::string("scalar"), simd_targets().front()}) {
+    const auto r = run_cli("bench " + q(dir / "twist.json") + " " + q(dir / "cube.obj") + " --repeat 3 --float32" +
+                           (simd.empty() ? "" : " --simd " + simd));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.out);
+    std::vector<std::string> keys;
+    for (const auto& item : j.items()) keys.push_back(item.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"vertices", "repeat", "precision", "simd", "bind_ms", "deform_ms",
+                                              "median_ms"}));
+    EXPECT_EQ(j["vertices"].get<int>(), 8);
+    EXPECT_EQ(j["precision"].get<std::string>(), "float32");
+    EXPECT_EQ(j["simd"].get<std::string>(), simd.empty() ? simd_targets().front() : simd);
+    EXPECT_EQ(j["bind_ms"].get<double>(), 0.0);
+    EXPECT_EQ(j["median_ms"].get<double>(), j["deform_ms"].get<double>());
+  }
+  const auto bad = run_cli("bench " + q(dir / "twist.json") + " " + q(dir / "cube.obj") + " --simd AVX9000");
+  EXPECT_NE(bad.exit_code, 0);
 }
 
 }  // namespace
