@@ -118,7 +118,7 @@ void BM_shear_apply_in_place(benchmark::State& state) {
   std::vector<double> p = points();
   const auto w = shear();
   for (auto _ : state) {
-    w.apply(warpkit::points_view(p.data(), kPoints), warpkit::points_view(p.data(), kPoints));
+    w.apply(warpkit::as_const(warpkit::points_view(p.data(), kPoints)), warpkit::points_view(p.data(), kPoints));
     benchmark::DoNotOptimize(p.data());
   }
   state.SetItemsProcessed(static_cast<long>(state.iterations() * kPoints));
