@@ -3,6 +3,8 @@
 // refinement checked by invariants independent of the refiner.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <algorithm>
 #include <set>
 #include <utility>
@@ -60,10 +62,15 @@ TEST(RealMeshTest, bent_elephant_vertices_are_the_warped_vertices) {
   ASSERT_EQ(bend.check_domain(points_view(original.positions.data(), original.vertex_count())).folded, 0u);
   deform_mesh(mesh, bend);
   const Mesh back = parse_mesh(serialize_mesh(mesh, MeshFormat::off), MeshFormat::off, "bent.off");
+  // The warp's batch apply (vectorised: within 1e-15 of the per-point formula, simd_test.cpp)
+  // of the original vertices, written and read back exactly.
+  std::vector<double> warped(original.positions.size());
+  bend.apply(points_view(original.positions.data(), original.vertex_count()),
+             points_view(warped.data(), original.vertex_count()));
   for (std::size_t i = 0; i < original.vertex_count(); ++i) {
-    const Vec3 p(original.positions[3 * i], original.positions[3 * i + 1], original.positions[3 * i + 2]);
     const Vec3 q(back.positions[3 * i], back.positions[3 * i + 1], back.positions[3 * i + 2]);
-    EXPECT_EQ(q, bend.map().apply(p)) << "vertex " << i;  // shortest round-trip digits: exact
+    EXPECT_EQ(q, Vec3(warped[3 * i], warped[3 * i + 1], warped[3 * i + 2]))
+        << "vertex " << i;  // shortest round-trip digits: exact
   }
 }
 
