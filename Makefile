@@ -26,7 +26,6 @@ python: deps
 # Benchmarks (docs/performance.md): Google Benchmark suites, then `warpkit bench` on the
 # million-vertex sphere and 8-wire rig written by the wires benchmark.
 bench: build
-	$(BUILD_RELEASE)/bench/warpkit_warps_bench
 	$(BUILD_RELEASE)/bench/warpkit_io_bench
 	$(BUILD_RELEASE)/bench/warpkit_wires_bench
 	mkdir -p build/bench-inputs
@@ -39,6 +38,11 @@ bench: build
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_plain_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_rmf_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	# Global warps (issue 11 targets 1, 2): warps bench + float32 + Blender SimpleDeform, into build/bench/results.json
+	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7 --float32
+	if command -v blender >/dev/null; then blender -b --factory-startup -noaudio --python-exit-code 1 \
+	  -P bench/blender_simpledeform.py -- --warpkit $(BUILD_RELEASE)/apps/warpkit/warpkit --out build/bench/blender.json; fi
+	python3 bench/global_warps_results.py $(BUILD_RELEASE)
 
 # The Blender add-on with the compiled module, installable from Blender's Preferences
 # (docs/blender.md): build/release/warpkit_blender.zip.
