@@ -207,7 +207,13 @@ TEST(PathTest, jacobians_match_richardson_differences) {
               near_key |= std::fabs(t - key.t) < 3e-3 * c.options.stretch / path.length();
         if (near_key) continue;
       }
-      const Mat3 j = path.jacobian(q), fd = richardson(path, q, 2e-4);
+      // Fit mode stretches the axis range over the whole curve (dσ/dx = L / range width): the
+      // step is scaled so that it is 2e-4 along the curve too, as in the other modes (a step of
+      // 2e-4 in x would straddle the cubic's knots with a 7× larger step along it).
+      const double step = c.options.mode == PathMode::fit
+                              ? 2e-4 * (c.options.range->hi - c.options.range->lo) / path.length()
+                              : 2e-4;
+      const Mat3 j = path.jacobian(q), fd = richardson(path, q, step);
       ASSERT_LT((j - fd).norm(), kJacobian * j.norm()) << c.name << ", at " << q.transpose() << "\n"
                                                        << j << "\n"
                                                        << fd;
