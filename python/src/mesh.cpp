@@ -6,6 +6,7 @@
 #include "rig_handle.h"
 #include "support.h"
 #include "warpkit/io/mesh_io.h"
+#include "warpkit/io/weights.h"
 #include "warpkit/mesh/domain_check.h"
 #include "warpkit/mesh/mesh.h"
 #include "warpkit/mesh/refine.h"
@@ -23,7 +24,7 @@ MeshFormat format_arg(const std::string& name) {
                         "\"");
 }
 
-/// As `warpkit deform`: bind once, check the rig's domain on the vertices (an invalid stage is
+/// As `warpkit deform`: read the rig's per-vertex weights, bind once, check the rig's domain on the vertices (an invalid stage is
 /// an InputError naming the rig and the stage, a folding one a Python warning), deform.
 void deform(Mesh& mesh, const RigHandle& handle, const py::object& progress) {
   const Rig rig = handle.rig;
@@ -31,9 +32,11 @@ void deform(Mesh& mesh, const RigHandle& handle, const py::object& progress) {
   std::vector<DomainFinding> findings;
   RigBinding binding;
   run.call([&] {
+    // Per-vertex weights (a PLY vertex property or a weights file beside the rig), as the CLI.
+    const VertexWeights weights = read_vertex_weights(rig, mesh, handle.source_name);
     binding = bind(rig, points_view(static_cast<const double*>(mesh.positions.data()),
                                     mesh.vertex_count()),
-                   run.options());
+                   weights, run.options());
     findings = check_domain(rig, binding);
   });
   const PointSetName points{"vertices", "vertex", mesh.source_name};

@@ -29,13 +29,26 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
 DEFORMER_TYPES = {"twist", "taper", "bend", "shear", "lattice", "wires", "points", "surface", "path"}
 
 
+def has_track(value, field="") -> bool:
+    """True when a rig's JSON holds a track ({"keys": ...} where a number or point is read:
+    docs/animation.md); a `*_keys` field is keys along a curve, not a track."""
+    if isinstance(value, dict):
+        if "keys" in value and not field.endswith("_keys"):
+            return True
+        return any(has_track(v, k) for k, v in value.items())
+    if isinstance(value, list):
+        return any(has_track(v, field) for v in value)
+    return False
+
+
 def example_rigs():
-    """(name, rig JSON text) for every rig file of examples/ and bench/data/ and every rig (or
-    single deformer object, wrapped into a rig) in a ```json block of docs/*.md."""
+    """(name, rig JSON text) for every static rig file of examples/ and bench/data/ and every
+    static rig (or single deformer object, wrapped into a rig) in a ```json block of docs/*.md.
+    Animated rigs (with tracks) are read by read_animated_rig only, and tested in C++."""
     rigs = []
     for path in sorted([*ROOT.glob("examples/**/*.json"), *ROOT.glob("bench/data/*.json")]):
         text = path.read_text()
-        if '"deformers"' in text:
+        if '"deformers"' in text and not has_track(json.loads(text)):
             rigs.append((str(path.relative_to(ROOT)), text))
     for doc in sorted(ROOT.glob("docs/*.md")):
         blocks = re.findall(r"```json\n(.*?)```", doc.read_text(), re.S)
@@ -44,6 +57,8 @@ def example_rigs():
                 value = json.loads(block)
             except ValueError:
                 continue  # a sketch with "..." in it
+            if has_track(value):
+                continue
             if isinstance(value, dict) and "deformers" in value:
                 rigs.append((f"{doc.name}[{k}]", block))
             elif isinstance(value, dict) and value.get("type") in DEFORMER_TYPES:
