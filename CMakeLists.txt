@@ -82,6 +82,11 @@ if(WARPKIT_HAVE_SIMD)
   target_compile_definitions(warpkit PRIVATE WARPKIT_HAVE_SIMD=1)
   target_include_directories(warpkit SYSTEM PRIVATE ${SLEEF_INCLUDE_DIRS})
   target_link_libraries(warpkit PRIVATE hwy::hwy ${SLEEF_LINK_LIBRARIES})
+  # No fused multiply-adds: GCC contracts a*b + c into one FMA in Highway's AVX2/AVX-512
+  # functions (C++ defaults to -ffp-contract=fast), which rounds once where the scalar loops (and
+  # the FMA-less WebAssembly build) round twice; taper and shear must give the scalar's bits.
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/warps/global_simd.cpp PROPERTIES
+    COMPILE_OPTIONS -ffp-contract=off)
 endif()
 target_compile_options(warpkit PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(warpkit PROPERTIES POSITION_INDEPENDENT_CODE ON)

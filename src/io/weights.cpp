@@ -29,6 +29,8 @@ const char* format_title(MeshFormat f) {
       return "an STL";
     case MeshFormat::off:
       return "an OFF";
+    case MeshFormat::gltf:
+      return "a glTF";
   }
   return "a";
 }

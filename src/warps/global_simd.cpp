@@ -190,7 +190,7 @@ HWY_INLINE void apply_vector(D d, const GlobalParams& g, V* p) {
     }
     case Kind::shear: {
       const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      p[g.b] = hn::MulAdd(k, clamp(qa, lo, hi), p[g.b]);
+      p[g.b] = hn::Add(p[g.b], hn::Mul(k, clamp(qa, lo, hi)));  // as the scalar p + k·clamp(a)
       return;
     }
   }
