@@ -39,7 +39,10 @@ endif()
 # 1-ulp sin/cos, both optional: without them (the WebAssembly build) the scalar loops run.
 option(WARPKIT_SIMD "Vectorise the global warps with Highway and SLEEF where both are found" ON)
 set(WARPKIT_HAVE_SIMD OFF)
-if(WARPKIT_SIMD AND NOT EMSCRIPTEN)  # host x86 libraries are no use to a wasm build
+# GCC only for now: built by clang 14 (the sanitizer preset), the AVX-512 loops left twisted
+# points unmoved and raised a floating-point trap in the bend (seen 2026-12-15, not yet
+# understood), so clang builds run the scalar loops until that is found; docs/performance.md.
+if(WARPKIT_SIMD AND NOT EMSCRIPTEN AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   find_package(hwy 1.0 CONFIG QUIET)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
