@@ -459,9 +459,14 @@ struct LocalValues {
 LocalValues local_values(const GltfPart& part, const std::vector<double>& positions,
                          const std::vector<double>& normals, const std::vector<double>& tangents) {
   LocalValues out;
-  const Eigen::Matrix4d inverse = part.world.inverse();
   const Eigen::Matrix3d linear = part.world.topLeftCorner<3, 3>();
   const Eigen::Matrix3d linear_inverse = linear.inverse();
+  // A node's world matrix is affine (glTF: decomposable to TRS), so its inverse is
+  // [L⁻¹, −L⁻¹t; 0, 1] (and Eigen's vectorised 4×4 inverse raises a floating-point trap in
+  // clang builds).
+  Eigen::Matrix4d inverse = Eigen::Matrix4d::Identity();
+  inverse.topLeftCorner<3, 3>() = linear_inverse;
+  inverse.topRightCorner<3, 1>() = -linear_inverse * part.world.topRightCorner<3, 1>();
   for (std::size_t i = 0; i < part.count; ++i) {
     const std::size_t v = part.vertex(i);
     const Eigen::Vector4d w(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2], 1.0);
