@@ -10,10 +10,13 @@
 #include <filesystem>
 
 #include "support/cli.h"
+#include "support/gltf_checks.h"
 #include "warpkit/io/mesh_io.h"
 
 namespace warpkit {
 namespace {
+
+using test::accessor_floats;
 
 using test::q;
 using test::run_cli;
@@ -26,21 +29,6 @@ constexpr double kPlayed = 2 * 2 * 1.2e-7;
 std::string out_path(const TempDir& temp, const std::string& name) {
   const char* dir = std::getenv("WARPKIT_GLTF_OUT");
   return ((dir && *dir) ? std::filesystem::path(dir) : temp.path()) / name;
-}
-
-std::vector<float> floats(const tinygltf::Model& m, int index) {
-  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
-  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  const int width = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-  const int stride = a.ByteStride(v);
-  std::vector<float> out;
-  for (std::size_t i = 0; i < a.count; ++i)
-    for (int c = 0; c < width; ++c) {
-      float f;
-      std::memcpy(&f, m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset + i * stride + 4 * c, 4);
-      out.push_back(f);
-    }
-  return out;
 }
 
 tinygltf::Model load(const std::string& path, bool binary) {
@@ -87,10 +75,10 @@ void check_targets(const std::string& path, bool binary, const TempDir& dir,
   ASSERT_EQ(m.animations.size(), 1u);
   const tinygltf::AnimationSampler& s = m.animations[0].samplers.at(0);
   EXPECT_EQ(s.interpolation, "LINEAR");
-  const std::vector<float> times = floats(m, s.input), weights = floats(m, s.output);
+  const std::vector<float> times = accessor_floats(m, s.input), weights = accessor_floats(m, s.output);
   ASSERT_EQ(times.size(), target_frames.size());
   ASSERT_EQ(weights.size(), target_frames.size() * target_frames.size());
-  const std::vector<float> rest = floats(m, p.attributes.at("POSITION"));
+  const std::vector<float> rest = accessor_floats(m, p.attributes.at("POSITION"));
   // Which rest vertex each glTF vertex is: the glTF positions equal the OBJ's as floats.
   const Mesh obj = read_mesh((dir / "grid.obj").string());
   std::vector<std::size_t> vertex_of(rest.size() / 3);
@@ -105,7 +93,7 @@ void check_targets(const std::string& path, bool binary, const TempDir& dir,
       EXPECT_EQ(weights[k * target_frames.size() + j], j == k ? 1.0f : 0.0f);
     const std::string frame = (dir / ("frame_" + std::to_string(target_frames[k]) + ".obj")).string();
     const Mesh expected = read_mesh(frame);
-    const std::vector<float> delta = floats(m, p.targets[k].at("POSITION"));
+    const std::vector<float> delta = accessor_floats(m, p.targets[k].at("POSITION"));
     for (std::size_t i = 0; i < vertex_of.size(); ++i)
       for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(double(rest[3 * i + c]) + double(delta[3 * i + c]),

@@ -15,6 +15,7 @@
 
 #include "error_of.h"
 #include "support/cli.h"
+#include "support/gltf_checks.h"
 #include "warpkit/io/gltf.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
@@ -22,6 +23,8 @@
 
 namespace warpkit {
 namespace {
+
+using test::accessor_floats;
 
 using test::error_of;
 
@@ -183,22 +186,6 @@ tinygltf::Model load(const std::string& path) {
   return m;
 }
 
-/// The floats of accessor `index` (tightly packed or strided).
-std::vector<float> floats(const tinygltf::Model& m, int index) {
-  const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
-  const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  const int width = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-  const int stride = a.ByteStride(v);
-  std::vector<float> out;
-  for (std::size_t i = 0; i < a.count; ++i)
-    for (int c = 0; c < width; ++c) {
-      float f;
-      std::memcpy(&f, m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset + i * stride + 4 * c, 4);
-      out.push_back(f);
-    }
-  return out;
-}
-
 Eigen::Affine3d root_transform() {
   return Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()) *
          Eigen::Scaling(2.0);
@@ -295,8 +282,8 @@ TEST(GltfIoTest, deformed_positions_go_back_in_the_local_frame) {
   const std::string out = out_path("twist_out.glb");
   write_mesh(mesh, out);
   const tinygltf::Model m = load(out);
-  const std::vector<float> quad = floats(m, m.meshes[0].primitives[0].attributes.at("POSITION"));
-  const std::vector<float> tri = floats(m, m.meshes[1].primitives[0].attributes.at("POSITION"));
+  const std::vector<float> quad = accessor_floats(m, m.meshes[0].primitives[0].attributes.at("POSITION"));
+  const std::vector<float> tri = accessor_floats(m, m.meshes[1].primitives[0].attributes.at("POSITION"));
   const Eigen::Affine3d root = root_transform();
   const Eigen::Affine3d child = root * Eigen::Translation3d(0, 0, 1);
   for (std::size_t i = 0; i < 7; ++i) {
