@@ -264,7 +264,7 @@ TEST(GltfIoTest, read_then_written_unchanged_is_the_same_tree_and_accessor_data)
       const tinygltf::Model a = load(out_path(in_name)), b = load(out);
       ASSERT_EQ(a.accessors.size(), b.accessors.size());
       for (std::size_t i = 0; i < a.accessors.size(); ++i)
-        EXPECT_EQ(floats(a, static_cast<int>(i)).size(), floats(b, static_cast<int>(i)).size());
+        EXPECT_EQ(accessor_floats(a, static_cast<int>(i)).size(), accessor_floats(b, static_cast<int>(i)).size());
       // The untouched buffer byte for byte (positions included: nothing moved).
       EXPECT_TRUE(a.buffers[0].data == b.buffers[0].data) << out;
     }
