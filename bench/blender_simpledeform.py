@@ -6,9 +6,9 @@ Run headless (Debian's `blender`):
 
 Blender builds a UV sphere of about a million vertices and writes it as an OBJ, so both sides
 warp the same points. Each round times, in this order: Blender's depsgraph evaluation of the
-object with a twist modifier, then with a bend modifier, then with the modifier disabled (the
-evaluation's fixed cost, subtracted), each after a parameter change so the modifier really
-runs; then `warpkit bench` of the matching twist and bend rigs in float64 and float32 (one
+object with a twist modifier, then with a bend modifier, then with the modifier disabled, each
+after a parameter change so the modifier really runs, timing the depsgraph update
+(with minus without the modifier: Blender 3.4 exposes no per-modifier time); then `warpkit bench` of the matching twist and bend rigs in float64 and float32 (one
 process per figure, its own median of --repeat). Interleaving the rounds spreads a busy
 machine's noise over both sides. Prints and writes medians over the rounds and the ratios
 Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
@@ -32,7 +32,7 @@ def parse_args():
     p.add_argument("--warpkit", required=True, help="path of the warpkit executable")
     p.add_argument("--out", required=True, help="JSON file to write")
     p.add_argument("--segments", type=int, default=1000, help="UV sphere segments = rings (1000: ~1M vertices)")
-    p.add_argument("--rounds", type=int, default=7)
+    p.add_argument("--rounds", type=int, default=11)
     p.add_argument("--repeat", type=int, default=5, help="warpkit bench --repeat per round")
     return p.parse_args(argv)
 
@@ -50,8 +50,12 @@ def write_obj(obj, path):
 
 
 def evaluation_ms(obj, modifier, angle):
-    modifier.angle = angle  # a change, so the depsgraph re-evaluates the modifier
+    # evaluated_depsgraph_get() evaluates whatever is pending (a new method, the modifier
+    # switched on or off) outside the timing; the angle change then tags the object, so the
+    # timed update() re-runs the modifier stack (or, with the modifier disabled, only the fixed
+    # cost of evaluating the object: subtracted below).
     depsgraph = bpy.context.evaluated_depsgraph_get()
+    modifier.angle = angle
     start = time.perf_counter()
     depsgraph.update()
     evaluated = obj.evaluated_get(depsgraph)
@@ -97,12 +101,11 @@ def main():
     for r in range(args.rounds):
         jitter = 1e-4 * (r + 1)
         modifier.show_viewport = True
-        modifier.deform_method = "TWIST"
-        samples["blender_twist"].append(evaluation_ms(obj, modifier, angle + jitter))
-        modifier.deform_method = "BEND"
-        samples["blender_bend"].append(evaluation_ms(obj, modifier, angle - jitter))
+        for kind, method, value in (("twist", "TWIST", angle + jitter), ("bend", "BEND", angle - jitter)):
+            modifier.deform_method = method
+            samples["blender_" + kind].append(evaluation_ms(obj, modifier, value))
         modifier.show_viewport = False
-        samples["blender_none"].append(evaluation_ms(obj, modifier, angle))
+        samples["blender_none"].append(evaluation_ms(obj, modifier, angle + 2 * jitter))
         for kind in ("twist", "bend"):
             samples["warpkit_%s_f64" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, False))
             samples["warpkit_%s_f32" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, True))
@@ -111,9 +114,15 @@ def main():
     med = {k: statistics.median(v) for k, v in samples.items()}
     result = {"vertices": vertices, "rounds": args.rounds, "blender": bpy.app.version_string,
               "median_ms": med, "samples_ms": samples}
+    # Blender 3.4 has no per-modifier timing in Python (Modifier.execution_time came later): the
+    # modifier's cost is the depsgraph update with it minus the update without it.
     ratios = {}
     for kind in ("twist", "bend"):
         modifier_ms = med["blender_" + kind] - med["blender_none"]
+        if modifier_ms <= 0:
+            raise RuntimeError("SimpleDeform %s: the update with the modifier (%.3f ms) is not slower than "
+                               "without it (%.3f ms): the timing did not run the modifier" % (
+                                   kind, med["blender_" + kind], med["blender_none"]))
         result["blender_%s_modifier_ms" % kind] = modifier_ms
         for precision in ("f64", "f32"):
             ratios["blender_%s_over_warpkit_%s" % (kind, precision)] = modifier_ms / med["warpkit_%s_%s" % (kind, precision)]

@@ -22,7 +22,8 @@ def warps_bench(build):
     medians = {}
     for b in json.loads(out)["benchmarks"]:
         if b.get("aggregate_name") == "median":
-            medians[b["run_name"].removeprefix("BM_")] = b["real_time"]  # ms (Unit(kMillisecond))
+            # run_name "BM_twist_apply/repeats:5/real_time" → "twist_apply"
+            medians[b["run_name"].split("/")[0].removeprefix("BM_")] = b["real_time"]  # ms (Unit(kMillisecond))
     return medians
 
 

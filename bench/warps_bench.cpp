@@ -80,7 +80,9 @@ void scalar(benchmark::State& state, F&& f) {
 
 template <class W>
 void run_jacobian(benchmark::State& state, const W& warp) {
-  std::vector<warpkit::Mat3> out(kPoints);
+  // Zero-filled, so its pages are touched before the timing (Mat3's default constructor leaves
+  // the storage untouched, and a first touch inside the loop timed page faults, not the warp).
+  std::vector<warpkit::Mat3> out(kPoints, warpkit::Mat3::Zero());
   for (auto _ : state) {
     warp.jacobian(warpkit::points_view(points().data(), kPoints), out.data());
     benchmark::DoNotOptimize(out.data());
