@@ -43,9 +43,9 @@ std::optional<py::array_t<float>> contiguous_float32(const py::handle& obj, bool
   return py::reinterpret_borrow<py::array_t<float>>(obj);
 }
 
-/// float32 points through a pure-map rig, block by block without the GIL: each block widened
-/// to float64, applied in place (the same per-point Rig::apply as the float64 path, so the
-/// same numbers), rounded into `result`. Saves the whole-array conversions of the general path.
+/// float32 points through a pure-map rig, block by block without the GIL, each block through
+/// Rig's float32 apply (a single global warp reads and writes the floats itself, vectorised;
+/// other rigs widen each block to float64 once). No whole-array conversion copies.
 /// Returns None when the arguments are not plain C-contiguous float32 arrays.
 py::object apply_float32_blocks(const Rig& rig, const py::handle& points, const py::object& out,
                                 PythonRun& run) {
@@ -66,14 +66,10 @@ py::object apply_float32_blocks(const Rig& rig, const py::handle& points, const 
   const float* src = in->data();
   float* dst = result.mutable_data();
   run.call([&] {
-    constexpr std::size_t kBlock = 1 << 16;  // points per block: 1.5 MiB of doubles
-    PointMatrix buffer(static_cast<Eigen::Index>(std::min(n, kBlock)), 3);
+    constexpr std::size_t kBlock = 1 << 18;  // points per block: 3 MiB of floats
     for (std::size_t b0 = 0; b0 < n; b0 += kBlock) {
       const std::size_t m = std::min(kBlock, n - b0);
-      double* d = buffer.data();
-      for (std::size_t k = 0; k < 3 * m; ++k) d[k] = src[3 * b0 + k];
-      rig.apply(points_view(static_cast<const double*>(d), m), points_view(d, m));
-      for (std::size_t k = 0; k < 3 * m; ++k) dst[3 * b0 + k] = static_cast<float>(d[k]);
+      rig.apply(points_view(src + 3 * b0, m), points_view(dst + 3 * b0, m));
     }
   });
   return std::move(result);
