@@ -39,10 +39,7 @@ endif()
 # 1-ulp sin/cos, both optional: without them (the WebAssembly build) the scalar loops run.
 option(WARPKIT_SIMD "Vectorise the global warps with Highway and SLEEF where both are found" ON)
 set(WARPKIT_HAVE_SIMD OFF)
-# GCC only for now: built by clang 14 (the sanitizer preset), the AVX-512 loops left twisted
-# points unmoved and raised a floating-point trap in the bend (seen 2026-12-15, not yet
-# understood), so clang builds run the scalar loops until that is found; docs/performance.md.
-if(WARPKIT_SIMD AND NOT EMSCRIPTEN AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(WARPKIT_SIMD AND NOT EMSCRIPTEN)
   find_package(hwy 1.0 CONFIG QUIET)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
@@ -88,8 +85,23 @@ if(WARPKIT_HAVE_SIMD)
   # No fused multiply-adds: GCC contracts a*b + c into one FMA in Highway's AVX2/AVX-512
   # functions (C++ defaults to -ffp-contract=fast), which rounds once where the scalar loops (and
   # the FMA-less WebAssembly build) round twice; taper and shear must give the scalar's bits.
+  # And no new floating-point exceptions: the loops guard 0/0 by choosing the divisor lane by
+  # lane (sinc), which clang, assuming no traps, folded back into a plain division (0/0 in the
+  # discarded lanes trapped under the tests' feenableexcept); GCC's default -ftrapping-math keeps it.
+  set(WARPKIT_SIMD_FP_OPTIONS -ffp-contract=off)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    list(APPEND WARPKIT_SIMD_FP_OPTIONS -ffp-exception-behavior=maytrap)
+  endif()
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/warps/global_simd.cpp PROPERTIES
-    COMPILE_OPTIONS -ffp-contract=off)
+    COMPILE_OPTIONS "${WARPKIT_SIMD_FP_OPTIONS}")
+  # SLEEF's AVX2 and AVX-512 sincos, each in a file of its own instruction set (src/warps/
+  # sleef_wide.h says why); called only by the matching run-time target.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/warps/sleef_avx2.cpp PROPERTIES
+      COMPILE_OPTIONS "-mavx2;-mfma")
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/warps/sleef_avx512.cpp PROPERTIES
+      COMPILE_OPTIONS "-mavx512f")
+  endif()
 endif()
 target_compile_options(warpkit PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(warpkit PROPERTIES POSITION_INDEPENDENT_CODE ON)

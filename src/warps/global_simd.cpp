@@ -27,35 +27,17 @@
 #include <immintrin.h>
 #endif
 
-// SLEEF's declarations of its AVX and AVX-512 entry points are guarded by __AVX__ /
-// __AVX512F__, which Highway's per-function target attributes do not define; these are the
-// same C declarations with the same struct layout (two vectors), visible to the targets that
-// call them.
-#ifndef WARPKIT_SLEEF_WIDE_DECLARED
-#define WARPKIT_SLEEF_WIDE_DECLARED
-#include <sleef.h>
-#if HWY_ARCH_X86
-extern "C" {
-struct WarpkitSleefPair256 {
-  __m256d x, y;
-};
-struct WarpkitSleefPair512 {
-  __m512d x, y;
-};
-}
-#endif
+#ifndef WARPKIT_SLEEF_DECLARED
+#define WARPKIT_SLEEF_DECLARED
+#include <sleef.h>  // the SSE2/SSE4 and scalar entry points; AVX2/AVX-512 through sleef_wide.h
+
+#include "sleef_wide.h"
 #endif
 
 HWY_BEFORE_NAMESPACE();
 namespace warpkit::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)
-extern "C" WarpkitSleefPair512 Sleef_sincosd8_u10avx512f(__m512d);
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_AVX2
-extern "C" WarpkitSleefPair256 Sleef_sincosd4_u10avx2(__m256d);
-#endif
 
 using D = hn::ScalableTag<double>;
 using V = hn::Vec<D>;
@@ -71,14 +53,17 @@ HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
   // Invalid lanes go to SLEEF as 0 (no floating-point exception from inf or NaN) and are
   // replaced below.
   const V t_safe = all_valid ? t : hn::IfThenElseZero(valid, t);
-#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL)
-  const WarpkitSleefPair512 r = Sleef_sincosd8_u10avx512f(t_safe.raw);
-  sn = V{r.x};
-  cs = V{r.y};
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_AVX2
-  const WarpkitSleefPair256 r = Sleef_sincosd4_u10avx2(t_safe.raw);
-  sn = V{r.x};
-  cs = V{r.y};
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
+  // Through the pointer wrappers of sleef_wide.h (why: there).
+  HWY_ALIGN double t_lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
+  hn::Store(t_safe, d, t_lanes);
+#if HWY_TARGET == HWY_AVX2
+  sincos_avx2(t_lanes, s_lanes, c_lanes);
+#else
+  sincos_avx512(t_lanes, s_lanes, c_lanes);
+#endif
+  sn = hn::Load(d, s_lanes);
+  cs = hn::Load(d, c_lanes);
 #elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSE4
   const Sleef___m128d_2 r = Sleef_sincosd2_u10sse4(t_safe.raw);
   sn = V{r.x};
