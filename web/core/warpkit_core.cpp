@@ -228,20 +228,23 @@ class Scene {
   std::string source_name() const { return mesh_.source_name; }
 
  private:
-  /// Deforms through the binding with `rig`; commits the result only when it succeeds.
+  /// Deforms through the binding with `rig` into a scratch buffer; the positions are committed
+  /// only when it succeeds. The binding is updated in place, not copied (a copy of a 100k-vertex,
+  /// 4-wire binding cost twice the deform itself): deform() replaces a stage's binding whole when
+  /// it rebinds, and checks every stage's fingerprint and input before reusing one, so after a
+  /// failure the binding is still valid for the old rig (a stage rebound meanwhile is rebound
+  /// back on the next deform).
   void redeform(const Rig& rig) {
-    RigBinding binding = binding_;
-    std::vector<double> deformed(mesh_.positions.size());
-    if (!deformed.empty())
-      deform(rig, binding, points_view(deformed.data(), mesh_.vertex_count()));
-    binding_ = std::move(binding);
-    deformed_ = std::move(deformed);
+    scratch_.resize(mesh_.positions.size());
+    if (!scratch_.empty()) deform(rig, binding_, points_view(scratch_.data(), mesh_.vertex_count()));
+    deformed_.swap(scratch_);
   }
 
   Mesh mesh_;
   Rig rig_;
   RigBinding binding_ = bind(Rig(), points_view(static_cast<const double*>(nullptr), 0));
   std::vector<double> deformed_;
+  std::vector<double> scratch_;  ///< redeform's output until it succeeds
   std::vector<std::uint32_t> triangles_;
   std::vector<float> influence_;
   std::string bytes_;

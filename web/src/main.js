@@ -171,8 +171,9 @@ function frameView() {
   orbit.update();
 }
 
-// Takes a result of the core (rig text, positions, controls, influence) into the view.
-function takeState(r) {
+// Takes a result of the core (rig text, positions, controls, influence) into the view; the
+// stack and properties panels too unless `panels` is false or a drag is under way.
+function takeState(r, panels = true) {
   if (r.mesh) setMesh(r.mesh);
   if (r.rig !== undefined) {
     state.rigText = r.rig;
@@ -185,7 +186,7 @@ function takeState(r) {
   uploadPositions();
   applyHeat();
   drawOverlay();
-  if (!drag) {
+  if (panels && !drag) {
     buildStack();
     buildProps();
   }
@@ -347,12 +348,18 @@ async function pump() {
 }
 // Shows one drag frame's result: the upload (positions into the GPU buffer, overlay, one frame
 // drawn) is timed here, the deform (set_parameter + deform through the binding) in the worker.
+// A move outside a drag (moveControlPoint) then refreshes the panels, after the timing: a drag
+// frame does not rebuild them (endDrag does, once).
 function frame(r) {
   const t0 = performance.now();
-  takeState(r);
+  takeState(r, false);
   render();
   frames.push({ deform_ms: r.deform_ms, upload_ms: performance.now() - t0 });
   if (frames.length > kFramesKept) frames.shift();
+  if (!drag) {
+    buildStack();
+    buildProps();
+  }
 }
 function endDrag() {
   const d = drag;
