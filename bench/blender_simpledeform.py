@@ -32,7 +32,7 @@ def parse_args():
     p.add_argument("--warpkit", required=True, help="path of the warpkit executable")
     p.add_argument("--out", required=True, help="JSON file to write")
     p.add_argument("--segments", type=int, default=1000, help="UV sphere segments = rings (1000: ~1M vertices)")
-    p.add_argument("--rounds", type=int, default=11)
+    p.add_argument("--rounds", type=int, default=7)
     p.add_argument("--repeat", type=int, default=5, help="warpkit bench --repeat per round")
     return p.parse_args(argv)
 
