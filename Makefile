@@ -30,16 +30,10 @@ bench: build
 	$(BUILD_RELEASE)/bench/warpkit_wires_bench
 	mkdir -p build/bench-inputs
 	$(BUILD_RELEASE)/bench/warpkit_wires_bench --write=build/bench-inputs --benchmark_filter=none
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/lattice_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_masked_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
-	# issue 10 §1: one wire plain, with twist keys, with twist keys and frame rmf, beside the twist above
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_plain_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/wire_rmf_1m.json build/bench-inputs/sphere_1m.obj --repeat 7
+	# warpkit bench of every 1M-vertex rig (1 and 2 threads) and warpkit animate's frames/s, in rounds
+	test -f out/wire_pull.json || $(BUILD_RELEASE)/apps/warpkit/warpkit -q demo out
+	python3 bench/cli_results.py $(BUILD_RELEASE)
 	# Global warps (issue 11 targets 1, 2): warps bench + float32 + Blender SimpleDeform, into build/bench/results.json
-	$(BUILD_RELEASE)/apps/warpkit/warpkit bench bench/data/twist_1m.json build/bench-inputs/sphere_1m.obj --repeat 7 --float32
 	if command -v blender >/dev/null; then blender -b --factory-startup -noaudio --python-exit-code 1 \
 	  -P bench/blender_simpledeform.py -- --warpkit $(BUILD_RELEASE)/apps/warpkit/warpkit --out build/bench/blender.json; fi
 	python3 bench/global_warps_results.py $(BUILD_RELEASE)
