@@ -88,17 +88,6 @@ void run_frames(MeshAnimator& animator, std::size_t count, unsigned jobs, const 
   if (error) std::rethrow_exception(error);
 }
 
-/// check_rig_domain of one frame, the frame named in the message.
-void check_frame_domain(const Rig& rig, MeshAnimator& animator, long long frame,
-                        const std::string& rig_path, const GlobalOptions& global) {
-  try {
-    check_rig_domain(rig, animator.rest(), rig_path, global, &animator.binding());
-  } catch (const InputError& e) {
-    throw InputError::at_path(e.file(), e.location(),
-                              e.message() + " (at frame " + std::to_string(frame) + ")");
-  }
-}
-
 }  // namespace
 
 void add_animate_command(CLI::App& app, const GlobalOptions& global) {
@@ -131,12 +120,11 @@ void add_animate_command(CLI::App& app, const GlobalOptions& global) {
                                 ".glb or .gltf");
     if (pattern && cmd->count("--sample-every") > 0)
       throw CLI::ValidationError("--sample-every", "is for glTF output (OUT ending in .glb or .gltf)");
-    std::vector<std::string> paths;
     if (pattern)
       for (long long f : frames) {
-        paths.push_back(frame_path(args->output, f));
-        format_from_path(paths.back());  // an unknown extension fails before any work
-        refuse_to_overwrite_inputs(paths.back(), {args->input, args->rig});
+        const std::string path = frame_path(args->output, f);
+        format_from_path(path);  // an unknown extension fails before any work
+        refuse_to_overwrite_inputs(path, {args->input, args->rig});
       }
     else
       refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
@@ -148,12 +136,11 @@ void add_animate_command(CLI::App& app, const GlobalOptions& global) {
     const RunOptions run = run_options(&printer);
     MeshAnimator animator(rig, std::move(mesh), range.time(frames.front()), run);
 
+    const FrameWarning warning = [&](const std::string& message) { warn(global, message); };
     if (pattern) {
       run_frames(animator, frames.size(), args->jobs, run,
                  [&](MeshAnimator& a, std::size_t i, const RunOptions& frame_run) {
-                   const Rig at = a.rig_at(range.time(frames[i]));
-                   check_frame_domain(at, a, frames[i], args->rig, global);
-                   write_mesh(a.deform(at, frame_run), paths[i], frame_run);
+                   a.write_frame(frames[i], range, args->output, warning, frame_run);
                  });
       printer.clear();
       return;
@@ -168,7 +155,7 @@ void add_animate_command(CLI::App& app, const GlobalOptions& global) {
                [&](MeshAnimator& a, std::size_t k, const RunOptions& frame_run) {
                  const long long frame = frames[targets[k]];
                  const Rig at = a.rig_at(range.time(frame));
-                 check_frame_domain(at, a, frame, args->rig, global);
+                 a.check_frame(at, frame, warning);
                  Mesh deformed = a.deform(at, frame_run);
                  morphs[k] = {range.time(frame), std::move(deformed.positions),
                               std::move(deformed.normals)};

@@ -7,6 +7,7 @@ PYBIND11_MODULE(_warpkit, m) {
   warpkit::python::register_errors(m);
   warpkit::python::init_rig(m);
   warpkit::python::init_mesh(m);
+  warpkit::python::init_animation(m);
 #ifdef WARPKIT_PYTHON_RENDER
   warpkit::python::init_render(m);
 #endif

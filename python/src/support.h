@@ -93,6 +93,7 @@ void register_errors(py::module_& m);
 
 void init_rig(py::module_& m);
 void init_mesh(py::module_& m);
+void init_animation(py::module_& m);
 void init_render(py::module_& m);
 
 }  // namespace warpkit::python

@@ -10,6 +10,7 @@ from typing import Iterator, Union
 from ._errors import Cancelled, Error, InputError, LossError
 from ._stages import Stage
 from ._warpkit import Binding, Mesh, Rig, __version__, parse_mesh, read_mesh, read_rig, write_mesh
+from ._warpkit import AnimatedRig, MeshAnimator, frame_path, read_animated_rig
 
 try:  # built with the renderer (OSMesa)
     from ._warpkit import Scene, polygonize, read_scene, render  # noqa: F401
@@ -20,7 +21,9 @@ __all__ = [
     "Binding", "Cancelled", "Error", "InputError", "LossError", "Mesh", "Rig", "Stage",
     "Scene", "parse_mesh", "polygonize", "read_mesh", "read_rig", "read_scene", "render",
     "write_mesh", "__version__",
+    "AnimatedRig", "MeshAnimator", "frame_path", "read_animated_rig",
 ]
+# warpkit.dask (docs/scale-out.md) is imported on its own: `import warpkit.dask`.
 
 
 def _rig_getitem(self: Rig, key: Union[int, str]) -> Stage:

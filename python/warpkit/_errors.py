@@ -27,6 +27,10 @@ class InputError(ValueError):
         self.byte = byte
         self.reason = message if reason is None else reason
 
+    def __reduce__(self):
+        # Pickled with its attributes (a warpkit.dask worker's error reaches the client whole).
+        return (type(self), (str(self), self.file, self.line, self.path, self.byte, self.reason))
+
 
 class Error(RuntimeError):
     """A failed operation that is not about an input file."""

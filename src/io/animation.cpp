@@ -9,6 +9,8 @@
 #include "io/json_reader.h"
 #include "io/rig_json.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/io/mesh_io.h"
+#include "warpkit/mesh/domain_check.h"
 
 namespace warpkit {
 
@@ -194,6 +196,26 @@ Mesh MeshAnimator::deform(const Rig& rig, const RunOptions& run) {
   Mesh mesh = rest_;
   deform_mesh(mesh, rig, binding_, run);
   return mesh;
+}
+
+void MeshAnimator::check_frame(const Rig& rig, long long frame, const FrameWarning& warn) {
+  const PointSetName points{"vertices", "vertex", rest_.source_name};
+  for (const DomainFinding& f : check_domain(rig, binding_)) {
+    if (f.invalid)
+      throw InputError::at_path(rig_.source_name(), f.path(),
+                                describe(f, points) + " (at frame " + std::to_string(frame) + ")");
+    if (warn) warn(rig_.source_name() + ": " + f.path() + ": " + describe(f, points));
+  }
+}
+
+std::string MeshAnimator::write_frame(long long frame, const FrameRange& range,
+                                      const std::string& pattern, const FrameWarning& warn,
+                                      const RunOptions& run) {
+  const std::string path = frame_path(pattern, frame);
+  const Rig rig = rig_at(range.time(frame));
+  check_frame(rig, frame, warn);
+  write_mesh(deform(rig, run), path, run);
+  return path;
 }
 
 }  // namespace warpkit

@@ -12,6 +12,7 @@
 /// Deforming frame after frame binds once: MeshAnimator keeps one RigBinding and deform()
 /// (core/rig.h) rebinds a stage only when its bind fingerprint or its input changes.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -81,6 +82,9 @@ bool has_frame_pattern(const std::string& pattern);
 /// `frame_0007.obj`). \throw InputError naming the pattern unless it holds exactly one.
 std::string frame_path(const std::string& pattern, long long frame);
 
+/// Receives a frame's warning line (a stage folding the mesh), from the calling thread.
+using FrameWarning = std::function<void(const std::string& message)>;
+
 /// One mesh deformed by an animated rig frame after frame, bound once.
 class MeshAnimator {
  public:
@@ -97,6 +101,22 @@ class MeshAnimator {
   /// deform_mesh with a fresh bind gives them (deform_mesh through the one binding).
   /// \throw Cancelled through `run`.
   Mesh deform(const Rig& rig, const RunOptions& run = {});
+
+  /// A frame's domain check, as `warpkit deform`'s (mesh/domain_check.h) on the rest mesh
+  /// through the binding: each stage that folds the mesh passed to `warn` as the line the CLI
+  /// prints (`rig.json: deformers[0]: bend folds ... of mesh.obj (first: vertex 3)`).
+  /// \throw InputError at the rig file and `deformers[i]` for the first stage undefined on the
+  /// mesh, the message ending in `(at frame F)`.
+  void check_frame(const Rig& rig, long long frame, const FrameWarning& warn = {});
+
+  /// One file of a frame sequence exactly as `warpkit animate RIG IN PATTERN` writes it, the one
+  /// function both use: the rig at range.time(frame), check_frame, the rest mesh deformed
+  /// through the binding and written atomically (write_mesh, io/atomic_file.h) to
+  /// frame_path(pattern, frame) in the format of its extension. Returns that path.
+  /// \throw InputError from rig_at, check_frame (nothing is written), frame_path, write_mesh;
+  /// Cancelled through `run` (nothing is written).
+  std::string write_frame(long long frame, const FrameRange& range, const std::string& pattern,
+                          const FrameWarning& warn = {}, const RunOptions& run = {});
 
  private:
   AnimatedRig rig_;
