@@ -11,7 +11,10 @@
 
 #include "core/number_text.h"
 #include "error_of.h"
+#include "support/cli.h"
 #include "warpkit/core/keys.h"
+#include "warpkit/io/atomic_file.h"
+#include "warpkit/io/mesh_io.h"
 #include "warpkit/io/rig.h"
 #include "warpkit/mesh/primitives.h"
 
@@ -245,6 +248,47 @@ TEST(MeshAnimatorTest, each_frame_equals_a_fresh_bind_of_the_static_rig_and_rebi
       EXPECT_TRUE(same_geometry(frame, fresh)) << "t = " << t;
     }
   }
+}
+
+TEST(MeshAnimatorTest, write_frame_writes_a_fresh_deform_of_the_static_rig_at_frame_over_fps) {
+  // What `warpkit animate` and warpkit.dask write per frame, against its definition: the rig at
+  // frame / fps written out and read back, a fresh bind and deform_mesh, serialize_mesh.
+  const AnimatedRig rig = parse_animated_rig(rig_text(R"({"type": "twist", "axis": "z",
+        "rate": {"keys": [[0, 0], [1, 0.8]], "interp": "smooth"}},
+      {"type": "wires", "wires": [{"radius": 0.8,
+        "reference": {"type": "polyline", "points": [[-1.5, 0, 0], [1.5, 0, 0]]},
+        "deformed": {"type": "polyline", "points": [[-1.5, 0, 0],
+          {"keys": [[0, [1.5, 0, 0]], [1, [1.5, 0, 0.6]]]}]}}]})"),
+                                             "rig.json");
+  const test::TempDir dir;
+  const std::string pattern = (dir / "frame_%03d.obj").string();
+  const FrameRange range{0, 0, 1, 30};
+  MeshAnimator animator(rig, sphere_mesh(), 0.0);
+  for (long long frame : {0LL, 7LL, 30LL, 12LL}) {
+    const std::string path = animator.write_frame(frame, range, pattern);
+    EXPECT_EQ(path, frame_path(pattern, frame));
+    Mesh fresh = sphere_mesh();
+    deform_mesh(fresh, parse_rig(serialize_rig(rig.at(static_cast<double>(frame) / 30)), "s.json"));
+    EXPECT_EQ(read_file(path), serialize_mesh(fresh, MeshFormat::obj)) << "frame " << frame;
+  }
+  EXPECT_NE(read_file(frame_path(pattern, 0)), read_file(frame_path(pattern, 30)));
+}
+
+TEST(MeshAnimatorTest, write_frame_refuses_a_frame_where_a_stage_is_undefined_and_writes_nothing) {
+  // Taper scale 1 + k·z on the unit sphere: negative at z = −1 once k > 1, i.e. after t = 0.5.
+  const AnimatedRig rig = parse_animated_rig(
+      rig_text(R"({"type": "taper", "axis": "z", "rate": {"keys": [[0, 0], [1, 2]]}})"), "rig.json");
+  const test::TempDir dir;
+  const std::string pattern = (dir / "f_%d.obj").string();
+  MeshAnimator animator(rig, sphere_mesh(), 0.0);
+  const FrameRange range{0, 0, 1, 10};
+  animator.write_frame(4, range, pattern);
+  const std::string message = error_of([&] { animator.write_frame(8, range, pattern); });
+  EXPECT_EQ(message.rfind("rig.json: deformers[0]: taper scale 1 + k*a is negative", 0), 0u)
+      << message;
+  EXPECT_NE(message.find("(at frame 8)"), std::string::npos) << message;
+  EXPECT_TRUE(std::filesystem::exists(frame_path(pattern, 4)));
+  EXPECT_FALSE(std::filesystem::exists(frame_path(pattern, 8)));
 }
 
 }  // namespace
