@@ -28,6 +28,8 @@ packages=(
   python3-venv         # `pip install ./python` into a venv (docs/python.md)
   python3-setuptools   # the package's build backend (python/pyproject.toml)
   python3-wheel        # setuptools' wheel building for pip install
+  python3-dask         # warpkit.dask: dask arrays of points (deform_points) and the graph API (docs/scale-out.md)
+  python3-distributed  # warpkit.dask: frames on a dask.distributed cluster; its tests' LocalCluster
 )
 # npm for `npm ci` in web/ and tests/gltf/: Debian's package unless an npm is already there
 # (NodeSource's nodejs bundles one and conflicts with Debian's npm package).

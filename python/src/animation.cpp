@@ -6,6 +6,7 @@
 
 #include "rig_handle.h"
 #include "support.h"
+#include "warpkit/core/errors.h"
 #include "warpkit/io/animation.h"
 #include "warpkit/io/atomic_file.h"
 #include "warpkit/io/mesh_io.h"
@@ -126,7 +127,12 @@ workers); ``AnimatedRig.from_json(rig.to_json(), rig.source_name)`` is the same 
         std::string text;
         {
           py::gil_scoped_release release;
-          text = read_file(path);
+          try {
+            text = read_file(path);
+          } catch (const InputError&) {
+            read_animated_rig(path);  // throws the CLI's message for a file it cannot read
+            throw;
+          }
         }
         return parse_handle(std::move(text), path);
       },
@@ -168,13 +174,6 @@ one binding, written atomically (a complete file or none) to ``frame_path(patter
     a bad pattern or extension; a stage folding the mesh gives a RuntimeWarning, the line
     the CLI prints.
 :raises ValueError: ``fps`` not a finite number > 0.)doc")
-      .def_property_readonly(
-          "rebound_stages",
-          [](AnimatorHandle& self) {
-            std::lock_guard<std::mutex> lock(self.mutex);
-            return self.animator->binding().rebound;
-          },
-          "Indices of the stages bound or rebound by the last frame (or by the first bind).")
       .def_property_readonly(
           "rest",
           [](AnimatorHandle& self) { return std::make_shared<Mesh>(self.animator->rest()); },
