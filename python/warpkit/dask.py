@@ -9,6 +9,7 @@ from a file system every worker shares, and writes its frames there.
 Needs Debian's ``python3-dask`` and ``python3-distributed``; ``import warpkit`` itself does not.
 """
 
+import numbers
 import os
 import signal
 import time
@@ -105,7 +106,7 @@ def animate(rig: Union["_warpkit.AnimatedRig", "_warpkit.Rig"], mesh_path: str,
     text, source_name = _rig_text(rig)
     _warpkit.AnimatedRig.from_json(text, source_name)  # a bad rig fails here, not on a worker
     frame_list = _frame_list(frames)
-    if not (isinstance(fps, (int, float)) and np.isfinite(fps) and fps > 0):
+    if isinstance(fps, bool) or not (isinstance(fps, numbers.Real) and np.isfinite(fps) and fps > 0):
         raise ValueError(f"fps: must be a finite number > 0, got {fps!r}")
     if not frame_list:
         return []
