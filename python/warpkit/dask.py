@@ -112,13 +112,15 @@ def animate(rig: Union["_warpkit.AnimatedRig", "_warpkit.Rig"], mesh_path: str,
         return []
     mesh_path = os.path.abspath(mesh_path)
     out_pattern = os.path.abspath(out_pattern)
+    inputs = [p for p in (mesh_path, source_name) if os.path.exists(p)]
     for f in frame_list:  # as `warpkit animate` does before any work
         path = _warpkit.frame_path(out_pattern, f)
         _warpkit._check_frame_path(path)
-        if os.path.exists(path) and os.path.samefile(path, mesh_path):
-            raise InputError(
-                f"{path}: is also an input ({mesh_path}); warpkit never overwrites its inputs, "
-                "write to another file")
+        for source in inputs:
+            if os.path.exists(path) and os.path.samefile(path, source):
+                raise InputError(
+                    f"{path}: is also an input ({source}); warpkit never overwrites its inputs, "
+                    "write to another file", file=path)
     if partitions is None:
         partitions = _worker_count(client)
     if isinstance(partitions, bool) or not isinstance(partitions, int) or partitions < 1:

@@ -130,6 +130,9 @@ def test_bad_arguments_fail_before_any_task(cluster, rig_path, tmp_path):
         wdask.animate(ANIMATED_RIG, MESH, FRAMES, str(tmp_path / "f_%d.obj"), client)
     assert wdask.animate(rig, MESH, [], str(tmp_path / "f_%d.obj"), client) == []
     assert os.listdir(tmp_path) == []
+    (tmp_path / "in_1.obj").symlink_to(MESH)  # frame 1 would overwrite the mesh
+    with pytest.raises(warpkit.InputError, match="is also an input"):
+        wdask.animate(rig, MESH, FRAMES, str(tmp_path / "in_%d.obj"), client)
 
 
 GLOBAL_RIG = json.dumps({"deformers": [
