@@ -13,7 +13,11 @@ LocalCluster on 127.0.0.1 (worker processes, one thread each; Dask's nanny sets
 OMP_NUM_THREADS=1 in them, so one frame runs on one core); after a warm-up run of two frames
 (imports, first bind), the median of R runs of F frames is timed from the client, from submit
 to the last path returned. The CLI baseline runs with OMP_NUM_THREADS=1 too. Frames/s = F /
-median seconds. Run it on a quiet machine: on a shared one the numbers mean nothing.
+median seconds. Each worker count runs twice: with Dask's worker environment as it is (its nanny
+sets MALLOC_TRIM_THRESHOLD_=65536, which fixes glibc's mmap threshold at 128 KiB, so every
+frame's multi-megabyte buffers are mapped and unmapped again), and with
+MALLOC_MMAP_THRESHOLD_=268435456 added (docs/scale-out.md, "Throughput"). Run it on a quiet
+machine: on a shared one the numbers mean nothing.
 """
 
 import argparse
@@ -111,17 +115,19 @@ def main():
                                  args.repeat)
         result["cli_jobs1_frames_per_s"] = args.frames / seconds
 
-        for workers in (1, 2):
-            with distributed.LocalCluster(n_workers=workers, processes=True, host="127.0.0.1",
-                                          threads_per_worker=1, dashboard_address=None,
-                                          silence_logs=logging.ERROR) as cluster, \
-                    distributed.Client(cluster) as client:
-                client.wait_for_workers(workers, timeout=120)
-                warpkit.dask.animate(rig, str(mesh), [1, 2], pattern, client, partitions=workers)
-                seconds = median_seconds(
-                    lambda: warpkit.dask.animate(rig, str(mesh), frames, pattern, client),
-                    args.repeat)
-            result[f"dask_{workers}_workers_frames_per_s"] = args.frames / seconds
+        for malloc, env in [("", {}), ("_mmap_threshold_256m", {"MALLOC_MMAP_THRESHOLD_": "268435456"})]:
+            for workers in (1, 2):
+                with distributed.LocalCluster(n_workers=workers, processes=True, host="127.0.0.1",
+                                              threads_per_worker=1, dashboard_address=None,
+                                              silence_logs=logging.ERROR, env=env) as cluster, \
+                        distributed.Client(cluster) as client:
+                    client.wait_for_workers(workers, timeout=120)
+                    warpkit.dask.animate(rig, str(mesh), [1, 2], pattern, client,
+                                         partitions=workers)
+                    seconds = median_seconds(
+                        lambda: warpkit.dask.animate(rig, str(mesh), frames, pattern, client),
+                        args.repeat)
+                result[f"dask_{workers}_workers{malloc}_frames_per_s"] = args.frames / seconds
         print(json.dumps(result, indent=2))
     finally:
         shutil.rmtree(work, ignore_errors=True)
