@@ -14,10 +14,10 @@ OMP_NUM_THREADS=1 in them, so one frame runs on one core); after a warm-up run o
 (imports, first bind), the median of R runs of F frames is timed from the client, from submit
 to the last path returned. The CLI baseline runs with OMP_NUM_THREADS=1 too. Frames/s = F /
 median seconds. Each worker count runs twice: with Dask's worker environment as it is (its nanny
-sets MALLOC_TRIM_THRESHOLD_=65536, which fixes glibc's mmap threshold at 128 KiB, so every
-frame's multi-megabyte buffers are mapped and unmapped again), and with
-MALLOC_MMAP_THRESHOLD_=268435456 added (docs/scale-out.md, "Throughput"). Run it on a quiet
-machine: on a shared one the numbers mean nothing.
+sets MALLOC_TRIM_THRESHOLD_=65536, which also fixes glibc's mmap threshold at 128 KiB, so each
+frame's multi-megabyte buffers may be mapped and unmapped again), and with
+MALLOC_TRIM_THRESHOLD_ and MALLOC_MMAP_THRESHOLD_ at 256 MiB (docs/scale-out.md,
+"Throughput"). Run it on a quiet machine: on a shared one the numbers mean nothing.
 """
 
 import argparse
@@ -115,13 +115,21 @@ def main():
                                  args.repeat)
         result["cli_jobs1_frames_per_s"] = args.frames / seconds
 
-        for malloc, env in [("", {}), ("_mmap_threshold_256m", {"MALLOC_MMAP_THRESHOLD_": "268435456"})]:
+        # Dask's environment first: a nanny writes its pre-spawn variables into this process's
+        # environment, and variables set here before a nanny starts override its own values
+        # and pass on to the worker at spawn (LocalCluster's env= comes too late for malloc:
+        # the worker sets it after it started).
+        tuned = {"MALLOC_TRIM_THRESHOLD_": "268435456", "MALLOC_MMAP_THRESHOLD_": "268435456"}
+        for malloc, env in [("", {}), ("_malloc_256m", tuned)]:
+            os.environ.update(env)
             for workers in (1, 2):
                 with distributed.LocalCluster(n_workers=workers, processes=True, host="127.0.0.1",
                                               threads_per_worker=1, dashboard_address=None,
-                                              silence_logs=logging.ERROR, env=env) as cluster, \
+                                              silence_logs=logging.ERROR) as cluster, \
                         distributed.Client(cluster) as client:
                     client.wait_for_workers(workers, timeout=120)
+                    seen = set(client.run(lambda: os.environ.get("MALLOC_MMAP_THRESHOLD_")).values())
+                    assert seen == {env.get("MALLOC_MMAP_THRESHOLD_")}, seen
                     warpkit.dask.animate(rig, str(mesh), [1, 2], pattern, client,
                                          partitions=workers)
                     seconds = median_seconds(
