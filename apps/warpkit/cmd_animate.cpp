@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "commands.h"
@@ -15,6 +16,7 @@
 #include "progress_printer.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/animation.h"
+#include "warpkit/io/binding_file.h"
 #include "warpkit/io/gltf.h"
 #include "warpkit/io/mesh_io.h"
 
@@ -24,6 +26,7 @@ namespace {
 
 struct AnimateArgs {
   std::string rig, input, output, frames;
+  std::string binding;  ///< --binding: a file from `warpkit bind`, reused instead of binding
   double fps = 24;
   unsigned jobs = 1;
   long long sample_every = 1;
@@ -121,6 +124,9 @@ void add_animate_command(CLI::App& app, const GlobalOptions& global) {
                   "glTF only: a morph target every K frames (and at the last), weights "
                   "interpolated between them")
       ->check(CLI::Range(1LL, 1000000LL));
+  cmd->add_option("--binding", args->binding,
+                  "Reuse this binding (from `warpkit bind RIG IN BINDING`) instead of binding; "
+                  "every frame must be able to reuse it (docs/binding-format.md)");
   cmd->callback([args, cmd, &global]() {
     const FrameRange range = parse_frame_range(args->frames, args->fps, "--frames");
     const std::vector<long long> frames = range.frames();
@@ -136,17 +142,31 @@ void add_animate_command(CLI::App& app, const GlobalOptions& global) {
       for (long long f : frames) {
         paths.push_back(frame_path(args->output, f));
         format_from_path(paths.back());  // an unknown extension fails before any work
-        refuse_to_overwrite_inputs(paths.back(), {args->input, args->rig});
+        refuse_to_overwrite_inputs(paths.back(), {args->input, args->rig, args->binding});
       }
     else
-      refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
+      refuse_to_overwrite_inputs(args->output, {args->input, args->rig, args->binding});
 
     const AnimatedRig rig = read_animated_rig(args->rig);
     Mesh mesh = read_mesh(args->input);
     warn_if_empty(mesh, global);
     ProgressPrinter printer(global);
     const RunOptions run = run_options(&printer);
-    MeshAnimator animator(rig, std::move(mesh), range.time(frames.front()), run);
+    std::optional<MeshAnimator> made;
+    if (args->binding.empty()) {
+      made.emplace(rig, std::move(mesh), range.time(frames.front()), run);
+    } else {
+      // Every frame's rig checked against the stored binding before any frame is deformed.
+      const StoredBinding stored = read_binding(args->binding);
+      std::vector<double> times;
+      for (long long f : frames) times.push_back(range.time(f));
+      check_binding_frames(stored, rig, times, frames);
+      RigBinding binding = reuse_binding(
+          stored, rig.at(times.front()),
+          points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count()));
+      made.emplace(rig, std::move(mesh), std::move(binding));
+    }
+    MeshAnimator& animator = *made;
 
     if (pattern) {
       run_frames(animator, frames.size(), args->jobs, run,

@@ -11,6 +11,7 @@
 #include "refine_options.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
+#include "warpkit/io/binding_file.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/io/object_kind.h"
 #include "warpkit/io/rig.h"
@@ -24,6 +25,7 @@ namespace {
 
 struct DeformArgs {
   std::string rig, input, output;
+  std::string binding;  ///< --binding: a file from `warpkit bind`, reused instead of binding
   bool stats = false;
   SurfaceDeformArgs surface;
 };
@@ -78,9 +80,17 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
   add_surface_deform_options(*cmd, args->surface);
   auto refine = std::make_shared<RefineArgs>();
   add_refine_options(cmd, *refine);  // after --stats, which it shares
+  // A stored binding is of the unrefined vertices: refinement would need another.
+  cmd->add_option("--binding", args->binding,
+                  "Reuse this binding (from `warpkit bind RIG IN BINDING`) instead of binding; "
+                  "any mismatch with RIG or IN is an error")
+      ->excludes(refine->absolute_option)
+      ->excludes(refine->relative_option);
   cmd->callback([args, refine, &global]() {
-    refuse_to_overwrite_inputs(args->output, {args->input, args->rig});
+    refuse_to_overwrite_inputs(args->output, {args->input, args->rig, args->binding});
     if (is_json_path(args->input)) {
+      if (!args->binding.empty())
+        throw CLI::ValidationError("--binding", "applies only to mesh files");
       refuse_refine_options(*refine);
       return deform_surface_file(args->rig, args->input, args->output, args->surface, args->stats,
                                  global);
@@ -97,7 +107,10 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     ProgressPrinter printer(global);
     const RunOptions run = run_options(&printer);
     VertexWeights weights = read_vertex_weights(rig, mesh, args->rig);
-    RigBinding binding = bind(rig, vertices(), weights, run);
+    RigBinding binding = args->binding.empty()
+                             ? bind(rig, vertices(), weights, run)
+                             : reuse_binding(read_binding(args->binding), rig, vertices(),
+                                             std::move(weights));
     check_rig_domain(rig, mesh, args->rig, global, &binding);
     const std::size_t before = mesh.vertex_count();
     // Refinement keeps the vertices and appends new ones, their weights interpolated linearly;

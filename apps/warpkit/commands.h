@@ -28,6 +28,8 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global);
 void add_info_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit animate RIG IN OUT --frames START:END[:STEP]` (cmd_animate.cpp): docs/animation.md.
 void add_animate_command(CLI::App& app, const GlobalOptions& global);
+/// `warpkit bind RIG IN BINDING.wkb` (cmd_bind.cpp): a binding on disk, docs/binding-format.md.
+void add_bind_command(CLI::App& app, const GlobalOptions& global);
 /// `warpkit polygonize RIG SCENE OUT` (cmd_polygonize.cpp): implicit surfaces, docs/implicit.md.
 void add_polygonize_command(CLI::App& app, const GlobalOptions& global);
 void add_bench_command(CLI::App& app, const GlobalOptions& global);

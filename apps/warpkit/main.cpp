@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add_deform_command(app, global);
   add_info_command(app, global);
   add_animate_command(app, global);
+  add_bind_command(app, global);
   add_polygonize_command(app, global);
   add_bench_command(app, global);
   add_rig_command(app, global);

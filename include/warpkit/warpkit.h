@@ -22,6 +22,7 @@
 #include "warpkit/implicit/polygonize.h"
 #include "warpkit/io/animation.h"
 #include "warpkit/io/atomic_file.h"
+#include "warpkit/io/binding_file.h"
 #include "warpkit/io/deformer_registry.h"
 #include "warpkit/io/gltf.h"
 #include "warpkit/io/mesh_conversion.h"

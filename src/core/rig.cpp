@@ -70,6 +70,23 @@ bool same_points(const PointMatrix& a, ConstPointsView b) {
          (a.rows() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * 3 * a.rows()) == 0);
 }
 
+/// A stored binding (RigBinding::reuse_only) that deform() would have to rebind at stage s.
+[[noreturn]] void throw_not_reusable(const Rig& rig, std::size_t s, const Binding& b,
+                                     const BoundDeformer* bound, const std::string& file) {
+  const Stage& stage = rig.stage(s);
+  const std::string what =
+      "the " + bound->type() + " stage" + (stage.name.empty() ? "" : " \"" + stage.name + "\"");
+  const std::string why =
+      b.offsets.empty() ? "the binding file holds no binding for it"
+      : b.fingerprint != bound->bind_fingerprint()
+          ? "bind fingerprint differs: its bind-time parameters (reference set, radius, falloff, "
+            "mode, ...) are not the ones it was bound with"
+          : "input points hash differs: its input (the output of the stages before it) is not "
+            "the one it was bound on";
+  throw InputError::at_path(file, "deformers[" + std::to_string(s) + "]",
+                            what + ": " + why + "; bind again (warpkit bind)");
+}
+
 /// Called with each enabled stage's index and input before it runs; returns false to stop.
 using BeforeStage = std::function<bool(std::size_t stage, ConstPointsView input)>;
 
@@ -108,6 +125,7 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
       Binding& b = binding.stages[s];
       if (b.fingerprint != bound->bind_fingerprint() || b.offsets.empty() ||
           !same_points(b.rest, input)) {
+        if (!binding.reuse_only.empty()) throw_not_reusable(rig, s, b, bound, binding.reuse_only);
         b = bound->bind(input, run);
         binding.rebound.push_back(s);
       }

@@ -17,6 +17,8 @@ namespace warpkit::local {
 class Fingerprint {
  public:
   explicit Fingerprint(std::string_view type) { add(type); }
+  /// No type in front: the plain FNV-1a 64 of the bytes given (binding files' hashes).
+  Fingerprint() = default;
 
   Fingerprint& bytes(const void* data, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(data);

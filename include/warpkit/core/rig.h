@@ -112,6 +112,10 @@ struct RigBinding {
   /// for a stage s whose weight is per-vertex; point i keeps weights.stages[s][i] through every
   /// stage.
   VertexWeights weights;
+  /// Non-empty: the binding was read from this file (io/binding_file.h) and is reused as it is:
+  /// where deform() (and everything that runs the stages through the binding) would rebind a
+  /// stage, it throws InputError naming this file, the stage and what differs instead.
+  std::string reuse_only;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
 };

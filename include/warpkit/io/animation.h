@@ -86,6 +86,9 @@ class MeshAnimator {
  public:
   /// Binds the rig at `bind_time` to the mesh's positions (bind(), core/rig.h).
   MeshAnimator(AnimatedRig rig, Mesh rest, double bind_time, const RunOptions& run = {});
+  /// With a binding made before (io/binding_file.h reuse_binding: a stored one), not bound here.
+  MeshAnimator(AnimatedRig rig, Mesh rest, RigBinding binding)
+      : rig_(std::move(rig)), rest_(std::move(rest)), binding_(std::move(binding)) {}
 
   /// The static rig at `time` (AnimatedRig::at).
   Rig rig_at(double time) const { return rig_.at(time); }
