@@ -175,7 +175,17 @@ TEST(CliBindTest, usage_errors) {
   auto r = run_cli("deform " + f("rig.json") + " " + f("grid.obj") + " " + f("out.obj") +
                    " --refine 0.01 --binding " + f("b.wkb"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--binding excludes --refine"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("--refine excludes --binding\n", 0), 0u) << r.err;
+  // Surface files bind themselves.
+  r = run_cli("deform " + f("rig.json") + " " + f("s.json") + " " + f("out.json") + " --binding " +
+              f("b.wkb"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--binding: applies only to mesh files\n", 0), 0u) << r.err;
+  r = run_cli("bind " + f("rig.json") + " " + f("s.json") + " " + f("s.wkb"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (f.dir / "s.json").string() +
+                       ": bindings on disk are for meshes (a surface file is bound by `warpkit "
+                       "deform` itself)\n");
   // Never overwrite an input.
   r = run_cli("bind " + f("rig.json") + " " + f("grid.obj") + " " + f("grid.obj"));
   EXPECT_EQ(r.exit_code, 1);

@@ -268,8 +268,13 @@ TEST(BindingFileTest, every_mismatch_names_what_differs) {
   EXPECT_EQ(mismatch(f, edited(kRig, "\"radius\": [0.5, 0.4]", "\"radius\": [0.5, 0.45]"),
                      f.points),
             "b.wkb: deformers[2]: the points stage" + fingerprint);
-  // W is not bind-time: moving it reuses the binding.
-  EXPECT_EQ(mismatch(f, edited(kRig, "[1, 0, 0.5]", "[1, 0.3, 0.9]"), f.points), "no error");
+  // W is not bind-time: moving the last bound stage's W reuses the binding; moving an earlier
+  // one's moves the input of the bound stages after it.
+  EXPECT_EQ(mismatch(f, edited(kRig, "[-1,1,0.5]", "[-1,1,0.7]"), f.points), "no error");
+  EXPECT_EQ(mismatch(f, edited(kRig, "[1, 0, 0.5]", "[1, 0.3, 0.9]"), f.points),
+            "b.wkb: deformers[2]: the points stage: input points hash differs: its input (the "
+            "output of the stages before it) is not the one it was bound on; bind again (warpkit "
+            "bind)");
   // Another input of a bound stage: the twist before the wires turns further.
   EXPECT_EQ(mismatch(f, edited(kRig, "\"rate\": 0.3", "\"rate\": 0.31"), f.points),
             "b.wkb: deformers[1]: the wires stage \"pull\": input points hash differs: its input "
