@@ -46,10 +46,9 @@ void add_bind_command(CLI::App& app, const GlobalOptions& global) {
     warn_if_empty(mesh, global);
     ProgressPrinter printer(global);
     const RunOptions run = run_options(&printer);
-    const RigBinding binding =
-        bind(rig,
-             points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count()),
-             read_vertex_weights(rig, mesh, args->rig), run);
+    const RigBinding binding = bind(
+        rig, points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count()),
+        read_vertex_weights(rig, mesh, args->rig), run);
     printer.clear();
     write_binding(rig, binding, args->output, run);
   });

@@ -107,10 +107,10 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     ProgressPrinter printer(global);
     const RunOptions run = run_options(&printer);
     VertexWeights weights = read_vertex_weights(rig, mesh, args->rig);
-    RigBinding binding = args->binding.empty()
-                             ? bind(rig, vertices(), weights, run)
-                             : reuse_binding(read_binding(args->binding), rig, vertices(),
-                                             std::move(weights));
+    RigBinding binding =
+        args->binding.empty()
+            ? bind(rig, vertices(), weights, run)
+            : reuse_binding(read_binding(args->binding), rig, vertices(), weights);
     check_rig_domain(rig, mesh, args->rig, global, &binding);
     const std::size_t before = mesh.vertex_count();
     // Refinement keeps the vertices and appends new ones, their weights interpolated linearly;

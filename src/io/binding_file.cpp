@@ -172,8 +172,8 @@ Influence read_influence(Reader& r, std::size_t owner) {
   inf.arc = r.f64("influence arc");
   inf.normal = r.vec3("influence normal");
   if (inf.point != owner)
-    r.fail(at, "corrupt binding: an influence of point " + std::to_string(owner) +
-                   " names point " + std::to_string(inf.point));
+    r.fail(at, "corrupt binding: an influence of point " + std::to_string(owner) + " names point " +
+                   std::to_string(inf.point));
   if (inf.held > (Influence::held_u | Influence::held_v))
     r.fail(at, "corrupt binding: influence held flags " + std::to_string(inf.held));
   if (!(inf.u >= 0 && inf.u <= 1 && inf.v >= 0 && inf.v <= 1))
@@ -197,8 +197,7 @@ void check_fits(const StoredBinding& stored, std::size_t s, const Warp& warp) {
     if (const auto* w = dynamic_cast<const WireDeformer*>(&warp)) {
       if (inf.source >= w->wire_count()) fail(k, "names wire " + std::to_string(inf.source));
       const std::size_t spans = w->wire(inf.source).reference.spans().size();
-      if (inf.span >= spans)
-        fail(k, "names span " + std::to_string(inf.span));
+      if (inf.span >= spans) fail(k, "names span " + std::to_string(inf.span));
     } else if (const auto* p = dynamic_cast<const PointDeformer*>(&warp)) {
       if (inf.source >= p->reference().size())
         fail(k, "names reference point " + std::to_string(inf.source));
@@ -229,8 +228,8 @@ std::uint64_t points_hash(ConstPointsView points) {
 std::string serialize_binding(const Rig& rig, const RigBinding& binding) {
   if (binding.stages.size() != rig.size())
     throw std::invalid_argument("serialize_binding: the binding has " +
-                                std::to_string(binding.stages.size()) +
-                                " stages, the rig " + std::to_string(rig.size()));
+                                std::to_string(binding.stages.size()) + " stages, the rig " +
+                                std::to_string(rig.size()));
   const std::size_t n = binding.point_count();
   std::string payload;
   put_u64(payload, n);
@@ -309,8 +308,8 @@ StoredBinding parse_binding(std::string_view bytes, const std::string& source_na
     fail(bytes.size(), "truncated: the header announces " + std::to_string(declared) +
                            " payload bytes, the file has " + std::to_string(actual));
   if (declared < actual)
-    fail(kHeaderSize + declared, std::to_string(actual - declared) +
-                                     " bytes after the payload the header announces");
+    fail(kHeaderSize + declared,
+         std::to_string(actual - declared) + " bytes after the payload the header announces");
   if (bytes_hash(bytes.substr(kHeaderSize)) != get_u64_at(data + 24))
     fail(24, "checksum mismatch: the file is corrupt (changed after `warpkit bind` wrote it)");
 
@@ -363,8 +362,8 @@ StoredBinding parse_binding(std::string_view bytes, const std::string& source_na
         b.influences.push_back(read_influence(r, i));
   }
   if (r.left() != 0)
-    fail(r.offset(), "corrupt binding: " + std::to_string(r.left()) +
-                         " bytes after the last stage");
+    fail(r.offset(),
+         "corrupt binding: " + std::to_string(r.left()) + " bytes after the last stage");
   return stored;
 }
 

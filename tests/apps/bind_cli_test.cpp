@@ -28,7 +28,8 @@ std::string grid_obj(int n = 21) {
     for (int j = 0; j + 1 < n; ++j) {
       const std::string a = std::to_string(i * n + j + 1), b = std::to_string(i * n + j + 1 + n),
                         c = std::to_string(i * n + j + 2 + n), d = std::to_string(i * n + j + 2);
-      s += "f " + a + "//" + a + " " + b + "//" + b + " " + c + "//" + c + " " + d + "//" + d + "\n";
+      s +=
+          "f " + a + "//" + a + " " + b + "//" + b + " " + c + "//" + c + " " + d + "//" + d + "\n";
     }
   return s;
 }
@@ -126,15 +127,15 @@ TEST(CliBindTest, a_stale_binding_is_one_line_exit_1_and_out_untouched) {
   std::string bytes = read_text(f.dir / "b.wkb");
   bytes[bytes.size() / 2] ^= 0x40;
   write_text(f.dir / "bad.wkb", bytes);
-  r = run_cli("deform " + f("rig.json") + " " + f("grid.obj") + " " + f("out.obj") +
-              " --binding " + f("bad.wkb"));
+  r = run_cli("deform " + f("rig.json") + " " + f("grid.obj") + " " + f("out.obj") + " --binding " +
+              f("bad.wkb"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, (f.dir / "bad.wkb").string() +
                        ": byte 24: checksum mismatch: the file is corrupt (changed after "
                        "`warpkit bind` wrote it)\n");
   // Not a binding file.
-  r = run_cli("deform " + f("rig.json") + " " + f("grid.obj") + " " + f("out.obj") +
-              " --binding " + f("grid.obj"));
+  r = run_cli("deform " + f("rig.json") + " " + f("grid.obj") + " " + f("out.obj") + " --binding " +
+              f("grid.obj"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, (f.dir / "grid.obj").string() +
                        ": byte 0: not a warpkit binding file (wrong magic; written by `warpkit "
@@ -158,10 +159,10 @@ TEST(CliBindTest, animate_refuses_a_binding_whose_bind_time_fields_are_animated)
                        "the ones it was bound with; bind again (warpkit bind) (at frame 12)\n");
   EXPECT_FALSE(std::filesystem::exists(f.dir / "out_0.obj"));  // nothing written
   // bind --time binds the rig as it is at that time: frame 24 alone reuses it.
-  ASSERT_EQ(run_cli("bind " + f("radius.json") + " " + f("grid.obj") + " " + f("b1.wkb") +
-                    " --time 1")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("bind " + f("radius.json") + " " + f("grid.obj") + " " + f("b1.wkb") + " --time 1")
+          .exit_code,
+      0);
   EXPECT_EQ(run_cli("animate " + f("radius.json") + " " + f("grid.obj") + " " + f("out_%d.obj") +
                     " --frames 24:24 --binding " + f("b1.wkb"))
                 .exit_code,

@@ -42,13 +42,12 @@ std::string with_header(std::string_view payload) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const warpkit::Rig rig = warpkit::parse_rig(kRig, "fuzz.json");
   const std::string_view input(reinterpret_cast<const char*>(data), size);
-  const std::string file =
-      input.substr(0, 6) == "WKBIND" ? std::string(input) : with_header(input);
+  const std::string file = input.substr(0, 6) == "WKBIND" ? std::string(input) : with_header(input);
   try {
     const warpkit::StoredBinding stored = warpkit::parse_binding(file, "fuzz.wkb");
     const warpkit::PointMatrix& rest = stored.binding.rest;
-    warpkit::RigBinding b = warpkit::reuse_binding(
-        stored, rig, warpkit::ConstPointsView(rest.data(), rest.rows(), 3));
+    warpkit::RigBinding b =
+        warpkit::reuse_binding(stored, rig, warpkit::ConstPointsView(rest.data(), rest.rows(), 3));
     warpkit::PointMatrix out(rest.rows(), 3);
     std::vector<warpkit::Mat3> jacobians(static_cast<std::size_t>(rest.rows()));
     warpkit::deform(rig, b, warpkit::PointsView(out.data(), out.rows(), 3), jacobians.data());

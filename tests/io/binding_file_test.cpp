@@ -182,8 +182,9 @@ TEST(BindingFileTest, a_flipped_byte_anywhere_is_an_error) {
     bad[i] = static_cast<char>(bad[i] ^ 0x10);
     const std::string e = error_of([&] { parse_binding(bad, "b.wkb"); });
     if (i >= 32 || (i >= 24 && i < 32))  // payload or the checksum itself
-      EXPECT_EQ(e, "b.wkb: byte 24: checksum mismatch: the file is corrupt (changed after "
-                   "`warpkit bind` wrote it)")
+      EXPECT_EQ(e,
+                "b.wkb: byte 24: checksum mismatch: the file is corrupt (changed after "
+                "`warpkit bind` wrote it)")
           << "byte " << i;
     else
       EXPECT_EQ(e.rfind("b.wkb: byte ", 0), 0u) << "byte " << i << ": " << e;
@@ -221,8 +222,9 @@ TEST(BindingFileTest, a_forged_file_with_a_valid_checksum_is_still_checked) {
   // A huge point count cannot allocate: it must fit in the bytes left.
   bad = f.file;
   bad[39] = 0x7f;
-  EXPECT_EQ(error_of([&] { parse_binding(resealed(bad), "b.wkb"); })
-                .rfind("b.wkb: byte 40: corrupt binding: ", 0),
+  EXPECT_EQ(error_of([&] {
+              parse_binding(resealed(bad), "b.wkb");
+            }).rfind("b.wkb: byte 40: corrupt binding: ", 0),
             0u);
   // An influence naming a wire the stage does not have.
   const StoredBinding s = parse_binding(f.file, "b.wkb");
@@ -265,9 +267,9 @@ TEST(BindingFileTest, every_mismatch_names_what_differs) {
   // Another reference set, an edited bind-time field.
   EXPECT_EQ(mismatch(f, edited(kRig, "[0, 0.1, 0]", "[0, 0.2, 0]"), f.points),
             "b.wkb: deformers[1]: the wires stage \"pull\"" + fingerprint);
-  EXPECT_EQ(mismatch(f, edited(kRig, "\"radius\": [0.5, 0.4]", "\"radius\": [0.5, 0.45]"),
-                     f.points),
-            "b.wkb: deformers[2]: the points stage" + fingerprint);
+  EXPECT_EQ(
+      mismatch(f, edited(kRig, "\"radius\": [0.5, 0.4]", "\"radius\": [0.5, 0.45]"), f.points),
+      "b.wkb: deformers[2]: the points stage" + fingerprint);
   // W is not bind-time: moving the last bound stage's W reuses the binding; moving an earlier
   // one's moves the input of the bound stages after it.
   EXPECT_EQ(mismatch(f, edited(kRig, "[-1,1,0.5]", "[-1,1,0.7]"), f.points), "no error");
@@ -285,18 +287,21 @@ TEST(BindingFileTest, every_mismatch_names_what_differs) {
   const Rig original = swapped;
   swapped.set_warp(2, original.stage(3).warp);
   swapped.set_warp(3, original.stage(2).warp);
-  EXPECT_EQ(error_of([&] { reuse_binding(parse_binding(f.file, "b.wkb"), swapped, view(f.points)); }),
-            "b.wkb: deformers[2]: the binding was made with the points stage here, the rig has "
-            "the surface stage (another rig or another stage order)");
-  EXPECT_EQ(mismatch(f, R"({"deformers": [{"type": "twist", "axis": "x", "rate": 0.3}]})", f.points),
-            "b.wkb: the binding was made for a rig of 4 stages, this rig has 1");
+  EXPECT_EQ(
+      error_of([&] { reuse_binding(parse_binding(f.file, "b.wkb"), swapped, view(f.points)); }),
+      "b.wkb: deformers[2]: the binding was made with the points stage here, the rig has "
+      "the surface stage (another rig or another stage order)");
+  EXPECT_EQ(
+      mismatch(f, R"({"deformers": [{"type": "twist", "axis": "x", "rate": 0.3}]})", f.points),
+      "b.wkb: the binding was made for a rig of 4 stages, this rig has 1");
   EXPECT_EQ(mismatch(f, edited(kRig, "\"name\": \"pull\"", "\"name\": \"tug\""), f.points),
             "b.wkb: deformers[1]: the binding was made with the wires stage \"pull\" here, the rig "
             "has the wires stage \"tug\" (another stage order?)");
-  EXPECT_EQ(mismatch(f, edited(kRig, "\"name\": \"pull\"", "\"name\": \"pull\", \"enabled\": false"),
-                     f.points),
-            "b.wkb: deformers[1]: the wires stage \"pull\": the binding file holds a binding for "
-            "it, but the rig does not bind it (disabled)");
+  EXPECT_EQ(
+      mismatch(f, edited(kRig, "\"name\": \"pull\"", "\"name\": \"pull\", \"enabled\": false"),
+               f.points),
+      "b.wkb: deformers[1]: the wires stage \"pull\": the binding file holds a binding for "
+      "it, but the rig does not bind it (disabled)");
 }
 
 TEST(BindingFileTest, frames_must_keep_bind_time_parameters_and_stage_inputs) {
@@ -311,22 +316,26 @@ TEST(BindingFileTest, frames_must_keep_bind_time_parameters_and_stage_inputs) {
   };
   // W animated, R fixed: the normal case reuses the binding at every frame (the last bound
   // stage's W: an earlier one's would move the later stages' inputs).
-  EXPECT_EQ(frames_error(edited(kRig, "[-1,1,0.5]", R"({"keys": [[0, [-1, 1, 0.5]], [1, [-1, 1, 0.9]]]})")),
+  EXPECT_EQ(frames_error(
+                edited(kRig, "[-1,1,0.5]", R"({"keys": [[0, [-1, 1, 0.5]], [1, [-1, 1, 0.9]]]})")),
             "no error");
-  EXPECT_EQ(frames_error(edited(kRig, "[1, 0, 0.5]", R"({"keys": [[0, [1, 0, 0.5]], [1, [1, 0, 1]]]})")),
-            "b.wkb: deformers[2]: the points stage: its input changes: deformers[1] before it is "
-            "animated (at frame 12); a stored binding serves only frames whose bound stages keep "
-            "their input and bind-time parameters (animate without --binding rebinds it)");
+  EXPECT_EQ(
+      frames_error(edited(kRig, "[1, 0, 0.5]", R"({"keys": [[0, [1, 0, 0.5]], [1, [1, 0, 1]]]})")),
+      "b.wkb: deformers[2]: the points stage: its input changes: deformers[1] before it is "
+      "animated (at frame 12); a stored binding serves only frames whose bound stages keep "
+      "their input and bind-time parameters (animate without --binding rebinds it)");
   // A radius animated: bind-time, refused at the first frame where it differs.
-  EXPECT_EQ(frames_error(edited(kRig, "\"radius\": 0.4", R"("radius": {"keys": [[0, 0.4], [1, 0.5]]})")),
-            "b.wkb: deformers[3]: the surface stage: bind fingerprint differs: its bind-time "
-            "parameters (reference set, radius, falloff, mode, ...) are not the ones it was bound "
-            "with; bind again (warpkit bind) (at frame 12)");
+  EXPECT_EQ(
+      frames_error(edited(kRig, "\"radius\": 0.4", R"("radius": {"keys": [[0, 0.4], [1, 0.5]]})")),
+      "b.wkb: deformers[3]: the surface stage: bind fingerprint differs: its bind-time "
+      "parameters (reference set, radius, falloff, mode, ...) are not the ones it was bound "
+      "with; bind again (warpkit bind) (at frame 12)");
   // The twist before the bound stages animated: their inputs change.
-  EXPECT_EQ(frames_error(edited(kRig, "\"rate\": 0.3", R"("rate": {"keys": [[0, 0.3], [1, 0.5]]})")),
-            "b.wkb: deformers[1]: the wires stage \"pull\": its input changes: deformers[0] before "
-            "it is animated (at frame 12); a stored binding serves only frames whose bound stages "
-            "keep their input and bind-time parameters (animate without --binding rebinds it)");
+  EXPECT_EQ(
+      frames_error(edited(kRig, "\"rate\": 0.3", R"("rate": {"keys": [[0, 0.3], [1, 0.5]]})")),
+      "b.wkb: deformers[1]: the wires stage \"pull\": its input changes: deformers[0] before "
+      "it is animated (at frame 12); a stored binding serves only frames whose bound stages "
+      "keep their input and bind-time parameters (animate without --binding rebinds it)");
 }
 
 }  // namespace

@@ -139,7 +139,9 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
 /// its current input (binding.rebound lists it). Stages added or removed since the bind are
 /// handled the same way. A weighted stage moves each point by w times its displacement and its
 /// Jacobian is J' = I + w(J − I) + (D − p)∇wᵀ (core/weight.h).
-/// \throw Error when out has another row count; Cancelled (out then unspecified).
+/// \throw Error when out has another row count; Cancelled (out then unspecified); InputError
+/// naming the file, `deformers[s]` and what differs where a stage would be rebound but the
+/// binding is a stored one (RigBinding::reuse_only).
 void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians = nullptr,
             const RunOptions& run = {});
 

@@ -32,8 +32,8 @@ std::uint64_t points_hash(ConstPointsView points);
 /// What a binding file holds: the binding and, per rig stage, what it was made for.
 struct StoredBinding {
   struct Stage {
-    std::string type;  ///< Warp::type() of the stage at bind time ("twist", "wires", …)
-    std::string name;  ///< the stage's name ("" = unnamed)
+    std::string type;    ///< Warp::type() of the stage at bind time ("twist", "wires", …)
+    std::string name;    ///< the stage's name ("" = unnamed)
     bool bound = false;  ///< true: binding.stages[s] holds the stage's binding
   };
   /// rest: the mesh positions (N×3); stages: one per rig stage, bound ones with their rest
