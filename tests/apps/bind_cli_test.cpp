@@ -169,6 +169,40 @@ TEST(CliBindTest, animate_refuses_a_binding_whose_bind_time_fields_are_animated)
             0);
 }
 
+TEST(CliBindTest, animate_to_gltf_with_binding_writes_the_same_file) {
+  const Files f;
+  ASSERT_EQ(run_cli("bind " + f("anim.json") + " " + f("grid.obj") + " " + f("b.wkb")).exit_code,
+            0);
+  auto r = run_cli("animate " + f("anim.json") + " " + f("grid.obj") + " " + f("a.glb") +
+                   " --frames 0:24:6");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli("animate " + f("anim.json") + " " + f("grid.obj") + " " + f("b.glb") +
+              " --frames 0:24:6 --binding " + f("b.wkb"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_text(f.dir / "b.glb"), read_text(f.dir / "a.glb"));
+}
+
+TEST(CliBindTest, animate_with_a_stale_binding_writes_no_frame) {
+  const Files f;
+  ASSERT_EQ(run_cli("bind " + f("anim.json") + " " + f("grid.obj") + " " + f("b.wkb")).exit_code,
+            0);
+  // The twist before the wire turned further at every frame: the wire's input differs from
+  // the first frame on, found as that frame is deformed.
+  std::string rig = kRig;
+  rig.replace(rig.find("0.2}"), 4, "0.25}");
+  write_text(f.dir / "turned.json", rig);
+  const auto r = run_cli("animate " + f("turned.json") + " " + f("grid.obj") + " " +
+                         f("out_%d.obj") + " --frames 0:24:8 --binding " + f("b.wkb"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, (f.dir / "b.wkb").string() +
+                       ": deformers[1]: the wires stage \"pull\": input points hash differs: its "
+                       "input (the output of the stages before it) is not the one it was bound "
+                       "on; bind again (warpkit bind) (at frame 0)\n");
+  for (int frame : {0, 8, 16, 24})
+    EXPECT_FALSE(std::filesystem::exists(f.dir / ("out_" + std::to_string(frame) + ".obj")))
+        << "frame " << frame;
+}
+
 TEST(CliBindTest, usage_errors) {
   const Files f;
   ASSERT_EQ(run_cli("bind " + f("rig.json") + " " + f("grid.obj") + " " + f("b.wkb")).exit_code, 0);
