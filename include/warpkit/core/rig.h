@@ -112,6 +112,10 @@ struct RigBinding {
   /// for a stage s whose weight is per-vertex; point i keeps weights.stages[s][i] through every
   /// stage.
   VertexWeights weights;
+  /// Non-empty: the binding was read from this file (io/binding_file.h) and is reused as it is:
+  /// where deform() (and everything that runs the stages through the binding) would rebind a
+  /// stage, it throws InputError naming this file, the stage and what differs instead.
+  std::string reuse_only;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
 };
@@ -135,7 +139,9 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
 /// its current input (binding.rebound lists it). Stages added or removed since the bind are
 /// handled the same way. A weighted stage moves each point by w times its displacement and its
 /// Jacobian is J' = I + w(J − I) + (D − p)∇wᵀ (core/weight.h).
-/// \throw Error when out has another row count; Cancelled (out then unspecified).
+/// \throw Error when out has another row count; Cancelled (out then unspecified); InputError
+/// naming the file, `deformers[s]` and what differs where a stage would be rebound but the
+/// binding is a stored one (RigBinding::reuse_only).
 void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians = nullptr,
             const RunOptions& run = {});
 
