@@ -1,17 +1,26 @@
 // Wires bind/deform on a million-vertex sphere with 8 cubic wires of 64 spans each (radius
-// covering about a third of the vertices), beside the brute-force baseline: the closest point
-// by 64 samples per span and a Newton polish, for every point and wire, no pruning.
+// covering about a third of the vertices), beside the brute-force baseline (the closest point
+// by 64 samples per span and a Newton polish, for every point and wire, no pruning) and a shear
+// of the same points (the memory-bound pass deform is compared with, issue 11 target 3).
+// Bind and deform run on 1 and 2 threads (target 4); BM_WiresBindSpans and
+// BM_WiresBindVertices measure the cost growth (bench/wires_growth.py plots them; not run by
+// default: --benchmark_filter=Growth).
 //   ./build/bench/warpkit_wires_bench                   run (medians of 5)
 //   ./build/bench/warpkit_wires_bench --write=DIR       also write DIR/sphere_1m.obj,
 //   DIR/wires_1m.json
 // See docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <vector>
 
+#include "warpkit/core/warp.h"
+#include "warpkit/warps/shear.h"
 #include "warpkit/warps/wires.h"
 
 using namespace warpkit;
@@ -32,15 +41,17 @@ struct Scene {
   std::vector<Wire> wires;
 };
 
-Scene make_scene() {
+/// A rings × segments latitude-longitude sphere and kWires wires of `spans` cubic spans each (the
+/// same curves for every span count: more spans sample the same wobble more finely).
+Scene make_scene(int rings = kRings, int segments = kSegments, int spans = kSpans) {
   Scene s;
-  s.sphere.resize(kRings * kSegments, 3);
-  for (int i = 0; i < kRings; ++i)
-    for (int j = 0; j < kSegments; ++j)
-      s.sphere.row(i * kSegments + j) =
-          on_sphere(M_PI * ((i + 0.5) / kRings - 0.5), 2 * M_PI * j / kSegments).transpose();
+  s.sphere.resize(static_cast<Eigen::Index>(rings) * segments, 3);
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j)
+      s.sphere.row(static_cast<Eigen::Index>(i) * segments + j) =
+          on_sphere(M_PI * ((i + 0.5) / rings - 0.5), 2 * M_PI * j / segments).transpose();
   // Meridian arcs from latitude −60° to 60°, wobbling in longitude; the deformed copy bulges out.
-  const int n = kSpans + 3;
+  const int n = spans + 3;
   for (int k = 0; k < kWires; ++k) {
     std::vector<Vec3> r, w;
     for (int m = 0; m < n; ++m) {
@@ -68,27 +79,86 @@ ConstPointsView sphere_view() {
   return ConstPointsView(scene().sphere.data(), scene().sphere.rows(), 3);
 }
 
-void BM_WiresBind(benchmark::State& state) {
-  const WireDeformer d(scene().wires);
+/// OpenMP threads for one benchmark (its argument; 0: all cores), restored afterwards.
+class Threads {
+ public:
+  explicit Threads(int n) : saved_(omp_get_max_threads()) {
+    if (n > 0) omp_set_num_threads(n);
+  }
+  ~Threads() { omp_set_num_threads(saved_); }
+
+ private:
+  int saved_;
+};
+
+void bind_scene(benchmark::State& state, const Scene& s) {
+  const WireDeformer d(s.wires);
+  const ConstPointsView points(s.sphere.data(), s.sphere.rows(), 3);
   std::size_t bound = 0;
   for (auto _ : state) {
-    const WiresBinding b = d.bind(sphere_view());
+    const WiresBinding b = d.bind(points);
     bound = 0;
     for (std::size_t i = 0; i < b.point_count(); ++i) bound += b.offsets[i + 1] > b.offsets[i];
     benchmark::DoNotOptimize(b.influences.data());
   }
   state.counters["influenced_fraction"] =
-      static_cast<double>(bound) / static_cast<double>(sphere_view().rows());
+      static_cast<double>(bound) / static_cast<double>(points.rows());
 }
 
-void BM_WiresDeform(benchmark::State& state) {
+void BM_WiresBind(benchmark::State& state) {
+  const Threads threads(static_cast<int>(state.range(0)));
+  bind_scene(state, scene());
+}
+
+void deform_scene(benchmark::State& state, bool jacobians) {
   const WireDeformer d(scene().wires);
   const WiresBinding b = d.bind(sphere_view());
   PointMatrix out(sphere_view().rows(), 3);
+  std::vector<Mat3> j(jacobians ? b.point_count() : 0);
   for (auto _ : state) {
-    d.deform(b, PointsView(out.data(), out.rows(), 3));
+    d.deform(b, PointsView(out.data(), out.rows(), 3), jacobians ? j.data() : nullptr);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(j.data());
+  }
+}
+
+void BM_WiresDeform(benchmark::State& state) {
+  const Threads threads(static_cast<int>(state.range(0)));
+  deform_scene(state, false);
+}
+
+/// Deform with the exact Jacobian (issue 7), the normals' input.
+void BM_WiresDeformJacobians(benchmark::State& state) {
+  const Threads threads(static_cast<int>(state.range(0)));
+  deform_scene(state, true);
+}
+
+/// The memory-bound reference pass: a shear (one add per point) of the same points into a
+/// reused output, as deform writes its output.
+void BM_Shear(benchmark::State& state) {
+  const Threads threads(static_cast<int>(state.range(0)));
+  Shear::Options o;
+  o.rate = 0.5;
+  o.range = {-1, 1};
+  const MapWarp<Shear> shear{Shear(o)};
+  PointMatrix out(sphere_view().rows(), 3);
+  for (auto _ : state) {
+    shear.apply(sphere_view(), PointsView(out.data(), out.rows(), 3));
     benchmark::DoNotOptimize(out.data());
   }
+}
+
+/// Growth against the spans per wire (1M vertices).
+void BM_GrowthBindSpans(benchmark::State& state) {
+  const Scene s = make_scene(kRings, kSegments, static_cast<int>(state.range(0)));
+  bind_scene(state, s);
+}
+
+/// Growth against the vertices (64 spans per wire): a square latitude-longitude grid.
+void BM_GrowthBindVertices(benchmark::State& state) {
+  const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(state.range(0)))));
+  const Scene s = make_scene(side, side, kSpans);
+  bind_scene(state, s);
 }
 
 // Baseline: closest parameter by dense sampling (64 samples per span) + 8 Newton steps.
@@ -182,16 +252,61 @@ void write_files(const std::string& dir) {
 
 }  // namespace
 
+// Argument: OpenMP threads (0: all cores).
 BENCHMARK(BM_WiresBind)
+    ->ArgName("threads")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->UseRealTime();
 BENCHMARK(BM_WiresDeform)
+    ->ArgName("threads")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_WiresDeformJacobians)
+    ->ArgName("threads")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_Shear)
+    ->ArgName("threads")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_GrowthBindSpans)
+    ->ArgName("spans")
+    ->RangeMultiplier(4)
+    ->Range(16, 4096)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
-    ->Repetitions(5)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_GrowthBindVertices)
+    ->ArgName("vertices")
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Arg(10000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true)
     ->UseRealTime();
 BENCHMARK(BM_BruteForceClosestPoints)
@@ -209,6 +324,14 @@ int main(int argc, char** argv) {
       --argc;
       --i;
     }
+  // The growth families are run on request only (bench/wires_growth.py): they take minutes.
+  bool filtered = false;
+  for (int i = 1; i < argc; ++i) filtered = filtered || std::strncmp(argv[i], "--benchmark_filter", 18) == 0;
+  std::string default_filter = "--benchmark_filter=-Growth";
+  std::vector<char*> args(argv, argv + argc);
+  if (!filtered) args.push_back(default_filter.data());
+  argc = static_cast<int>(args.size());
+  argv = args.data();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -98,8 +98,14 @@ inline void split(const double* c, int d, double* left, double* right) {
   }
 }
 
+/// Newton steps at most this long (local parameter) end the refinement: quadratic convergence
+/// puts the root within rounding of the step's end, far inside the promised 1e-12 of the span.
+constexpr double converged_step = 1e-15;
+
 /// The single root in (0, 1) of c, given c(0) < 0 < c(1) and one sign change: Newton steps
-/// kept inside a shrinking bracket, bisection where Newton leaves it.
+/// kept inside a shrinking bracket, bisection where Newton leaves it. A Newton step below
+/// converged_step ends it (without that test a root approached from one side, where the step
+/// lands on the bracket's end in rounding, fell back to bisection: ~30 more evaluations).
 inline double refine_root(const double* c, int d) {
   double lo = 0, hi = 1;
   double s = c[0] / (c[0] - c[d]);  // regula falsi start, inside (0, 1)
@@ -113,7 +119,9 @@ inline double refine_root(const double* c, int d) {
       hi = s;
     double next = 0.5 * (lo + hi);
     if (df != 0) {
-      const double newton = s - f / df;
+      const double step = f / df;
+      if (std::abs(step) <= converged_step) return std::clamp(s - step, lo, hi);
+      const double newton = s - step;
       if (newton > lo && newton < hi) next = newton;
     }
     if (hi - lo <= 1e-16 || next == s) return next;

@@ -29,7 +29,9 @@ void CurveTree::solve_span(const Vec3& p, std::size_t k, double& best_distance,
   const BezierSpan& span = curve_.spans()[k];
   const double tie = tie_;
   auto consider = [&](double t) {
-    const Vec3 c = bernstein::span_point(span, t);
+    // The ends are control points (de Casteljau at 0 and 1 returns them, bit for bit).
+    const Vec3 c = t == 0.0 ? span.point(0) : t == 1.0 ? span.point(span.degree)
+                                                     : bernstein::span_point(span, t);
     const double d = (c - p).norm();
     const double u = t >= 1.0 ? span.end : span.begin + t * (span.end - span.begin);
     if (d < best_distance - tie || (d <= best_distance + tie && u < best_parameter)) {

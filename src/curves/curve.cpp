@@ -184,8 +184,12 @@ Vec3 Curve::direction(double u, Side side) const {
   const BezierSpan& s = spans_[k];
   const int p = spline_.degree;
   Vec3 d[max_spline_degree + 1];
-  bezier_derivatives(s, local_parameter(s, u), p, d);
   const double h = s.end - s.begin;
+  // The first derivative alone almost everywhere (bezier_derivatives computes each order
+  // independently: the same bits as the full call below).
+  bezier_derivatives(s, local_parameter(s, u), 1, d);
+  if (d[1].norm() * h > 1e-12 * scale_) return d[1].normalized();
+  bezier_derivatives(s, local_parameter(s, u), p, d);
   double hk = 1;
   for (int order = 1; order <= p; ++order) {
     hk *= h;

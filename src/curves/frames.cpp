@@ -47,6 +47,15 @@ double gauss_kronrod(const BezierSpan& s, double a, double b, double* error) {
   return kronrod * half;
 }
 
+/// ∫_a^b |C'| by Gauss 7 (the Kronrod rule's embedded Gauss nodes xk[1], xk[3], xk[5], 0).
+double gauss7(const BezierSpan& s, double a, double b) {
+  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+  double gauss = wg[3] * speed(s, mid);
+  for (int i = 1; i < 7; i += 2)
+    gauss += wg[i / 2] * (speed(s, mid - half * xk[i]) + speed(s, mid + half * xk[i]));
+  return gauss * half;
+}
+
 // The quadrature's target: 1e-13 of the length estimate, so the error estimate (which
 // overstates the true error of a smooth integrand by orders of magnitude) keeps s(u) well inside
 // the promised 1e-10·L.
@@ -91,7 +100,11 @@ ArcLength::ArcLength(Curve curve) : curve_(std::move(curve)) {
 
 double ArcLength::integrate(const Interval& i, double to) const {
   if (to <= i.begin) return i.length;
-  return i.length + gauss_kronrod(curve_.spans()[i.span], i.begin, std::min(to, i.end), nullptr);
+  // Gauss 7 within an accepted interval: its error there is about the accepted |K15 − G7|
+  // (≤ 1e-13·L scaled to the interval) and shrinks like h¹⁴ on the part [begin, to], so
+  // s(u) stays well inside 1e-10·L at half the cost of Kronrod 15 (the binding of every
+  // wire point queries s(u*)).
+  return i.length + gauss7(curve_.spans()[i.span], i.begin, std::min(to, i.end));
 }
 
 double ArcLength::at(double u) const {

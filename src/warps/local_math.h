@@ -369,22 +369,29 @@ inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend m
 /// Runs influences_of(i, p, out) for every point (appending its influences to out) in
 /// parallel chunks and assembles the binding, influences sorted by point. Between blocks of
 /// chunks it reports progress ("binding") and checks for cancellation (run_options.h).
+/// Memory: each chunk gathers into a buffer reused from block to block (no growth, no fresh
+/// pages after the first blocks) that is appended to the binding after its block; the
+/// binding's capacity is extrapolated from the influences per point so far, so evenly spread
+/// influences are copied once and written to fresh memory once.
 template <class F>
 Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t fingerprint,
                     F influences_of) {
   Binding b;
-  b.rest = points;
   b.fingerprint = fingerprint;
   const std::size_t n = static_cast<std::size_t>(points.rows());
   if (n > 0xffffffffu) throw Error("cannot bind more than 2^32 − 1 points");
-  // Checked before the parallel loop, which must not throw.
+  // Checked before the parallel loop, which must not throw: the first non-finite point.
+  std::size_t bad = n;
+#pragma omp parallel for reduction(min : bad) if (n > 65536)
   for (std::size_t i = 0; i < n; ++i)
-    if (!points.row(static_cast<Eigen::Index>(i)).allFinite())
-      throw Error("bind: point " + std::to_string(i) + " is not finite");
+    if (!points.row(static_cast<Eigen::Index>(i)).allFinite()) bad = std::min(bad, i);
+  if (bad < n) throw Error("bind: point " + std::to_string(bad) + " is not finite");
+  b.rest.resize(points.rows(), 3);
+  b.offsets.resize(n + 1);
+  b.offsets[0] = 0;
   const std::size_t chunk = 1024, block = 32;  // a block: ~32k points, a few ms
   const std::size_t chunks = (n + chunk - 1) / chunk;
-  std::vector<std::vector<Influence>> parts(chunks);
-  std::vector<std::size_t> counts(n, 0);
+  std::vector<std::vector<Influence>> parts(std::min(chunks, block));
   for (std::size_t c0 = 0; c0 < chunks; c0 += block) {
     run.check_cancel();
     if (chunks > block)
@@ -392,21 +399,32 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     const std::size_t c1 = std::min(chunks, c0 + block);
 #pragma omp parallel for schedule(dynamic, 1) if (c1 - c0 > 1)
     for (std::size_t c = c0; c < c1; ++c) {
+      std::vector<Influence>& part = parts[c - c0];
+      part.clear();
       const std::size_t end = std::min(n, (c + 1) * chunk);
+      const Eigen::Index first = static_cast<Eigen::Index>(c * chunk);
+      b.rest.middleRows(first, static_cast<Eigen::Index>(end) - first) =
+          points.middleRows(first, static_cast<Eigen::Index>(end) - first);
       for (std::size_t i = c * chunk; i < end; ++i) {
-        const std::size_t before = parts[c].size();
+        const std::size_t before = part.size();
         influences_of(static_cast<std::uint32_t>(i),
-                      Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), parts[c]);
-        counts[i] = parts[c].size() - before;
+                      Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), part);
+        b.offsets[i + 1] = part.size() - before;  // the count, summed below
       }
     }
+    std::size_t needed = b.influences.size();
+    for (std::size_t c = c0; c < c1; ++c) needed += parts[c - c0].size();
+    if (needed > b.influences.capacity()) {
+      const double done = static_cast<double>(std::min(n, c1 * chunk));
+      const double projected = 1.125 * static_cast<double>(needed) * static_cast<double>(n) / done;
+      b.influences.reserve(std::max(
+          needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
+    }
+    for (std::size_t c = c0; c < c1; ++c)
+      b.influences.insert(b.influences.end(), parts[c - c0].begin(), parts[c - c0].end());
   }
   run.check_cancel();
-  b.offsets.resize(n + 1);
-  b.offsets[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) b.offsets[i + 1] = b.offsets[i] + counts[i];
-  b.influences.reserve(b.offsets[n]);
-  for (auto& part : parts) b.influences.insert(b.influences.end(), part.begin(), part.end());
+  for (std::size_t i = 0; i < n; ++i) b.offsets[i + 1] += b.offsets[i];
   if (chunks > block) run.report(1.0, "binding");
   return b;
 }

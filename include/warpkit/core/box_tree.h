@@ -1,8 +1,8 @@
 #pragma once
 /// \file box_tree.h
-/// A bounding-volume hierarchy of axis-aligned boxes with a best-first nearest search: the
-/// pruning structure of the closest-point queries on curves (over Bézier spans) and surfaces
-/// (over Bézier patches). Boxes are visited in order of increasing distance while that distance
+/// A bounding-volume hierarchy of axis-aligned boxes with a nearest-first search: the pruning
+/// structure of the closest-point queries on curves (over Bézier spans) and surfaces (over
+/// Bézier patches). Boxes are visited depth-first, the nearer child first, while their distance
 /// is within a bound the caller tightens as it finds better candidates.
 
 #include <algorithm>
@@ -25,34 +25,49 @@ class BoxTree {
   /// along the widest axis. \pre lo.size() == hi.size() ≥ 1.
   BoxTree(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi);
 
-  /// Best-first search: calls leaf(i) for the boxes i in order of increasing distance to p,
-  /// as long as their squared distance is ≤ bound2() (re-read after every leaf).
-  /// Thread-safe (the heap is thread-local).
+  /// Calls leaf(i) for every box i whose squared distance to p is ≤ bound2() when the search
+  /// reaches it (bound2 is re-read after every leaf and may only shrink: boxes and subtrees
+  /// beyond it are skipped). Depth-first, the nearer child first, so that the nearest boxes
+  /// tend to come first and tighten the bound early; an explicit stack of the farther children
+  /// (no heap, no allocation). Thread-safe.
   template <class Bound, class Leaf>
   void search(const Vec3& p, Bound bound2, Leaf leaf) const {
-    thread_local std::vector<std::pair<double, int>> heap;
-    heap.clear();
-    auto greater = [](const std::pair<double, int>& a, const std::pair<double, int>& b) {
-      return a.first > b.first;
+    // At most one entry per level: a median-split tree of n < 2³² boxes is ≤ 33 levels deep.
+    struct Pending {
+      double distance2;
+      int node;
     };
-    const double root = box_distance2(p, nodes_[0].lo, nodes_[0].hi);
-    if (root <= bound2()) heap.emplace_back(root, 0);
-    while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), greater);
-      const auto [lb, index] = heap.back();
-      heap.pop_back();
-      if (lb > bound2()) break;
+    Pending stack[64];
+    int top = 0;
+    if (box_distance2(p, nodes_[0].lo, nodes_[0].hi) > bound2()) return;
+    int index = 0;
+    for (;;) {
       const Node& node = nodes_[static_cast<std::size_t>(index)];
       if (node.item >= 0) {
         leaf(static_cast<std::size_t>(node.item));
-        continue;
+      } else {
+        const Node& l = nodes_[static_cast<std::size_t>(node.left)];
+        const Node& r = nodes_[static_cast<std::size_t>(node.right)];
+        double near = box_distance2(p, l.lo, l.hi), far = box_distance2(p, r.lo, r.hi);
+        int near_node = node.left, far_node = node.right;
+        if (far < near) {
+          std::swap(near, far);
+          std::swap(near_node, far_node);
+        }
+        const double bound = bound2();
+        if (near <= bound) {
+          if (far <= bound) stack[top++] = {far, far_node};
+          index = near_node;
+          continue;
+        }
       }
-      for (int child : {node.left, node.right}) {
-        const Node& c = nodes_[static_cast<std::size_t>(child)];
-        const double d2 = box_distance2(p, c.lo, c.hi);
-        if (d2 <= bound2()) {
-          heap.emplace_back(d2, child);
-          std::push_heap(heap.begin(), heap.end(), greater);
+      // Back to the last farther child pushed that is still within the (tightened) bound.
+      for (;;) {
+        if (top == 0) return;
+        const Pending& next = stack[--top];
+        if (next.distance2 <= bound2()) {
+          index = next.node;
+          break;
         }
       }
     }
