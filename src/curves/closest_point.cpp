@@ -21,11 +21,34 @@ CurveTree::CurveTree(Curve curve) : curve_(std::move(curve)) {
   }
   boxes_ = BoxTree(lo, hi);
   tie_ = 1e-12 * curve_.scale();
+  chords_.resize(spans.size());
+  for (std::size_t k = 0; k < spans.size(); ++k) {
+    Chord& c = chords_[k];
+    c.a = spans[k].point(0);
+    c.d = spans[k].point(spans[k].degree) - c.a;
+    c.deviation = 0;
+    for (int i = 1; i < spans[k].degree; ++i)
+      c.deviation = std::max(c.deviation, segment_distance(spans[k].point(i), c));
+    // Rounding of the distances it is compared with (relative 1e-15 of the span's reach).
+    c.deviation += 1e-14 * (c.a.norm() + c.d.norm() + c.deviation);
+  }
 }
 
-void CurveTree::solve_span(const Vec3& p, std::size_t k, double& best_distance,
-                           double& best_parameter, std::size_t& best_span,
+double CurveTree::segment_distance(const Vec3& p, const Chord& c) {
+  const double dd = c.d.squaredNorm();
+  const double t = dd > 0 ? std::clamp((p - c.a).dot(c.d) / dd, 0.0, 1.0) : 0.0;
+  return (p - (c.a + t * c.d)).norm();
+}
+
+void CurveTree::solve_span(const Vec3& p, std::size_t k, double max_distance,
+                           double& best_distance, double& best_parameter, std::size_t& best_span,
                            double& best_local) const {
+  // Lower bound first: every point of the span lies within `deviation` of its chord (the
+  // control points do, and the set within a distance of a segment is convex: convex hull
+  // property), so a span whose chord is farther than the bound plus that cannot hold a better
+  // point and is not solved.
+  const double bound = std::min(best_distance + tie_, max_distance);
+  if (segment_distance(p, chords_[k]) - chords_[k].deviation > bound) return;
   const BezierSpan& span = curve_.spans()[k];
   const double tie = tie_;
   auto consider = [&](double t) {
@@ -55,7 +78,7 @@ std::optional<CurvePoint> CurveTree::closest_point(const Vec3& p, double max_dis
     return b * b;
   };
   boxes_.search(p, bound2, [&](std::size_t span) {
-    solve_span(p, span, best_distance, best_parameter, best_span, best_local);
+    solve_span(p, span, max_distance, best_distance, best_parameter, best_span, best_local);
   });
   if (!(best_distance <= max_distance)) return std::nullopt;
 

@@ -9,6 +9,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include "warpkit/core/binding.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/run_options.h"
@@ -366,6 +370,22 @@ inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend m
   return j;
 }
 
+/// Asks the kernel for transparent huge pages over [data, data + bytes) before its first
+/// write (Linux with THP in "madvise" mode; elsewhere nothing): a binding's arrays are tens
+/// of MB written once, and 4 KiB page faults were a fifth of a million-point bind.
+inline void advise_huge_pages(const void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
+  if (bytes < 4 * huge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
 /// Runs influences_of(i, p, out) for every point (appending its influences to out) in
 /// parallel chunks and assembles the binding, influences sorted by point. Between blocks of
 /// chunks it reports progress ("binding") and checks for cancellation (run_options.h).
@@ -387,6 +407,9 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     if (!points.row(static_cast<Eigen::Index>(i)).allFinite()) bad = std::min(bad, i);
   if (bad < n) throw Error("bind: point " + std::to_string(bad) + " is not finite");
   b.rest.resize(points.rows(), 3);
+  advise_huge_pages(b.rest.data(), n * sizeof(Vec3));
+  b.offsets.reserve(n + 1);
+  advise_huge_pages(b.offsets.data(), (n + 1) * sizeof(std::size_t));
   b.offsets.resize(n + 1);
   b.offsets[0] = 0;
   const std::size_t chunk = 1024, block = 32;  // a block: ~32k points, a few ms
@@ -419,6 +442,7 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
       const double projected = 1.125 * static_cast<double>(needed) * static_cast<double>(n) / done;
       b.influences.reserve(std::max(
           needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
+      advise_huge_pages(b.influences.data(), b.influences.capacity() * sizeof(Influence));
     }
     for (std::size_t c = c0; c < c1; ++c)
       b.influences.insert(b.influences.end(), parts[c - c0].begin(), parts[c - c0].end());

@@ -2,8 +2,9 @@
 /// \file closest_point.h
 /// The exact closest point of a curve to a query point: a bounding-volume hierarchy over the
 /// curve's Bézier spans (control-point boxes contain each span: convex hull property, weights
-/// > 0), searched best-first with the bound min(best + tie tolerance, max_distance); on each
-/// span Schneider's method: the critical points of |C(t) − P|² are the roots of
+/// > 0), searched nearest-first with the bound min(best + tie tolerance, max_distance); a span
+/// is solved only where its chord's distance less the control points' deviation from it is
+/// within the bound; on each span Schneider's method: the critical points of |C(t) − P|² are the roots of
 /// (C(t) − P)·C'(t), a Bernstein polynomial of degree 2p − 1 (rational: Q·(Q'w − Qw') with
 /// Q = w·(C − P), degree 3p − 1), isolated by Descartes' rule of signs on the Bernstein
 /// coefficients and de Casteljau subdivision, refined by bracketed Newton; both span ends are
@@ -47,10 +48,18 @@ class CurveTree {
       const Vec3& p, double max_distance = std::numeric_limits<double>::infinity()) const;
 
  private:
-  void solve_span(const Vec3& p, std::size_t span, double& best_distance, double& best_parameter,
-                  std::size_t& best_span, double& best_local) const;
+  /// A span's chord a + t·d, t ∈ [0, 1] (its end points), and a bound on the distance of any
+  /// of its points from the chord (the farthest control point's, rounding included).
+  struct Chord {
+    Vec3 a, d;
+    double deviation;
+  };
+  static double segment_distance(const Vec3& p, const Chord& c);
+  void solve_span(const Vec3& p, std::size_t span, double max_distance, double& best_distance,
+                  double& best_parameter, std::size_t& best_span, double& best_local) const;
   Curve curve_;
   BoxTree boxes_;  ///< over the spans' control-point boxes
+  std::vector<Chord> chords_;  ///< per span: the lower bound tried before solving it
   double tie_ = 0;
 };
 
