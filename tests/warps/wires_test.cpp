@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <iostream>
 #include <random>
@@ -11,6 +12,10 @@
 #include "error_of.h"
 #include "support/jacobian_checks.h"
 #include "warpkit/core/errors.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace warpkit {
 namespace {
@@ -592,6 +597,107 @@ TEST(WiresJacobianTest, at_a_centre_of_curvature_u_is_held) {
   moved.options.radius = 1.5;
   EXPECT_TRUE(WireDeformer({moved}).jacobian_point(centre).allFinite());
 }
+
+/// Field by field (an Influence has padding bytes, so not memcmp of the struct).
+void expect_same_influence(const Influence& a, const Influence& b, std::size_t k) {
+  auto same = [](const Vec3& x, const Vec3& y) { return std::memcmp(x.data(), y.data(), sizeof(Vec3)) == 0; };
+  EXPECT_TRUE(a.point == b.point && a.source == b.source && a.span == b.span && a.held == b.held &&
+              std::memcmp(&a.u, &b.u, sizeof(double)) == 0 &&
+              std::memcmp(&a.falloff, &b.falloff, sizeof(double)) == 0 &&
+              std::memcmp(&a.corner, &b.corner, sizeof(double)) == 0 &&
+              std::memcmp(&a.arc, &b.arc, sizeof(double)) == 0 && same(a.closest, b.closest) &&
+              same(a.direction, b.direction) && same(a.falloff_gradient, b.falloff_gradient) &&
+              same(a.normal, b.normal))
+      << "influence " << k;
+}
+
+/// 100,000 points on a grid over z ∈ [−1, 1] (sorted by z) and two cubic wires in z > 0.2 only:
+/// more than three blocks of the parallel bind, the first ones without any influence (the
+/// binding's capacity is extrapolated from a zero count, then from a sparse one).
+struct ThreadScene {
+  PointMatrix points;
+  std::vector<Wire> wires;
+};
+ThreadScene thread_scene() {
+  ThreadScene s;
+  const int side = 50, layers = 40;
+  s.points.resize(side * side * layers, 3);
+  for (int k = 0; k < layers; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i)
+        s.points.row((k * side + j) * side + i) =
+            Eigen::RowVector3d(2.0 * i / (side - 1) - 1, 2.0 * j / (side - 1) - 1, 2.0 * k / (layers - 1) - 1);
+  for (int w = 0; w < 2; ++w) {
+    std::vector<Vec3> r, d;
+    for (int m = 0; m < 12; ++m) {
+      const double t = m / 11.0;
+      r.emplace_back(2 * t - 1, 0.4 * w - 0.2 + 0.1 * std::sin(5 * t), 0.6 + 0.2 * std::cos(3 * t));
+      d.push_back(r.back() + Vec3(0.05 * std::sin(7 * t), 0.1, 0.15 * t));
+    }
+    const Curve R = Curve::bspline(3, r);
+    Wire wire{R, R.with_points(d), {}};
+    wire.options.radius = 0.3;
+    wire.options.scale = 1.2;
+    s.wires.push_back(std::move(wire));
+  }
+  return s;
+}
+
+TEST(WiresTest, binding_of_many_points_is_the_binding_of_each_alone) {
+  // The parallel gathering and assembly against the one-point binding of each point (which no
+  // chunking touches): same influences, same order, same bits.
+  const ThreadScene s = thread_scene();
+  const WireDeformer d(s.wires);
+  const ConstPointsView all(s.points.data(), s.points.rows(), 3);
+  const WiresBinding b = d.bind(all);
+  ASSERT_EQ(b.offsets.size(), b.point_count() + 1);
+  EXPECT_EQ(std::memcmp(b.rest.data(), s.points.data(), sizeof(double) * 3 * b.point_count()), 0);
+  std::size_t influenced = 0;
+  for (Eigen::Index i = 0; i < all.rows(); i += 7) {
+    const Vec3 p = all.row(i).transpose();
+    const WiresBinding one = d.bind(ConstPointsView(p.data(), 1, 3));
+    const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)], k1 = b.offsets[static_cast<std::size_t>(i) + 1];
+    ASSERT_EQ(k1 - k0, one.influences.size()) << "point " << i;
+    influenced += k1 > k0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      Influence alone = one.influences[k - k0];
+      alone.point = static_cast<std::uint32_t>(i);
+      expect_same_influence(b.influences[k], alone, k);
+    }
+  }
+  EXPECT_GT(influenced, 1000u);  // the scene binds a good share of its points
+  EXPECT_EQ(b.offsets.back(), b.influences.size());
+}
+
+#ifdef _OPENMP
+TEST(WiresTest, bind_and_deform_give_the_same_bits_on_any_thread_count) {
+  const ThreadScene s = thread_scene();
+  const WireDeformer d(s.wires);
+  const ConstPointsView all(s.points.data(), s.points.rows(), 3);
+  const std::size_t n = static_cast<std::size_t>(all.rows());
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const WiresBinding one = d.bind(all);
+  PointMatrix out_one(all.rows(), 3);
+  std::vector<Mat3> j_one(n);
+  d.deform(one, PointsView(out_one.data(), all.rows(), 3), j_one.data());
+  for (int t : {2, 3, 7}) {
+    omp_set_num_threads(t);
+    const WiresBinding many = d.bind(all);
+    ASSERT_EQ(many.offsets, one.offsets) << "threads " << t;
+    for (std::size_t k = 0; k < one.influences.size(); ++k)
+      expect_same_influence(many.influences[k], one.influences[k], k);
+    PointMatrix out(all.rows(), 3), plain(all.rows(), 3);
+    std::vector<Mat3> j(n);
+    d.deform(many, PointsView(out.data(), all.rows(), 3), j.data());
+    d.deform(many, PointsView(plain.data(), all.rows(), 3));
+    EXPECT_EQ(std::memcmp(out.data(), out_one.data(), sizeof(double) * 3 * n), 0) << "threads " << t;
+    EXPECT_EQ(std::memcmp(plain.data(), out_one.data(), sizeof(double) * 3 * n), 0) << "threads " << t;
+    EXPECT_EQ(std::memcmp(j.data(), j_one.data(), sizeof(Mat3) * n), 0) << "threads " << t;
+  }
+  omp_set_num_threads(threads);
+}
+#endif
 
 }  // namespace
 }  // namespace warpkit
