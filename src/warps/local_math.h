@@ -307,7 +307,7 @@ inline Vec3 blend(const Vec3* d, std::size_t n, Blend mode, double m, double ski
   for (std::size_t i = 0; i < n; ++i) {
     const double length = d[i].norm();
     if (length < skip) continue;
-    const double w = std::pow(length / largest, m);
+    const double w = length == largest ? 1.0 : std::pow(length / largest, m);  // pow(1, m) = 1
     num += w * d[i];
     den += w;
   }
@@ -355,7 +355,7 @@ inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend m
   for (std::size_t i = 0; i < n; ++i) {
     const double length = d[i].norm();
     if (length < skip) continue;
-    const double w = std::pow(length / largest, m);
+    const double w = length == largest ? 1.0 : std::pow(length / largest, m);  // pow(1, m) = 1
     num += w * d[i];
     den += w;
   }
@@ -364,7 +364,7 @@ inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend m
   for (std::size_t i = 0; i < n; ++i) {
     const double length = d[i].norm();
     if (length < skip) continue;
-    const double w = std::pow(length / largest, m);
+    const double w = length == largest ? 1.0 : std::pow(length / largest, m);  // pow(1, m) = 1
     j += (w / den) * (dd[i] + (m / (length * length)) * (d[i] - b) * (d[i].transpose() * dd[i]));
   }
   return j;
