@@ -27,7 +27,10 @@ python: deps
 # million-vertex sphere and 8-wire rig written by the wires benchmark.
 bench: build
 	$(BUILD_RELEASE)/bench/warpkit_io_bench
-	$(BUILD_RELEASE)/bench/warpkit_wires_bench
+	# Wires bind/deform (issue 11 targets 3, 4; wires benchmark) and the bind's growth plots
+	# (docs/img/wires_bind_*.png), into build/bench/results.json
+	/usr/bin/python3 bench/wires_results.py $(BUILD_RELEASE)
+	/usr/bin/python3 bench/wires_growth.py $(BUILD_RELEASE)
 	mkdir -p build/bench-inputs
 	$(BUILD_RELEASE)/bench/warpkit_wires_bench --write=build/bench-inputs --benchmark_filter=none
 	$(BUILD_RELEASE)/apps/warpkit/warpkit bench build/bench-inputs/wires_1m.json build/bench-inputs/sphere_1m.obj --repeat 5

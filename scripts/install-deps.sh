@@ -28,6 +28,7 @@ packages=(
   python3-venv         # `pip install ./python` into a venv (docs/python.md)
   python3-setuptools   # the package's build backend (python/pyproject.toml)
   python3-wheel        # setuptools' wheel building for pip install
+  python3-matplotlib   # the wires bind growth plots of `make bench` (bench/wires_growth.py, docs/img)
 )
 # npm for `npm ci` in web/ and tests/gltf/: Debian's package unless an npm is already there
 # (NodeSource's nodejs bundles one and conflicts with Debian's npm package).
