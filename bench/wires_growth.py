@@ -11,7 +11,6 @@ the target allows), prints the growth ratios and merges them under "wires_growth
 results file. Target: 64× the spans (64 → 4096) at most 3× the bind time.
 """
 import argparse
-import json
 import math
 import os
 
@@ -20,7 +19,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from wires_results import wires_bench  # noqa: E402
+from wires_results import merge_results, wires_bench  # noqa: E402
 
 
 def series(ms, family, key):
@@ -92,15 +91,7 @@ def main():
     print(f"10x the vertices (1e6 -> 1e7): {growth['vertices_1e7_over_1e6']:.2f}x the time")
     growth["spans_target_holds"] = holds
 
-    results = {}
-    if os.path.exists(args.out):
-        with open(args.out) as f:
-            results = json.load(f)
-    results["wires_growth"] = growth
-    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump(results, f, indent=2)
-    print("wrote", args.out)
+    merge_results(args.out, "wires_growth", growth)
 
 
 if __name__ == "__main__":

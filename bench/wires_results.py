@@ -29,6 +29,19 @@ def wires_bench(build, bench_filter=None):
     return medians
 
 
+def merge_results(path, section, data):
+    """Writes data under `section` of the JSON file at path, keeping its other sections."""
+    results = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            results = json.load(f)
+    results[section] = data
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(results, f, indent=2)
+    print("wrote", path)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("build")
@@ -55,19 +68,11 @@ def main():
     for name, value, target, holds in checks:
         print(f"{name:40s} {value:12.2f}   target {target:8s} {'holds' if holds else 'MISSED'}")
 
-    results = {}
-    if os.path.exists(args.out):
-        with open(args.out) as f:
-            results = json.load(f)
-    results["wires"] = {
+    merge_results(args.out, "wires", {
         "ms": ms,
         "ratios": ratios,
         "targets": {name: {"value": value, "target": target, "holds": holds} for name, value, target, holds in checks},
-    }
-    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump(results, f, indent=2)
-    print("wrote", args.out)
+    })
 
 
 if __name__ == "__main__":
