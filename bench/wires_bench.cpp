@@ -10,7 +10,6 @@
 //   DIR/wires_1m.json
 // See docs/performance.md.
 #include <benchmark/benchmark.h>
-
 #include <omp.h>
 
 #include <cmath>
@@ -326,7 +325,8 @@ int main(int argc, char** argv) {
     }
   // The growth families are run on request only (bench/wires_growth.py): they take minutes.
   bool filtered = false;
-  for (int i = 1; i < argc; ++i) filtered = filtered || std::strncmp(argv[i], "--benchmark_filter", 18) == 0;
+  for (int i = 1; i < argc; ++i)
+    filtered = filtered || std::strncmp(argv[i], "--benchmark_filter", 18) == 0;
   std::string default_filter = "--benchmark_filter=-Growth";
   std::vector<char*> args(argv, argv + argc);
   if (!filtered) args.push_back(default_filter.data());

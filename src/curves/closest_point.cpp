@@ -29,7 +29,7 @@ CurveTree::CurveTree(Curve curve) : curve_(std::move(curve)) {
     c.deviation = 0;
     for (int i = 1; i < spans[k].degree; ++i)
       c.deviation = std::max(c.deviation, segment_distance(spans[k].point(i), c));
-    // Rounding of the distances it is compared with (relative 1e-15 of the span's reach).
+    // Rounding of the distances it is compared with (1e-14 of the coordinates' size).
     c.deviation += 1e-14 * (c.a.norm() + c.d.norm() + c.deviation);
   }
 }
@@ -40,8 +40,8 @@ double CurveTree::segment_distance(const Vec3& p, const Chord& c) {
   return (p - (c.a + t * c.d)).norm();
 }
 
-void CurveTree::solve_span(const Vec3& p, std::size_t k, double max_distance,
-                           double& best_distance, double& best_parameter, std::size_t& best_span,
+void CurveTree::solve_span(const Vec3& p, std::size_t k, double max_distance, double& best_distance,
+                           double& best_parameter, std::size_t& best_span,
                            double& best_local) const {
   // Lower bound first: every point of the span lies within `deviation` of its chord (the
   // control points do, and the set within a distance of a segment is convex: convex hull
@@ -53,8 +53,9 @@ void CurveTree::solve_span(const Vec3& p, std::size_t k, double max_distance,
   const double tie = tie_;
   auto consider = [&](double t) {
     // The ends are control points (de Casteljau at 0 and 1 returns them, bit for bit).
-    const Vec3 c = t == 0.0 ? span.point(0) : t == 1.0 ? span.point(span.degree)
-                                                     : bernstein::span_point(span, t);
+    const Vec3 c = t == 0.0   ? span.point(0)
+                   : t == 1.0 ? span.point(span.degree)
+                              : bernstein::span_point(span, t);
     const double d = (c - p).norm();
     const double u = t >= 1.0 ? span.end : span.begin + t * (span.end - span.begin);
     if (d < best_distance - tie || (d <= best_distance + tie && u < best_parameter)) {

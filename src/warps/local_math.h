@@ -407,7 +407,7 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     if (!points.row(static_cast<Eigen::Index>(i)).allFinite()) bad = std::min(bad, i);
   if (bad < n) throw Error("bind: point " + std::to_string(bad) + " is not finite");
   b.rest.resize(points.rows(), 3);
-  advise_huge_pages(b.rest.data(), n * sizeof(Vec3));
+  advise_huge_pages(b.rest.data(), 3 * n * sizeof(double));
   b.offsets.reserve(n + 1);
   advise_huge_pages(b.offsets.data(), (n + 1) * sizeof(std::size_t));
   b.offsets.resize(n + 1);
@@ -440,8 +440,8 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     if (needed > b.influences.capacity()) {
       const double done = static_cast<double>(std::min(n, c1 * chunk));
       const double projected = 1.125 * static_cast<double>(needed) * static_cast<double>(n) / done;
-      b.influences.reserve(std::max(
-          needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
+      b.influences.reserve(
+          std::max(needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
       advise_huge_pages(b.influences.data(), b.influences.capacity() * sizeof(Influence));
     }
     for (std::size_t c = c0; c < c1; ++c)

@@ -600,7 +600,9 @@ TEST(WiresJacobianTest, at_a_centre_of_curvature_u_is_held) {
 
 /// Field by field (an Influence has padding bytes, so not memcmp of the struct).
 void expect_same_influence(const Influence& a, const Influence& b, std::size_t k) {
-  auto same = [](const Vec3& x, const Vec3& y) { return std::memcmp(x.data(), y.data(), sizeof(Vec3)) == 0; };
+  auto same = [](const Vec3& x, const Vec3& y) {
+    return std::memcmp(x.data(), y.data(), sizeof(Vec3)) == 0;
+  };
   EXPECT_TRUE(a.point == b.point && a.source == b.source && a.span == b.span && a.held == b.held &&
               std::memcmp(&a.u, &b.u, sizeof(double)) == 0 &&
               std::memcmp(&a.falloff, &b.falloff, sizeof(double)) == 0 &&
@@ -625,8 +627,8 @@ ThreadScene thread_scene() {
   for (int k = 0; k < layers; ++k)
     for (int j = 0; j < side; ++j)
       for (int i = 0; i < side; ++i)
-        s.points.row((k * side + j) * side + i) =
-            Eigen::RowVector3d(2.0 * i / (side - 1) - 1, 2.0 * j / (side - 1) - 1, 2.0 * k / (layers - 1) - 1);
+        s.points.row((k * side + j) * side + i) = Eigen::RowVector3d(
+            2.0 * i / (side - 1) - 1, 2.0 * j / (side - 1) - 1, 2.0 * k / (layers - 1) - 1);
   for (int w = 0; w < 2; ++w) {
     std::vector<Vec3> r, d;
     for (int m = 0; m < 12; ++m) {
@@ -656,7 +658,8 @@ TEST(WiresTest, binding_of_many_points_is_the_binding_of_each_alone) {
   for (Eigen::Index i = 0; i < all.rows(); i += 7) {
     const Vec3 p = all.row(i).transpose();
     const WiresBinding one = d.bind(ConstPointsView(p.data(), 1, 3));
-    const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)], k1 = b.offsets[static_cast<std::size_t>(i) + 1];
+    const std::size_t k0 = b.offsets[static_cast<std::size_t>(i)],
+                      k1 = b.offsets[static_cast<std::size_t>(i) + 1];
     ASSERT_EQ(k1 - k0, one.influences.size()) << "point " << i;
     influenced += k1 > k0;
     for (std::size_t k = k0; k < k1; ++k) {
@@ -691,8 +694,10 @@ TEST(WiresTest, bind_and_deform_give_the_same_bits_on_any_thread_count) {
     std::vector<Mat3> j(n);
     d.deform(many, PointsView(out.data(), all.rows(), 3), j.data());
     d.deform(many, PointsView(plain.data(), all.rows(), 3));
-    EXPECT_EQ(std::memcmp(out.data(), out_one.data(), sizeof(double) * 3 * n), 0) << "threads " << t;
-    EXPECT_EQ(std::memcmp(plain.data(), out_one.data(), sizeof(double) * 3 * n), 0) << "threads " << t;
+    EXPECT_EQ(std::memcmp(out.data(), out_one.data(), sizeof(double) * 3 * n), 0)
+        << "threads " << t;
+    EXPECT_EQ(std::memcmp(plain.data(), out_one.data(), sizeof(double) * 3 * n), 0)
+        << "threads " << t;
     EXPECT_EQ(std::memcmp(j.data(), j_one.data(), sizeof(Mat3) * n), 0) << "threads " << t;
   }
   omp_set_num_threads(threads);

@@ -4,9 +4,9 @@
 /// curve's Bézier spans (control-point boxes contain each span: convex hull property, weights
 /// > 0), searched nearest-first with the bound min(best + tie tolerance, max_distance); a span
 /// is solved only where its chord's distance less the control points' deviation from it is
-/// within the bound; on each span Schneider's method: the critical points of |C(t) − P|² are the roots of
-/// (C(t) − P)·C'(t), a Bernstein polynomial of degree 2p − 1 (rational: Q·(Q'w − Qw') with
-/// Q = w·(C − P), degree 3p − 1), isolated by Descartes' rule of signs on the Bernstein
+/// within the bound; on each span Schneider's method: the critical points of |C(t) − P|² are
+/// the roots of (C(t) − P)·C'(t), a Bernstein polynomial of degree 2p − 1 (rational: Q·(Q'w − Qw')
+/// with Q = w·(C − P), degree 3p − 1), isolated by Descartes' rule of signs on the Bernstein
 /// coefficients and de Casteljau subdivision, refined by bracketed Newton; both span ends are
 /// always candidates. \cite schneider1990nearest, \cite piegl1997nurbs §6.1.
 
