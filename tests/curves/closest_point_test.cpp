@@ -177,6 +177,42 @@ TEST(CurveClosestPointTest, centre_of_a_rotated_circular_arc_terminates) {
   EXPECT_NEAR(hit->distance, r, 1e-12);
 }
 
+TEST(CurveClosestPointTest, many_short_spans_match_brute_force_within_a_radius) {
+  // 240 short spans of a smooth wobble (each nearly its chord, so the chord bound skips most
+  // spans whose boxes are within reach) and queries within a radius many spans wide, half of
+  // them at span junctions, where the chord bounds of both neighbours are tight: the same
+  // minimum as brute force, and nothing exactly where brute force is beyond the radius.
+  std::vector<Vec3> pts;
+  for (int m = 0; m < 243; ++m) {
+    const double s = m / 242.0;
+    pts.emplace_back(std::cos(M_PI * s), std::sin(M_PI * s), 0.1 * std::sin(9 * M_PI * s));
+  }
+  const Curve c = Curve::bspline(3, pts);
+  const CurveTree tree(c);
+  const double radius = 0.13;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> along(0, 1), offset(-0.12, 0.12);
+  std::uniform_int_distribution<std::size_t> junction(1, c.spans().size() - 1);
+  int inside = 0;
+  for (int q = 0; q < 240; ++q) {
+    const double u = q % 2 ? c.begin() + along(rng) * (c.end() - c.begin())
+                           : c.spans()[junction(rng)].begin;
+    const Vec3 p = c.point(u) + Vec3(offset(rng), offset(rng), offset(rng));
+    const Brute b = brute_force(c, p);
+    const std::optional<CurvePoint> r = tree.closest_point(p, radius);
+    if (b.distance > radius + kDistanceTol) {
+      EXPECT_FALSE(r.has_value()) << "query " << q;
+      continue;
+    }
+    if (b.distance < radius - kDistanceTol) {
+      ASSERT_TRUE(r.has_value()) << "query " << q;
+      EXPECT_NEAR(r->distance, b.distance, kDistanceTol) << "query " << q;
+      ++inside;
+    }
+  }
+  EXPECT_GT(inside, 150);  // most queries land within the radius
+}
+
 TEST(CurveClosestPointTest, far_points_are_pruned_by_max_distance) {
   const Curve line = Curve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0)});
   const CurveTree tree(line);
