@@ -1,7 +1,7 @@
 #pragma once
 /// \file closest_point.h
 /// The closest point of a B-spline surface to a query point: a bounding-volume hierarchy over
-/// the Bézier patches (control-point boxes contain each patch), searched best-first with the
+/// the Bézier patches (control-point boxes contain each patch), searched nearest-first with the
 /// bound min(best + tie tolerance, max_distance); inside a patch, branch and bound by de
 /// Casteljau subdivision (sub-patches whose control boxes lie beyond the bound are dropped) down
 /// to 1/8 × 1/8 cells, each polished by safeguarded Newton on |S − P|² (The NURBS Book §6.1)
