@@ -30,6 +30,7 @@ packages=(
   python3-wheel        # setuptools' wheel building for pip install
   python3-dask         # warpkit.dask: dask arrays of points (deform_points) and the graph API (docs/scale-out.md)
   python3-distributed  # warpkit.dask: frames on a dask.distributed cluster; its tests' LocalCluster
+  python3-matplotlib   # the wires bind growth plots of `make bench` (bench/wires_growth.py, docs/img)
 )
 # npm for `npm ci` in web/ and tests/gltf/: Debian's package unless an npm is already there
 # (NodeSource's nodejs bundles one and conflicts with Debian's npm package).
