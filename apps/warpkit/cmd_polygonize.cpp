@@ -1,8 +1,10 @@
 // `warpkit polygonize RIG SCENE OUT [--resolution N | --cell H] [--bounds ...] [--mode field|mesh]
-// [--stats]`: triangle mesh of a warped implicit surface (docs/implicit.md).
+// [--dense] [--threads N] [--stats]`: triangle mesh of a warped implicit surface (docs/implicit.md).
 //
 // PENDING: compiled once io/rig.h (read_rig), io/mesh_io.h (write_mesh) and mesh/mesh.h
 // (mesh_from_triangles) are on main; rename to cmd_polygonize.cpp at merge.
+#include <omp.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -30,6 +32,8 @@ struct PolygonizeArgs {
   std::vector<double> bounds;  // xmin,ymin,zmin,xmax,ymax,zmax or empty
   std::string mode = "field";
   bool stats = false;
+  bool dense = false;
+  int threads = 0;  // 0: OpenMP's default (all cores)
 };
 
 void print_stats(const std::string& mode, const implicit::PolygonizeResult& r) {
@@ -42,6 +46,9 @@ void print_stats(const std::string& mode, const implicit::PolygonizeResult& r) {
   std::printf("max vertex deviation: %.3g (%.3g cells)\n", s.max_deviation, s.max_deviation / cell);
   std::printf("max face-centroid deviation: %.3g (%.3g cells)\n", s.max_centroid_deviation,
               s.max_centroid_deviation / cell);
+  std::printf("evaluation: %s, %zu of %lld grid samples (%zu blocks tested)\n", s.sparse ? "sparse" : "dense",
+              s.evaluated_samples,
+              static_cast<long long>(s.cells[0] + 1) * (s.cells[1] + 1) * (s.cells[2] + 1), s.tested_blocks);
   std::printf("samples without preimage: %zu\n", s.no_preimage);
   std::printf("unconverged vertices: %zu\n", s.unconverged);
   std::printf("boundary edges: %zu\n", s.boundary_edges);
@@ -60,6 +67,9 @@ void run_polygonize(const PolygonizeArgs& args, const GlobalOptions& global) {
   }
   // The mode string is mapped once, here.
   options.mode = args.mode == "mesh" ? implicit::PolygonizeMode::mesh : implicit::PolygonizeMode::field;
+  options.dense = args.dense;
+  options.measure_deviation = args.stats;  // printed only with --stats
+  if (args.threads > 0) omp_set_num_threads(args.threads);
 
   const auto rig = std::make_shared<const Rig>(read_rig(args.rig));
   refuse_vertex_weights(*rig, args.rig, args.scene + " (an implicit scene)");
@@ -105,6 +115,10 @@ void add_polygonize_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--mode", args->mode, "field: polygonise the warped field (exact); mesh: polygonise, then warp")
       ->check(CLI::IsMember({"field", "mesh"}));
   cmd->add_flag("--stats", args->stats, "Print time and the deviation from the exactly warped surface");
+  cmd->add_flag("--dense", args->dense,
+                "Evaluate every grid sample (default: skip the blocks the field's Lipschitz bound rules out; the "
+                "same mesh)");
+  cmd->add_option("--threads", args->threads, "Threads (0 = all cores)")->check(CLI::Range(0, 1024));
   cmd->callback([args, &global] { run_polygonize(*args, global); });
 }
 

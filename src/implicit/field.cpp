@@ -515,6 +515,16 @@ void Blob::values(ConstPointsView points, double* values) const {
 void Blob::gradients(ConstPointsView points, double* values, PointsView gradients) const {
   loop_gradients(points, values, gradients, BlobEval{&centers_, &radii_, iso_});
 }
+std::optional<double> Blob::lipschitz() const {
+  // |dC/dr| = (1/R)·|44/9 s − 68/9 s³ + 24/9 s⁵|, s = r/R, peaks at 1.5834297/R where
+  // 120 s⁴ − 204 s² + 44 = 0 (C'' = 0); 1.5835 rounds it up. The gradients of overlapping
+  // kernels add, so their bounds do.
+  constexpr double steepest_slope = 1.5835;
+  double sum = 0;
+  for (double r : radii_) sum += steepest_slope / r;
+  return sum;
+}
+
 Bounds Blob::bounds() const {
   // f ≤ 0 needs density ≥ iso > 0, which happens only within some centre's radius.
   Bounds b;
@@ -579,6 +589,18 @@ void Csg::gradients(ConstPointsView points, double* values, PointsView gradients
   }
 }
 
+std::optional<double> Csg::lipschitz() const {
+  // min, max and the polynomial smooth min/max have partial derivatives w, 1 − w ∈ [0, 1]:
+  // |Δ smin(a, b)| ≤ max(|Δa|, |Δb|), so the fold keeps the largest constant.
+  double largest = 0;
+  for (const FieldPtr& c : children_) {
+    const std::optional<double> l = c->lipschitz();
+    if (!l) return std::nullopt;
+    largest = std::max(largest, *l);
+  }
+  return largest;
+}
+
 Bounds Csg::bounds() const {
   Bounds b = children_.front()->bounds();
   if (operation_ == CsgOperation::difference) return b;  // max(f₀, …) ≥ f₀: inside ⊂ f₀'s inside
@@ -603,22 +625,40 @@ Transform::Transform(FieldPtr child, const Vec3& translate, const Vec3& axis, do
                          : Mat3(Eigen::AngleAxisd(angle, unit_axis(axis, "transform")).toRotationMatrix());
 }
 
+namespace {
+// y = Rᵀ(x − t)/s row by row, each point on its own (the same bits in any batch, so the sparse
+// polygoniser's samples equal the dense ones).
+PointMatrix to_child(ConstPointsView points, const Vec3& translate, const Mat3& rotation, double scale) {
+  const Eigen::Index n = points.rows();
+  PointMatrix local(n, 3);
+  const Mat3 rt = rotation.transpose();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 d = points.row(i).transpose() - translate;
+    local.row(i) = ((rt * d) / scale).transpose();
+  }
+  return local;
+}
+}  // namespace
+
 void Transform::values(ConstPointsView points, double* values) const {
   const Eigen::Index n = points.rows();
-  // y = Rᵀ(x − t)/s; as rows: yᵀ = (x − t)ᵀ R / s.
-  PointMatrix local = ((points.rowwise() - translate_.transpose()) * rotation_) / scale_;
+  const PointMatrix local = to_child(points, translate_, rotation_, scale_);
   child_->values(ConstPointsView(local.data(), n, 3), values);
   for (Eigen::Index i = 0; i < n; ++i) values[i] *= scale_;
 }
 
 void Transform::gradients(ConstPointsView points, double* values, PointsView gradients) const {
   const Eigen::Index n = points.rows();
-  PointMatrix local = ((points.rowwise() - translate_.transpose()) * rotation_) / scale_;
+  const PointMatrix local = to_child(points, translate_, rotation_, scale_);
   PointMatrix local_gradients(n, 3);
   child_->gradients(ConstPointsView(local.data(), n, 3), values, PointsView(local_gradients.data(), n, 3));
-  for (Eigen::Index i = 0; i < n; ++i) values[i] *= scale_;
-  gradients = local_gradients * rotation_.transpose();  // rows: (R ∇f)ᵀ = ∇fᵀ Rᵀ
+  for (Eigen::Index i = 0; i < n; ++i) {
+    values[i] *= scale_;
+    gradients.row(i) = (rotation_ * local_gradients.row(i).transpose()).transpose();
+  }
 }
+
+std::optional<double> Transform::lipschitz() const { return child_->lipschitz(); }
 
 Bounds Transform::bounds() const {
   const Bounds b = child_->bounds();

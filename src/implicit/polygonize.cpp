@@ -6,12 +6,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "warpkit/core/errors.h"
 #include "warpkit/core/geometry.h"
+#include "warpkit/implicit/warp_bounds.h"
 
 namespace warpkit::implicit {
 
@@ -87,30 +89,97 @@ int parity(const std::array<int, 4>& p) {
   return inversions % 2 == 0 ? 1 : -1;
 }
 
+// A per-sample array left uninitialised: every stage writes each entry before reading it,
+// in parallel, so the pages are first touched by the thread that uses them (std::vector
+// would zero the whole grid on one thread first).
+template <class T>
+struct SampleArray {
+  std::unique_ptr<T[]> data;
+  void allocate(long long n) { data.reset(new T[static_cast<std::size_t>(n)]); }
+  T& operator[](std::size_t i) { return data[i]; }
+  const T& operator[](std::size_t i) const { return data[i]; }
+};
+
 struct EdgeCrossings {
-  std::vector<std::uint8_t> mask;    // per sample: bit d set where edge d crosses the surface
-  std::vector<std::uint32_t> first;  // per sample: id of the vertex on its first crossing edge
+  SampleArray<std::uint8_t> mask;    // per sample: bit d set where edge d crosses the surface
+  SampleArray<std::uint32_t> first;  // per sample: id of the vertex on its first crossing edge
   std::size_t vertex_count = 0;
 };
 
 /// Planes of samples per block between progress reports and cancellation checks.
 constexpr long long kPlanesPerBlock = 8;
 
+/// Points per Field::values call when sampling: small batches reuse the heap instead of
+/// mapping (and faulting in) fresh pages for every call's temporaries.
+constexpr Eigen::Index kBatch = 2048;
+
+/// Sparse evaluation: cells along a side of the largest blocks (the first level tested) and of
+/// the smallest (whose samples are all evaluated when it cannot be skipped).
+constexpr long long kTopCells = 32;
+constexpr long long kLeafCells = 4;
+
+/// A block is skipped when |g(c)| > L·r·(1 + kBoundSlack) + kValueSlack·h: the relative slack
+/// covers the rounding of L·r, the absolute one (a millionth of a cell) the rounding of g
+/// itself, so every sample's computed value, not only the exact one, has g(c)'s sign.
+constexpr double kBoundSlack = 1e-6;
+constexpr double kValueSlack = 1e-6;
+
+// A Lipschitz constant of the marched field on a box of the grid: the field's own, times the
+// warp inverse's over the box in field mode (g = f∘D⁻¹; warp_bounds.h).
+struct FieldBound {
+  double field_lipschitz = 0.0;
+  const Warp* warp = nullptr;
+  std::optional<double> on(const Bounds& box) const {
+    if (!warp) return field_lipschitz;
+    const std::optional<InverseBound> b = inverse_bound(*warp, box);
+    if (!b) return std::nullopt;
+    return field_lipschitz * b->lipschitz;
+  }
+};
+
+// Values of `points` in batches of kBatch (one thread: called inside parallel loops).
+void values_in_batches(const Field& field, ConstPointsView points, double* out) {
+  for (Eigen::Index b = 0; b < points.rows(); b += kBatch) {
+    const Eigen::Index m = std::min(kBatch, points.rows() - b);
+    field.values(ConstPointsView(points.data() + 3 * b, m, 3), out + b);
+  }
+}
+
+// The leaf blocks of the sparse path: which are evaluated (active) and, for the others, the
+// value at the centre of the skipped block holding them (its sign is every sample's sign).
+struct SparsePlan {
+  long long leaf = kLeafCells;
+  std::array<long long, 3> blocks = {0, 0, 0};  // leaf blocks along x, y, z
+  std::vector<std::uint8_t> active;             // per leaf block
+  std::vector<double> skipped_value;            // per leaf block (when not active)
+  std::vector<std::uint8_t> needed;             // per sample: in some active leaf block
+  std::size_t tested = 0;                       // block centres evaluated
+
+  std::size_t block(long long ib, long long jb, long long kb) const {
+    return static_cast<std::size_t>((kb * blocks[1] + jb) * blocks[0] + ib);
+  }
+};
+
 // Everything one marching run needs to share between its stages.
 struct March {
   const Field& field;
   const Grid& grid;
   const PolygonizeOptions& options;
-  std::vector<double> values;
+  SampleArray<double> values;
   EdgeCrossings edges;
   TriangleMesh mesh;
   std::size_t no_preimage = 0;
   std::size_t unconverged = 0;
+  SparsePlan plan;
+  bool sparse = false;
+  std::size_t evaluated = 0;
 
   bool defined(long long s) const { return !std::isinf(values[static_cast<std::size_t>(s)]); }
   bool inside(long long s) const { return values[static_cast<std::size_t>(s)] < 0; }
 
   void sample();
+  void plan_blocks(const FieldBound& bound);
+  void sample_sparse();
   void find_crossings();
   void place_vertices();
   void emit_triangles();
@@ -125,7 +194,7 @@ struct March {
 };
 
 void March::sample() {
-  values.assign(static_cast<std::size_t>(grid.samples()), 0.0);
+  values.allocate(grid.samples());
   const long long nz = grid.sz(), plane = grid.plane();
   std::size_t undefined = 0;
   // One batch (one virtual call per field node) per z-plane of samples; progress and
@@ -139,19 +208,162 @@ void March::sample() {
       PointMatrix points(plane, 3);
       for (long long j = 0; j < grid.sy(); ++j)
         for (long long i = 0; i < grid.sx(); ++i) points.row(j * grid.sx() + i) = grid.position(i, j, k).transpose();
-      double* out = values.data() + k * plane;
-      field.values(ConstPointsView(points.data(), plane, 3), out);
+      double* out = values.data.get() + k * plane;
+      values_in_batches(field, ConstPointsView(points.data(), plane, 3), out);
       for (long long s = 0; s < plane; ++s) undefined += std::isinf(out[s]) ? 1 : 0;
     }
   }
   options.run.check_cancel();
   no_preimage = undefined;
+  evaluated = static_cast<std::size_t>(grid.samples());
+}
+
+// Decides block by block, coarse to fine, where the field keeps one sign: a block of cells
+// (corners and centre c, half-diagonal r) is skipped when |g(c)| > L·r, L the field's
+// Lipschitz constant on it, since then |g(x) − g(c)| ≤ L·|x − c| < |g(c)| everywhere in the
+// closed block. Others split in eight until kLeafCells; those leaves are evaluated in full.
+void March::plan_blocks(const FieldBound& bound) {
+  const long long leaf = plan.leaf;
+  for (int a = 0; a < 3; ++a) plan.blocks[a] = (grid.cells[a] + leaf - 1) / leaf;
+  const std::size_t leaves = static_cast<std::size_t>(plan.blocks[0] * plan.blocks[1] * plan.blocks[2]);
+  plan.active.assign(leaves, 0);
+  plan.skipped_value.assign(leaves, 0.0);
+  struct Block {
+    std::array<long long, 3> first;  // lowest cell
+    long long size;                  // cells along a side (clipped to the grid)
+  };
+  std::vector<Block> level, next;
+  for (long long k = 0; k < grid.cells[2]; k += kTopCells)
+    for (long long j = 0; j < grid.cells[1]; j += kTopCells)
+      for (long long i = 0; i < grid.cells[0]; i += kTopCells) level.push_back({{i, j, k}, kTopCells});
+  PointMatrix centres;
+  std::vector<double> radius, value, lipschitz;
+  while (!level.empty()) {
+    options.run.check_cancel();
+    const Eigen::Index n = static_cast<Eigen::Index>(level.size());
+    centres.resize(n, 3);
+    radius.resize(level.size());
+    value.resize(level.size());
+    lipschitz.resize(level.size());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Eigen::Index b = 0; b < n; ++b) {
+      const Block& blk = level[static_cast<std::size_t>(b)];
+      const Vec3 lo = grid.position(blk.first[0], blk.first[1], blk.first[2]);
+      const Vec3 hi = grid.position(std::min(blk.first[0] + blk.size, grid.cells[0]),
+                                    std::min(blk.first[1] + blk.size, grid.cells[1]),
+                                    std::min(blk.first[2] + blk.size, grid.cells[2]));
+      centres.row(b) = (0.5 * (lo + hi)).transpose();
+      radius[static_cast<std::size_t>(b)] = 0.5 * (hi - lo).norm();
+      const std::optional<double> l = bound.on(Bounds{lo, hi});
+      lipschitz[static_cast<std::size_t>(b)] = l ? *l : -1.0;  // −1: no bound on this block
+    }
+#pragma omp parallel for schedule(dynamic)
+    for (Eigen::Index b = 0; b < n; b += kBatch) {
+      const Eigen::Index m = std::min(kBatch, n - b);
+      field.values(ConstPointsView(centres.data() + 3 * b, m, 3), value.data() + b);
+    }
+    plan.tested += level.size();
+    next.clear();
+    for (std::size_t b = 0; b < level.size(); ++b) {
+      const Block& blk = level[b];
+      const double v = value[b], l = lipschitz[b];
+      // Never skipped without a bound or where the centre has no preimage (+∞).
+      const bool skip =
+          l >= 0 && std::isfinite(v) && std::abs(v) > l * radius[b] * (1.0 + kBoundSlack) + kValueSlack * grid.h;
+      if (skip || blk.size <= leaf) {
+        std::array<long long, 3> lo, hi;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = blk.first[a] / leaf;
+          hi[a] = std::min(blk.first[a] + blk.size, grid.cells[a]);
+          hi[a] = (hi[a] + leaf - 1) / leaf;
+        }
+        for (long long kb = lo[2]; kb < hi[2]; ++kb)
+          for (long long jb = lo[1]; jb < hi[1]; ++jb)
+            for (long long ib = lo[0]; ib < hi[0]; ++ib) {
+              const std::size_t id = plan.block(ib, jb, kb);
+              plan.active[id] = skip ? 0 : 1;
+              plan.skipped_value[id] = v;
+            }
+        continue;
+      }
+      const long long half = blk.size / 2;
+      for (int c = 0; c < 8; ++c) {
+        const std::array<long long, 3> first = {blk.first[0] + (c & 1) * half, blk.first[1] + ((c >> 1) & 1) * half,
+                                                blk.first[2] + ((c >> 2) & 1) * half};
+        if (first[0] < grid.cells[0] && first[1] < grid.cells[1] && first[2] < grid.cells[2])
+          next.push_back({first, half});
+      }
+    }
+    std::swap(level, next);
+  }
+  // Every sample of an active leaf block (its closed box: corners shared with neighbours) is
+  // evaluated.
+  plan.needed.assign(static_cast<std::size_t>(grid.samples()), 0);
+  for (long long kb = 0; kb < plan.blocks[2]; ++kb)
+    for (long long jb = 0; jb < plan.blocks[1]; ++jb)
+      for (long long ib = 0; ib < plan.blocks[0]; ++ib) {
+        if (!plan.active[plan.block(ib, jb, kb)]) continue;
+        const long long k1 = std::min((kb + 1) * leaf, grid.cells[2]);
+        const long long j1 = std::min((jb + 1) * leaf, grid.cells[1]);
+        const long long i1 = std::min((ib + 1) * leaf, grid.cells[0]);
+        for (long long k = kb * leaf; k <= k1; ++k)
+          for (long long j = jb * leaf; j <= j1; ++j)
+            std::fill_n(plan.needed.begin() + grid.index(ib * leaf, j, k), i1 - ib * leaf + 1, std::uint8_t{1});
+      }
+}
+
+// The samples of the active leaf blocks are evaluated; every other sample lies only in
+// skipped blocks and takes the value at the centre of one, which has its sign: the only thing
+// the later stages read of a sample that no crossing edge touches.
+void March::sample_sparse() {
+  values.allocate(grid.samples());
+  const long long nz = grid.sz(), plane = grid.plane(), leaf = plan.leaf;
+  std::size_t undefined = 0, count = 0;
+  for (long long k0 = 0; k0 < nz; k0 += kPlanesPerBlock) {
+    options.run.check_cancel();
+    options.run.report(0.8 * static_cast<double>(k0) / static_cast<double>(nz), "sampling");
+    const long long k1 = std::min(nz, k0 + kPlanesPerBlock);
+#pragma omp parallel for schedule(dynamic) reduction(+ : undefined, count)
+    for (long long k = k0; k < k1; ++k) {
+      const long long kb = std::min(k / leaf, plan.blocks[2] - 1);
+      std::vector<long long> gathered;
+      for (long long j = 0; j < grid.sy(); ++j) {
+        const long long jb = std::min(j / leaf, plan.blocks[1] - 1);
+        for (long long i = 0; i < grid.sx(); ++i) {
+          const long long s = grid.index(i, j, k);
+          if (plan.needed[static_cast<std::size_t>(s)]) {
+            gathered.push_back(s);
+          } else {
+            const long long ib = std::min(i / leaf, plan.blocks[0] - 1);
+            values[static_cast<std::size_t>(s)] = plan.skipped_value[plan.block(ib, jb, kb)];
+          }
+        }
+      }
+      const Eigen::Index m = static_cast<Eigen::Index>(gathered.size());
+      PointMatrix points(m, 3);
+      for (Eigen::Index q = 0; q < m; ++q) {
+        const long long s = gathered[static_cast<std::size_t>(q)] - k * plane;
+        points.row(q) = grid.position(s % grid.sx(), s / grid.sx(), k).transpose();
+      }
+      std::vector<double> out(static_cast<std::size_t>(m));
+      values_in_batches(field, ConstPointsView(points.data(), m, 3), out.data());
+      for (Eigen::Index q = 0; q < m; ++q) {
+        const double v = out[static_cast<std::size_t>(q)];
+        values[static_cast<std::size_t>(gathered[static_cast<std::size_t>(q)])] = v;
+        undefined += std::isinf(v) ? 1 : 0;
+      }
+      count += static_cast<std::size_t>(m);
+    }
+  }
+  options.run.check_cancel();
+  no_preimage = undefined;
+  evaluated = count;
 }
 
 void March::find_crossings() {
   const long long nz = grid.sz(), plane = grid.plane();
-  edges.mask.assign(static_cast<std::size_t>(grid.samples()), 0);
-  edges.first.assign(static_cast<std::size_t>(grid.samples()), 0);
+  edges.mask.allocate(grid.samples());
+  edges.first.allocate(grid.samples());
   std::vector<std::size_t> plane_count(static_cast<std::size_t>(nz), 0);
 #pragma omp parallel for schedule(dynamic)
   for (long long k = 0; k < nz; ++k) {
@@ -159,6 +371,9 @@ void March::find_crossings() {
     for (long long j = 0; j < grid.sy(); ++j)
       for (long long i = 0; i < grid.sx(); ++i) {
         const long long s = grid.index(i, j, k);
+        edges.mask[static_cast<std::size_t>(s)] = 0;
+        // A sample outside every active block has no crossing edge (sparse: docs/implicit.md).
+        if (sparse && !plan.needed[static_cast<std::size_t>(s)]) continue;
         if (!defined(s)) continue;
         unsigned m = 0;
         for (int d = 0; d < edge_directions; ++d) {
@@ -308,6 +523,10 @@ void March::emit_triangles() {
     auto& out = layers[static_cast<std::size_t>(k)];
     for (long long j = 0; j < ny; ++j)
       for (long long i = 0; i < nx; ++i) {
+        if (sparse && !plan.active[plan.block(i / plan.leaf, j / plan.leaf, k / plan.leaf)]) {
+          i = (i / plan.leaf + 1) * plan.leaf - 1;  // a skipped block keeps one sign: no triangles
+          continue;
+        }
         const long long s0 = grid.index(i, j, k);
         for (const Tet& tet : tets) {
           std::array<long long, 4> s;
@@ -477,9 +696,28 @@ Grid make_grid(const Bounds& box, const PolygonizeOptions& o, bool margin) {
   return g;
 }
 
-PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOptions& options) {
-  March m{field, grid, options, {}, {}, {}, 0, 0};
-  m.sample();
+// The bound the sparse path uses, or nullopt for dense: options.dense, a field without a
+// Lipschitz constant, or a warp whose kind has no inverse bound (warp_bounds.h). Blocks where
+// a known warp's bound fails (a taper's scale reaching 0) are evaluated.
+std::optional<FieldBound> sparse_bound(const Field& f, const Warp* warp, const PolygonizeOptions& options) {
+  if (options.dense) return std::nullopt;
+  const std::optional<double> l = f.lipschitz();
+  if (!l || !std::isfinite(*l)) return std::nullopt;
+  if (warp && !inverse_bound_known(*warp)) return std::nullopt;
+  return FieldBound{*l, warp};
+}
+
+// `field` is what is marched (a WarpedField in field mode); `bound` from sparse_bound.
+PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOptions& options,
+                       const std::optional<FieldBound>& bound) {
+  March m{field, grid, options, {}, {}, {}, 0, 0, {}, false, 0};
+  if (bound) {
+    m.sparse = true;
+    m.plan_blocks(*bound);
+    m.sample_sparse();
+  } else {
+    m.sample();
+  }
   options.run.check_cancel();
   m.find_crossings();
   options.run.check_cancel();
@@ -498,6 +736,9 @@ PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOpt
   for (int a = 0; a < 3; ++a) st.cells[a] = static_cast<int>(grid.cells[static_cast<std::size_t>(a)]);
   st.no_preimage = m.no_preimage;
   st.unconverged = m.unconverged;
+  st.sparse = m.sparse;
+  st.evaluated_samples = m.evaluated;
+  st.tested_blocks = m.plan.tested;
   return result;
 }
 
@@ -509,12 +750,14 @@ PolygonizeResult empty_result(const Bounds& b) {
   return r;
 }
 
-void finish_stats(PolygonizeResult& r, const Field& g, Clock::time_point start) {
+void finish_stats(PolygonizeResult& r, const Field& g, const PolygonizeOptions& options, Clock::time_point start) {
+  r.stats.boundary_edges = boundary_edge_count(r.mesh);
   r.stats.seconds = seconds_since(start);
   const Clock::time_point d = Clock::now();
-  r.stats.max_deviation = surface_deviation(g, r.mesh, &r.stats.deviation_skipped);
-  r.stats.max_centroid_deviation = centroid_deviation(g, r.mesh);
-  r.stats.boundary_edges = boundary_edge_count(r.mesh);
+  if (options.measure_deviation) {
+    r.stats.max_deviation = surface_deviation(g, r.mesh, &r.stats.deviation_skipped);
+    r.stats.max_centroid_deviation = centroid_deviation(g, r.mesh);
+  }
   r.stats.deviation_seconds = seconds_since(d);
 }
 
@@ -525,8 +768,9 @@ PolygonizeResult polygonize(const Field& field, const PolygonizeOptions& options
   check_options(options);
   const Bounds box = options.bounds ? *options.bounds : padded_field_bounds(field, options);
   if (box.empty()) return empty_result(box);
-  PolygonizeResult r = march(field, make_grid(box, options, !options.bounds), options);
-  finish_stats(r, field, start);
+  const Grid grid = make_grid(box, options, !options.bounds);
+  PolygonizeResult r = march(field, grid, options, sparse_bound(field, nullptr, options));
+  finish_stats(r, field, options, start);
   return r;
 }
 
@@ -540,7 +784,8 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
   if (options.mode == PolygonizeMode::mesh) {
     const Bounds rest = options.bounds ? *options.bounds : padded_field_bounds(*field, options);
     if (rest.empty()) return empty_result(rest);
-    PolygonizeResult r = march(*field, make_grid(rest, options, !options.bounds), options);
+    const Grid grid = make_grid(rest, options, !options.bounds);
+    PolygonizeResult r = march(*field, grid, options, sparse_bound(*field, nullptr, options));
     TriangleMesh& mesh = r.mesh;
     const Eigen::Index n = mesh.positions.rows();
     std::vector<Mat3> jacobians(static_cast<std::size_t>(n));
@@ -550,7 +795,7 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
       mesh.normals.row(i) =
           transform_normal(jacobians[static_cast<std::size_t>(i)], mesh.normals.row(i).transpose())
               .transpose();
-    finish_stats(r, warped, start);
+    finish_stats(r, warped, options, start);
     return r;
   }
 
@@ -580,8 +825,9 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
     box = box.padded(options.padding * longest_side(box));
     margin = true;
   }
-  PolygonizeResult r = march(warped, make_grid(box, options, margin), options);
-  finish_stats(r, warped, start);
+  const Grid grid = make_grid(box, options, margin);
+  PolygonizeResult r = march(warped, grid, options, sparse_bound(*field, warp.get(), options));
+  finish_stats(r, warped, options, start);
   return r;
 }
 
@@ -629,20 +875,34 @@ double centroid_deviation(const Field& g, const TriangleMesh& mesh, std::size_t*
 }
 
 std::size_t boundary_edge_count(const TriangleMesh& mesh) {
-  std::vector<std::uint64_t> keys;
-  keys.reserve(3 * mesh.triangles.size());
+  // Undirected edges as keys min << 32 | max, bucketed by their lower vertex so that the
+  // buckets sort (and count) independently, in parallel.
+  constexpr std::uint64_t buckets = 64;
+  const std::uint64_t span = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(mesh.positions.rows()));
+  auto bucket_of = [&](std::uint64_t lower) { return std::min(buckets - 1, lower * buckets / span); };
+  std::vector<std::size_t> start(buckets + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) ++start[bucket_of(std::min(t[e], t[(e + 1) % 3])) + 1];
+  for (std::uint64_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  std::vector<std::uint64_t> keys(start.back());
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
   for (const auto& t : mesh.triangles)
     for (int e = 0; e < 3; ++e) {
       const std::uint64_t a = t[e], b = t[(e + 1) % 3];
-      keys.push_back(std::min(a, b) << 32 | std::max(a, b));
+      keys[next[bucket_of(std::min(a, b))]++] = std::min(a, b) << 32 | std::max(a, b);
     }
-  std::sort(keys.begin(), keys.end());
   std::size_t boundary = 0;
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j] == keys[i]) ++j;
-    boundary += j - i == 1 ? 1 : 0;
-    i = j;
+#pragma omp parallel for schedule(dynamic) reduction(+ : boundary)
+  for (std::uint64_t b = 0; b < buckets; ++b) {
+    const auto first = keys.begin() + static_cast<std::ptrdiff_t>(start[b]);
+    const auto last = keys.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i;
+      while (j != last && *j == *i) ++j;
+      boundary += j - i == 1 ? 1 : 0;
+      i = j;
+    }
   }
   return boundary;
 }

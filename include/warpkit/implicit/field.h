@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,12 @@ class Field {
   /// unbounded fields (a plane), empty when the inside is empty.
   virtual Bounds bounds() const = 0;
 
+  /// A Lipschitz constant L of f: |f(x) − f(y)| ≤ L·|x − y| for all x, y (1 for the exact
+  /// distances; composites from their children). nullopt where none is known (the default,
+  /// and WarpedField, whose constant depends on where the warp is looked at). The sparse
+  /// polygoniser skips a box of the grid where |f(centre)| > L·half-diagonal (docs/implicit.md).
+  virtual std::optional<double> lipschitz() const { return std::nullopt; }
+
   // Single-point conveniences (not for hot loops).
   double value(const Vec3& p) const;
   Vec3 gradient(const Vec3& p) const;
@@ -80,6 +87,7 @@ class Sphere final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 center_;
@@ -99,6 +107,7 @@ class Ellipsoid final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 center_, radii_;
@@ -114,6 +123,7 @@ class Box final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 center_, half_core_;  // half_core_ = size/2 − rounding
@@ -130,6 +140,7 @@ class Torus final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 center_, axis_;
@@ -146,6 +157,7 @@ class Cylinder final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 center_, axis_;
@@ -161,6 +173,7 @@ class Capsule final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 a_, b_;
@@ -177,6 +190,7 @@ class Plane final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  std::optional<double> lipschitz() const override { return 1.0; }  ///< an exact distance
 
  private:
   Vec3 normal_;
@@ -200,6 +214,9 @@ class Blob final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  /// Σᵢ max|C'|/Rᵢ: the kernel's steepest slope, max over r ∈ [0, R] of |dC/dr|, is 1.583430/R
+  /// (at r = 0.50347·R, a root of C''), bounded here by 1.5835/R.
+  std::optional<double> lipschitz() const override;
 
  private:
   std::vector<Vec3> centers_;
@@ -229,6 +246,9 @@ class Csg final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  /// The largest of the children's (min, max and the smooth blend have partial derivatives in
+  /// [0, 1] summing to 1); nullopt when a child has none.
+  std::optional<double> lipschitz() const override;
 
   CsgOperation operation() const { return operation_; }
   const std::vector<FieldPtr>& children() const { return children_; }
@@ -251,6 +271,8 @@ class Transform final : public Field {
   void values(ConstPointsView points, double* values) const override;
   void gradients(ConstPointsView points, double* values, PointsView gradients) const override;
   Bounds bounds() const override;
+  /// The child's (s·f(y/s) keeps the constant; rotations keep lengths).
+  std::optional<double> lipschitz() const override;
 
  private:
   FieldPtr child_;

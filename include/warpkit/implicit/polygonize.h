@@ -11,6 +11,13 @@
 /// Illinois method with a bisection safeguard until the bracket is shorter than
 /// root_tolerance·cell, so |f(v)|/|∇f(v)| ≲ root_tolerance·cell. Normals are the normalised
 /// field gradient. Sampling, root finding and triangle emission run in parallel over z-slabs.
+///
+/// Sparse evaluation (the default): blocks of the grid, coarse first, are skipped where the
+/// field provably keeps one sign, |g(centre)| > L·half-diagonal with L a Lipschitz constant of
+/// the field (Field::lipschitz) times, in field mode, one of the warp's inverse over the block
+/// (warp_bounds.h); only the samples of the remaining narrow band are evaluated. The mesh is the
+/// dense one: the same vertices in the same order and the same triangles. Where no bound is
+/// known (a field or warp without one) every sample is evaluated (stats.sparse = false).
 
 #include <cstddef>
 #include <optional>
@@ -42,6 +49,12 @@ struct PolygonizeOptions {
   double root_tolerance = 1e-7;  ///< root finding stops when the bracket is below this × cell
   int max_root_iterations = 100; ///< root-finding steps per vertex before giving up
   long long max_samples = 512LL * 512 * 512;  ///< refuse grids with more samples than this
+  /// Evaluate every grid sample (the oracle the sparse path is tested against); false: skip
+  /// the blocks the Lipschitz bounds rule out, falling back to dense where none is known.
+  bool dense = false;
+  /// Measure stats.max_deviation, max_centroid_deviation and deviation_skipped (a gradient
+  /// per vertex and per triangle); false leaves them 0 (the CLI measures them for --stats).
+  bool measure_deviation = true;
   /// Progress ("sampling", "polygonising") and cancellation (Cancelled, nothing returned).
   RunOptions run;
 };
@@ -53,7 +66,12 @@ struct PolygonizeStats {
   double cell = 0.0;               ///< cell edge length used, model units
   int cells[3] = {0, 0, 0};        ///< grid cells along x, y, z
   std::size_t no_preimage = 0;     ///< grid samples where D⁻¹ does not exist (field mode): no
-                                   ///< surface is made next to them
+                                   ///< surface is made next to them. Counted over the samples
+                                   ///< evaluated; the same count as dense, since a block is
+                                   ///< skipped only where D⁻¹ provably exists throughout
+  bool sparse = false;             ///< whether the sparse path ran (a bound was known)
+  std::size_t evaluated_samples = 0;  ///< grid samples evaluated (all of them when dense)
+  std::size_t tested_blocks = 0;      ///< block centres evaluated to decide what to skip
   std::size_t unconverged = 0;     ///< vertices whose root finding did not reach the tolerance
   std::size_t boundary_edges = 0;  ///< mesh edges with one triangle (0: closed)
   /// max over vertices v of |f(D⁻¹(v))| / |∇(f∘D⁻¹)(v)|: distance-like deviation of the output
