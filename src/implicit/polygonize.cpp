@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +17,10 @@
 #include "warpkit/core/errors.h"
 #include "warpkit/core/geometry.h"
 #include "warpkit/implicit/warp_bounds.h"
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 namespace warpkit::implicit {
 
@@ -92,10 +99,29 @@ int parity(const std::array<int, 4>& p) {
 // A per-sample array left uninitialised: every stage writes each entry before reading it,
 // in parallel, so the pages are first touched by the thread that uses them (std::vector
 // would zero the whole grid on one thread first).
+// Large ones are 2 MiB aligned and advised as transparent huge pages (Linux): a 257³ grid's
+// arrays would otherwise take some 20 000 page faults, a fifth of a sparse run (perf).
+struct FreeDeleter {
+  void operator()(void* p) const { std::free(p); }
+};
+
 template <class T>
 struct SampleArray {
-  std::unique_ptr<T[]> data;
-  void allocate(long long n) { data.reset(new T[static_cast<std::size_t>(n)]); }
+  std::unique_ptr<T[], FreeDeleter> data;
+  void allocate(long long n) {
+    constexpr std::size_t huge_page = std::size_t{1} << 21;
+    const std::size_t bytes = std::max<std::size_t>(1, static_cast<std::size_t>(n) * sizeof(T));
+    void* p = nullptr;
+    if (bytes >= huge_page) {
+      p = std::aligned_alloc(huge_page, (bytes + huge_page - 1) / huge_page * huge_page);
+#ifdef MADV_HUGEPAGE
+      if (p) madvise(p, (bytes + huge_page - 1) / huge_page * huge_page, MADV_HUGEPAGE);  // advice only
+#endif
+    }
+    if (!p) p = std::malloc(bytes);
+    if (!p) throw std::bad_alloc();
+    data.reset(static_cast<T*>(p));
+  }
   T& operator[](std::size_t i) { return data[i]; }
   const T& operator[](std::size_t i) const { return data[i]; }
 };
@@ -145,14 +171,12 @@ void values_in_batches(const Field& field, ConstPointsView points, double* out) 
   }
 }
 
-// The leaf blocks of the sparse path: which are evaluated (active) and, for the others, the
-// value at the centre of the skipped block holding them (its sign is every sample's sign).
+// The leaf blocks of the sparse path: which are evaluated (active), the others skipped.
 struct SparsePlan {
   long long leaf = kLeafCells;
   std::array<long long, 3> blocks = {0, 0, 0};  // leaf blocks along x, y, z
   std::vector<std::uint8_t> active;             // per leaf block
-  std::vector<double> skipped_value;            // per leaf block (when not active)
-  std::vector<std::uint8_t> needed;             // per sample: in some active leaf block
+  SampleArray<std::uint8_t> needed;             // per sample: in some active leaf block
   std::size_t tested = 0;                       // block centres evaluated
 
   std::size_t block(long long ib, long long jb, long long kb) const {
@@ -227,7 +251,6 @@ void March::plan_blocks(const FieldBound& bound) {
   for (int a = 0; a < 3; ++a) plan.blocks[a] = (grid.cells[a] + leaf - 1) / leaf;
   const std::size_t leaves = static_cast<std::size_t>(plan.blocks[0] * plan.blocks[1] * plan.blocks[2]);
   plan.active.assign(leaves, 0);
-  plan.skipped_value.assign(leaves, 0.0);
   struct Block {
     std::array<long long, 3> first;  // lowest cell
     long long size;                  // cells along a side (clipped to the grid)
@@ -279,11 +302,7 @@ void March::plan_blocks(const FieldBound& bound) {
         }
         for (long long kb = lo[2]; kb < hi[2]; ++kb)
           for (long long jb = lo[1]; jb < hi[1]; ++jb)
-            for (long long ib = lo[0]; ib < hi[0]; ++ib) {
-              const std::size_t id = plan.block(ib, jb, kb);
-              plan.active[id] = skip ? 0 : 1;
-              plan.skipped_value[id] = v;
-            }
+            for (long long ib = lo[0]; ib < hi[0]; ++ib) plan.active[plan.block(ib, jb, kb)] = skip ? 0 : 1;
         continue;
       }
       const long long half = blk.size / 2;
@@ -298,7 +317,8 @@ void March::plan_blocks(const FieldBound& bound) {
   }
   // Every sample of an active leaf block (its closed box: corners shared with neighbours) is
   // evaluated.
-  plan.needed.assign(static_cast<std::size_t>(grid.samples()), 0);
+  plan.needed.allocate(grid.samples());
+  std::memset(plan.needed.data.get(), 0, static_cast<std::size_t>(grid.samples()));
   for (long long kb = 0; kb < plan.blocks[2]; ++kb)
     for (long long jb = 0; jb < plan.blocks[1]; ++jb)
       for (long long ib = 0; ib < plan.blocks[0]; ++ib) {
@@ -308,16 +328,17 @@ void March::plan_blocks(const FieldBound& bound) {
         const long long i1 = std::min((ib + 1) * leaf, grid.cells[0]);
         for (long long k = kb * leaf; k <= k1; ++k)
           for (long long j = jb * leaf; j <= j1; ++j)
-            std::fill_n(plan.needed.begin() + grid.index(ib * leaf, j, k), i1 - ib * leaf + 1, std::uint8_t{1});
+            std::fill_n(plan.needed.data.get() + grid.index(ib * leaf, j, k), i1 - ib * leaf + 1, std::uint8_t{1});
       }
 }
 
-// The samples of the active leaf blocks are evaluated; every other sample lies only in
-// skipped blocks and takes the value at the centre of one, which has its sign: the only thing
-// the later stages read of a sample that no crossing edge touches.
+// Only the samples of the active leaf blocks are evaluated. The others are never read: a
+// sample outside every active block lies only in skipped blocks, so every edge and cell at it
+// lies in a skipped block and keeps one sign (no crossing, no triangle); find_crossings and
+// emit_triangles look at active blocks only.
 void March::sample_sparse() {
   values.allocate(grid.samples());
-  const long long nz = grid.sz(), plane = grid.plane(), leaf = plan.leaf;
+  const long long nz = grid.sz(), plane = grid.plane();
   std::size_t undefined = 0, count = 0;
   for (long long k0 = 0; k0 < nz; k0 += kPlanesPerBlock) {
     options.run.check_cancel();
@@ -325,27 +346,19 @@ void March::sample_sparse() {
     const long long k1 = std::min(nz, k0 + kPlanesPerBlock);
 #pragma omp parallel for schedule(dynamic) reduction(+ : undefined, count)
     for (long long k = k0; k < k1; ++k) {
-      const long long kb = std::min(k / leaf, plan.blocks[2] - 1);
       std::vector<long long> gathered;
-      for (long long j = 0; j < grid.sy(); ++j) {
-        const long long jb = std::min(j / leaf, plan.blocks[1] - 1);
-        for (long long i = 0; i < grid.sx(); ++i) {
-          const long long s = grid.index(i, j, k);
-          if (plan.needed[static_cast<std::size_t>(s)]) {
-            gathered.push_back(s);
-          } else {
-            const long long ib = std::min(i / leaf, plan.blocks[0] - 1);
-            values[static_cast<std::size_t>(s)] = plan.skipped_value[plan.block(ib, jb, kb)];
-          }
-        }
-      }
+      PointMatrix points;
+      std::vector<double> out;
+      for (long long j = 0; j < grid.sy(); ++j)
+        for (long long i = 0, s = grid.index(0, j, k); i < grid.sx(); ++i, ++s)
+          if (plan.needed[static_cast<std::size_t>(s)]) gathered.push_back(s);
       const Eigen::Index m = static_cast<Eigen::Index>(gathered.size());
-      PointMatrix points(m, 3);
+      points.resize(m, 3);
       for (Eigen::Index q = 0; q < m; ++q) {
         const long long s = gathered[static_cast<std::size_t>(q)] - k * plane;
         points.row(q) = grid.position(s % grid.sx(), s / grid.sx(), k).transpose();
       }
-      std::vector<double> out(static_cast<std::size_t>(m));
+      out.resize(static_cast<std::size_t>(m));
       values_in_batches(field, ConstPointsView(points.data(), m, 3), out.data());
       for (Eigen::Index q = 0; q < m; ++q) {
         const double v = out[static_cast<std::size_t>(q)];
@@ -372,7 +385,7 @@ void March::find_crossings() {
       for (long long i = 0; i < grid.sx(); ++i) {
         const long long s = grid.index(i, j, k);
         edges.mask[static_cast<std::size_t>(s)] = 0;
-        // A sample outside every active block has no crossing edge (sparse: docs/implicit.md).
+        // A sample outside every active block has no crossing edge (see sample_sparse).
         if (sparse && !plan.needed[static_cast<std::size_t>(s)]) continue;
         if (!defined(s)) continue;
         unsigned m = 0;
@@ -381,6 +394,7 @@ void March::find_crossings() {
           const long long i2 = i + (b & 1), j2 = j + ((b >> 1) & 1), k2 = k + ((b >> 2) & 1);
           if (i2 >= grid.sx() || j2 >= grid.sy() || k2 >= grid.sz()) continue;
           const long long t = grid.index(i2, j2, k2);
+          if (sparse && !plan.needed[static_cast<std::size_t>(t)]) continue;  // in a skipped block
           if (defined(t) && inside(s) != inside(t)) m |= 1u << d;
         }
         edges.mask[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(m);
@@ -600,20 +614,21 @@ void March::set_normals() {
   const Eigen::Index n = mesh.positions.rows();
   mesh.normals.resize(n, 3);
   std::vector<double> v(static_cast<std::size_t>(n));
-  constexpr Eigen::Index chunk = 4096;
-#pragma omp parallel for schedule(dynamic)
+  // Chunks of kBatch keep the gradients' temporaries (a Jacobian per point) on the heap.
+  constexpr Eigen::Index chunk = kBatch;
+  bool any_zero = false;
+#pragma omp parallel for schedule(dynamic) reduction(|| : any_zero)
   for (Eigen::Index begin = 0; begin < n; begin += chunk) {
     const Eigen::Index m = std::min(chunk, n - begin);
     field.gradients(ConstPointsView(mesh.positions.data() + 3 * begin, m, 3), v.data() + begin,
                     PointsView(mesh.normals.data() + 3 * begin, m, 3));
-  }
-  bool any_zero = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double len = mesh.normals.row(i).norm();
-    if (len > 0 && std::isfinite(len)) mesh.normals.row(i) /= len;
-    else {
-      mesh.normals.row(i).setZero();
-      any_zero = true;
+    for (Eigen::Index i = begin; i < begin + m; ++i) {
+      const double len = mesh.normals.row(i).norm();
+      if (len > 0 && std::isfinite(len)) mesh.normals.row(i) /= len;
+      else {
+        mesh.normals.row(i).setZero();
+        any_zero = true;
+      }
     }
   }
   if (!any_zero) return;
@@ -875,27 +890,27 @@ double centroid_deviation(const Field& g, const TriangleMesh& mesh, std::size_t*
 }
 
 std::size_t boundary_edge_count(const TriangleMesh& mesh) {
-  // Undirected edges as keys min << 32 | max, bucketed by their lower vertex so that the
-  // buckets sort (and count) independently, in parallel.
-  constexpr std::uint64_t buckets = 64;
-  const std::uint64_t span = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(mesh.positions.rows()));
-  auto bucket_of = [&](std::uint64_t lower) { return std::min(buckets - 1, lower * buckets / span); };
-  std::vector<std::size_t> start(buckets + 1, 0);
+  // Every triangle edge filed under its lower vertex (compressed rows), then each vertex's few
+  // upper ends sorted on their own, in parallel: an edge in one triangle appears once.
+  std::size_t n = static_cast<std::size_t>(mesh.positions.rows());
+  for (const auto& t : mesh.triangles) n = std::max<std::size_t>(n, 1 + std::max({t[0], t[1], t[2]}));
+  std::vector<std::size_t> start(n + 1, 0);
   for (const auto& t : mesh.triangles)
-    for (int e = 0; e < 3; ++e) ++start[bucket_of(std::min(t[e], t[(e + 1) % 3])) + 1];
-  for (std::uint64_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
-  std::vector<std::uint64_t> keys(start.back());
+    for (int e = 0; e < 3; ++e) ++start[std::min(t[e], t[(e + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> upper(start[n]);
   std::vector<std::size_t> next(start.begin(), start.end() - 1);
   for (const auto& t : mesh.triangles)
     for (int e = 0; e < 3; ++e) {
-      const std::uint64_t a = t[e], b = t[(e + 1) % 3];
-      keys[next[bucket_of(std::min(a, b))]++] = std::min(a, b) << 32 | std::max(a, b);
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+      upper[next[std::min(a, b)]++] = std::max(a, b);
     }
   std::size_t boundary = 0;
-#pragma omp parallel for schedule(dynamic) reduction(+ : boundary)
-  for (std::uint64_t b = 0; b < buckets; ++b) {
-    const auto first = keys.begin() + static_cast<std::ptrdiff_t>(start[b]);
-    const auto last = keys.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
+  const long long vertices = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) reduction(+ : boundary)
+  for (long long v = 0; v < vertices; ++v) {
+    const auto first = upper.begin() + static_cast<std::ptrdiff_t>(start[static_cast<std::size_t>(v)]);
+    const auto last = upper.begin() + static_cast<std::ptrdiff_t>(start[static_cast<std::size_t>(v) + 1]);
     std::sort(first, last);
     for (auto i = first; i != last;) {
       auto j = i;
