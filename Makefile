@@ -43,6 +43,9 @@ bench: build
 	if command -v blender >/dev/null; then blender -b --factory-startup -noaudio --python-exit-code 1 \
 	  -P bench/blender_simpledeform.py -- --warpkit $(BUILD_RELEASE)/apps/warpkit/warpkit --out build/bench/blender.json; fi
 	python3 bench/global_warps_results.py $(BUILD_RELEASE)
+	# Sparse polygoniser (issue 11 targets 4, 6): library and CLI, dense vs sparse, 1 vs 2 threads
+	$(BUILD_RELEASE)/bench/warpkit_implicit_bench --demo-json=build/bench/implicit.json
+	python3 bench/implicit_cli_bench.py $(BUILD_RELEASE) --out build/bench/implicit_cli.json
 
 # The Blender add-on with the compiled module, installable from Blender's Preferences
 # (docs/blender.md): build/release/warpkit_blender.zip.
