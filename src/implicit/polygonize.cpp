@@ -99,8 +99,9 @@ int parity(const std::array<int, 4>& p) {
 // A per-sample array left uninitialised: every stage writes each entry before reading it,
 // in parallel, so the pages are first touched by the thread that uses them (std::vector
 // would zero the whole grid on one thread first).
-// Large ones are 2 MiB aligned and advised as transparent huge pages (Linux): a 257³ grid's
-// arrays would otherwise take some 20 000 page faults, a fifth of a sparse run (perf).
+// Large ones are 2 MiB aligned and advised as transparent huge pages (Linux): the demo grid's
+// arrays (6.3 M samples, 87 MB) otherwise cost some 21 000 page faults, a large share of a
+// sparse run in perf's profile.
 struct FreeDeleter {
   void operator()(void* p) const { std::free(p); }
 };
@@ -604,10 +605,13 @@ void March::emit_triangles() {
         }
       }
   }
-  std::size_t total = 0;
-  for (const auto& l : layers) total += l.size();
-  mesh.triangles.reserve(total);
-  for (const auto& l : layers) mesh.triangles.insert(mesh.triangles.end(), l.begin(), l.end());
+  std::vector<std::size_t> first(layers.size() + 1, 0);
+  for (std::size_t k = 0; k < layers.size(); ++k) first[k + 1] = first[k] + layers[k].size();
+  mesh.triangles.resize(first.back());
+#pragma omp parallel for schedule(static)
+  for (long long k = 0; k < nz; ++k)
+    std::copy(layers[static_cast<std::size_t>(k)].begin(), layers[static_cast<std::size_t>(k)].end(),
+              mesh.triangles.begin() + static_cast<std::ptrdiff_t>(first[static_cast<std::size_t>(k)]));
 }
 
 void March::set_normals() {
@@ -892,18 +896,31 @@ double centroid_deviation(const Field& g, const TriangleMesh& mesh, std::size_t*
 std::size_t boundary_edge_count(const TriangleMesh& mesh) {
   // Every triangle edge filed under its lower vertex (compressed rows), then each vertex's few
   // upper ends sorted on their own, in parallel: an edge in one triangle appears once.
+  // The rows are filled in parallel (atomic slots: the order inside a row varies, the sorted
+  // row and so the count do not).
   std::size_t n = static_cast<std::size_t>(mesh.positions.rows());
   for (const auto& t : mesh.triangles) n = std::max<std::size_t>(n, 1 + std::max({t[0], t[1], t[2]}));
+  const long long triangles = static_cast<long long>(mesh.triangles.size());
   std::vector<std::size_t> start(n + 1, 0);
-  for (const auto& t : mesh.triangles)
-    for (int e = 0; e < 3; ++e) ++start[std::min(t[e], t[(e + 1) % 3]) + 1];
+#pragma omp parallel for schedule(static)
+  for (long long f = 0; f < triangles; ++f)
+    for (int e = 0; e < 3; ++e) {
+      const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
+#pragma omp atomic
+      ++start[std::min(t[e], t[(e + 1) % 3]) + 1];
+    }
   for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
   std::vector<std::uint32_t> upper(start[n]);
   std::vector<std::size_t> next(start.begin(), start.end() - 1);
-  for (const auto& t : mesh.triangles)
+#pragma omp parallel for schedule(static)
+  for (long long f = 0; f < triangles; ++f)
     for (int e = 0; e < 3; ++e) {
+      const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
       const std::uint32_t a = t[e], b = t[(e + 1) % 3];
-      upper[next[std::min(a, b)]++] = std::max(a, b);
+      std::size_t slot;
+#pragma omp atomic capture
+      slot = next[std::min(a, b)]++;
+      upper[slot] = std::max(a, b);
     }
   std::size_t boundary = 0;
   const long long vertices = static_cast<long long>(n);
