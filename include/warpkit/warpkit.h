@@ -20,6 +20,7 @@
 #include "warpkit/curves/curve.h"
 #include "warpkit/implicit/field.h"
 #include "warpkit/implicit/polygonize.h"
+#include "warpkit/implicit/warp_bounds.h"
 #include "warpkit/io/animation.h"
 #include "warpkit/io/atomic_file.h"
 #include "warpkit/io/deformer_registry.h"

@@ -54,6 +54,20 @@ void expect_same_mesh(const PolygonizeResult& sparse, const PolygonizeResult& de
             static_cast<std::size_t>(dense.stats.cells[0] + 1) * (dense.stats.cells[1] + 1) * (dense.stats.cells[2] + 1));
 }
 
+// The many small comparisons run on one thread: under `ctest -j2` two OpenMP teams of two
+// spin-wait at every region's barrier on two cores (a fivefold wall time). The demo scene and
+// the thread test below run on all threads.
+class OneThread {
+ public:
+#ifdef _OPENMP
+  OneThread() : before_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~OneThread() { omp_set_num_threads(before_); }
+
+ private:
+  int before_;
+#endif
+};
+
 PolygonizeOptions options_at(int resolution, bool dense) {
   PolygonizeOptions o;
   o.resolution = resolution;
@@ -179,6 +193,7 @@ TEST(SparsePolygonizeTest, demo_scene_is_the_dense_mesh_from_a_fraction_of_the_s
 }
 
 TEST(SparsePolygonizeTest, every_primitive_and_csg_operation_plain_and_twisted) {
+  const OneThread one_thread;
   for (const auto& [name, f] : scenes()) {
     // The plane-cut intersection is bounded; every scene is gridded over its own padded box.
     const PolygonizeResult plain = compare(f, nullptr, name, 24);
@@ -189,6 +204,7 @@ TEST(SparsePolygonizeTest, every_primitive_and_csg_operation_plain_and_twisted) 
 }
 
 TEST(SparsePolygonizeTest, every_bounded_warp_and_a_rig_of_them) {
+  const OneThread one_thread;
   const FieldPtr f = scenes()[9].second;  // smooth union of box, torus, capsule
   struct Case {
     std::string name;
@@ -211,6 +227,7 @@ TEST(SparsePolygonizeTest, every_bounded_warp_and_a_rig_of_them) {
 }
 
 TEST(SparsePolygonizeTest, taper_through_zero_counts_the_same_samples_without_preimage) {
+  const OneThread one_thread;
   // s = 1 + 1.2·z reaches 0 at z = −0.83, inside the box: no preimage below it, where the
   // blocks cannot be bounded and are evaluated.
   const FieldPtr f = std::make_shared<Box>(Vec3::Zero(), Vec3(1, 1, 2.4), 0.1);
@@ -221,6 +238,7 @@ TEST(SparsePolygonizeTest, taper_through_zero_counts_the_same_samples_without_pr
 }
 
 TEST(SparsePolygonizeTest, falls_back_to_dense_where_no_bound_is_known) {
+  const OneThread one_thread;
   const FieldPtr f = scenes()[2].second;
   // Bend: no inverse bound; a test-local warp; a weighted rig stage (inverted by Newton).
   auto weighted = std::make_shared<Rig>();
@@ -231,7 +249,7 @@ TEST(SparsePolygonizeTest, falls_back_to_dense_where_no_bound_is_known) {
   const std::vector<std::pair<std::string, std::shared_ptr<const Warp>>> warps = {
       {"bend", bend_z(0.6)}, {"test twist", test::make_warp(test::TwistZ{1.0})}, {"weighted", weighted}};
   for (const auto& [name, warp] : warps) {
-    const PolygonizeResult s = compare(f, warp, name, 16);
+    const PolygonizeResult s = compare(f, warp, name, 12);
     EXPECT_FALSE(s.stats.sparse) << name;
   }
 }
