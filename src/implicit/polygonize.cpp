@@ -422,22 +422,15 @@ void March::find_crossings() {
   }
 }
 
-// Root of f on every crossing edge, batched by rows of a z-plane: each iteration evaluates the
-// current probe of every unfinished edge of the task in one call. Illinois (regula falsi that halves the stale end's
+// Root of f on every crossing edge of a z-plane, batched: each iteration evaluates the current
+// probe of every unfinished edge in one call. Illinois (regula falsi that halves the stale end's
 // value) with a bisection step whenever the bracket did not halve over two steps or an end is +∞.
 void March::place_vertices() {
   mesh.positions.resize(static_cast<Eigen::Index>(edges.vertex_count), 3);
-  // Tasks of kRowsPerTask rows of one plane: a grid plane along a flat face of the surface (an
-  // axis-aligned box's top) can hold a large share of all vertices, too much for one task on
-  // two threads. Each edge is solved on its own, so the split does not change any vertex.
-  constexpr long long kRowsPerTask = 16;
-  const long long row_tasks = (grid.sy() + kRowsPerTask - 1) / kRowsPerTask;
-  const long long tasks = grid.sz() * row_tasks;
+  const long long nz = grid.sz();
   std::size_t failed = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : failed)
-  for (long long task = 0; task < tasks; ++task) {
-    const long long k = task / row_tasks, j_begin = (task % row_tasks) * kRowsPerTask;
-    const long long j_end = std::min(grid.sy(), j_begin + kRowsPerTask);
+  for (long long k = 0; k < nz; ++k) {
     // Per edge: the inside end (t_in, f_in < 0) and the outside end (t_out, f_out ≥ 0), t ∈ [0, 1]
     // along a → b.
     struct Root {
@@ -449,7 +442,7 @@ void March::place_vertices() {
       std::uint32_t id;
     };
     std::vector<Root> roots;
-    for (long long j = j_begin; j < j_end; ++j)
+    for (long long j = 0; j < grid.sy(); ++j)
       for (long long i = 0; i < grid.sx(); ++i) {
         const long long s = grid.index(i, j, k);
         const unsigned m = edges.mask[static_cast<std::size_t>(s)];
