@@ -422,15 +422,22 @@ void March::find_crossings() {
   }
 }
 
-// Root of f on every crossing edge of a z-plane, batched: each iteration evaluates the current
-// probe of every unfinished edge in one call. Illinois (regula falsi that halves the stale end's
-// value) with a bisection step whenever the bracket did not halve over two steps or an end is +∞.
+// Root of f on every crossing edge, batched by groups of z-planes: each iteration evaluates the
+// current probe of every unfinished edge of the group in one call. Illinois (regula falsi that
+// halves the stale end's value) with a bisection step whenever the bracket did not halve over
+// two steps or an end is +∞.
 void March::place_vertices() {
   mesh.positions.resize(static_cast<Eigen::Index>(edges.vertex_count), 3);
-  const long long nz = grid.sz();
+  // Tasks of kPlanesPerRootTask planes: each Illinois step is one field call per task, whose
+  // fixed cost (a virtual call and temporaries per node) dominates the long tail of steps with
+  // few unfinished edges; fewer, larger tasks make fewer calls. Each edge is solved on its
+  // own, so the grouping changes no vertex.
+  constexpr long long kPlanesPerRootTask = 4;
+  const long long tasks = (grid.sz() + kPlanesPerRootTask - 1) / kPlanesPerRootTask;
   std::size_t failed = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : failed)
-  for (long long k = 0; k < nz; ++k) {
+  for (long long task = 0; task < tasks; ++task) {
+    const long long k_begin = task * kPlanesPerRootTask, k_end = std::min(grid.sz(), k_begin + kPlanesPerRootTask);
     // Per edge: the inside end (t_in, f_in < 0) and the outside end (t_out, f_out ≥ 0), t ∈ [0, 1]
     // along a → b.
     struct Root {
@@ -442,34 +449,36 @@ void March::place_vertices() {
       std::uint32_t id;
     };
     std::vector<Root> roots;
-    for (long long j = 0; j < grid.sy(); ++j)
-      for (long long i = 0; i < grid.sx(); ++i) {
-        const long long s = grid.index(i, j, k);
-        const unsigned m = edges.mask[static_cast<std::size_t>(s)];
-        if (!m) continue;
-        for (int d = 0; d < edge_directions; ++d) {
-          if (!(m & (1u << d))) continue;
-          const int bits = d + 1;
-          const long long i2 = i + (bits & 1), j2 = j + ((bits >> 1) & 1), k2 = k + ((bits >> 2) & 1);
-          const long long t = grid.index(i2, j2, k2);
-          Root r;
-          r.a = grid.position(i, j, k);
-          r.b = grid.position(i2, j2, k2);
-          const double fa = values[static_cast<std::size_t>(s)], fb = values[static_cast<std::size_t>(t)];
-          if (fa < 0) {
-            r.t_in = 0, r.f_in = fa, r.t_out = 1, r.f_out = fb;
-          } else {
-            r.t_in = 1, r.f_in = fb, r.t_out = 0, r.f_out = fa;
+    for (long long k = k_begin; k < k_end; ++k) {
+      for (long long j = 0; j < grid.sy(); ++j)
+        for (long long i = 0; i < grid.sx(); ++i) {
+          const long long s = grid.index(i, j, k);
+          const unsigned m = edges.mask[static_cast<std::size_t>(s)];
+          if (!m) continue;
+          for (int d = 0; d < edge_directions; ++d) {
+            if (!(m & (1u << d))) continue;
+            const int bits = d + 1;
+            const long long i2 = i + (bits & 1), j2 = j + ((bits >> 1) & 1), k2 = k + ((bits >> 2) & 1);
+            const long long t = grid.index(i2, j2, k2);
+            Root r;
+            r.a = grid.position(i, j, k);
+            r.b = grid.position(i2, j2, k2);
+            const double fa = values[static_cast<std::size_t>(s)], fb = values[static_cast<std::size_t>(t)];
+            if (fa < 0) {
+              r.t_in = 0, r.f_in = fa, r.t_out = 1, r.f_out = fb;
+            } else {
+              r.t_in = 1, r.f_in = fb, r.t_out = 0, r.f_out = fa;
+            }
+            r.width_before = 2.0;
+            r.tol_t = options.root_tolerance * grid.h / (r.b - r.a).norm();
+            r.last_side = 0;
+            r.bisect = false;
+            r.done = r.f_out == 0;  // the outside sample lies on the surface
+            r.id = vertex_on(s, d);
+            roots.push_back(r);
           }
-          r.width_before = 2.0;
-          r.tol_t = options.root_tolerance * grid.h / (r.b - r.a).norm();
-          r.last_side = 0;
-          r.bisect = false;
-          r.done = r.f_out == 0;  // the outside sample lies on the surface
-          r.id = vertex_on(s, d);
-          roots.push_back(r);
         }
-      }
+    }
     std::vector<std::size_t> active;
     PointMatrix probes;
     std::vector<double> probe_t, probe_f;
