@@ -690,11 +690,9 @@ struct Preimages {
   std::vector<Eigen::Index> index;
 };
 
-Preimages preimages(const Warp& warp, ConstPointsView points) {
-  const Eigen::Index n = points.rows();
-  PointMatrix q(n, 3);
-  std::vector<std::uint8_t> ok(static_cast<std::size_t>(n));
-  warp.inverse(points, PointsView(q.data(), n, 3), ok.data());
+// The rows of q with ok[i] set, gathered.
+Preimages gather(const PointMatrix& q, const std::vector<std::uint8_t>& ok) {
+  const Eigen::Index n = q.rows();
   Preimages out;
   out.index.reserve(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i)
@@ -703,10 +701,27 @@ Preimages preimages(const Warp& warp, ConstPointsView points) {
   for (std::size_t k = 0; k < out.index.size(); ++k) out.compact.row(static_cast<Eigen::Index>(k)) = q.row(out.index[k]);
   return out;
 }
+
+Preimages preimages(const Warp& warp, ConstPointsView points) {
+  const Eigen::Index n = points.rows();
+  PointMatrix q(n, 3);
+  std::vector<std::uint8_t> ok(static_cast<std::size_t>(n));
+  warp.inverse(points, PointsView(q.data(), n, 3), ok.data());
+  return gather(q, ok);
+}
 }  // namespace
 
 void WarpedField::values(ConstPointsView points, double* values) const {
-  const Preimages pre = preimages(*warp_, points);
+  // The common case, every point with a preimage: f on D⁻¹(P) directly, nothing gathered.
+  const Eigen::Index n = points.rows();
+  PointMatrix q(n, 3);
+  std::vector<std::uint8_t> ok(static_cast<std::size_t>(n));
+  warp_->inverse(points, PointsView(q.data(), n, 3), ok.data());
+  if (std::all_of(ok.begin(), ok.end(), [](std::uint8_t o) { return o != 0; })) {
+    field_->values(ConstPointsView(q.data(), n, 3), values);
+    return;
+  }
+  const Preimages pre = gather(q, ok);
   const Eigen::Index m = pre.compact.rows();
   std::vector<double> v(static_cast<std::size_t>(m));
   field_->values(ConstPointsView(pre.compact.data(), m, 3), v.data());
