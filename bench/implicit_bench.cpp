@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -132,11 +133,14 @@ void demo_table(int rounds, int resolution, const std::string& data, const std::
   std::printf("  target 6: sparse_2t %.3f s plus reading and writing the mesh <= 1.2 s (see docs/performance.md)\n",
               m[3]);
   if (json_path.empty()) return;
+  const std::filesystem::path parent = std::filesystem::path(json_path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
   std::ofstream out(json_path);
   out << "{\"resolution\": " << resolution << ", \"rounds\": " << rounds;
   for (std::size_t c = 0; c < std::size(configs); ++c) out << ", \"" << configs[c].name << "_s\": " << m[c];
   out << ", \"sparse_speedup\": " << sparse_speedup << ", \"threads_speedup_dense\": " << threads_dense
       << ", \"threads_speedup_sparse\": " << threads_sparse << "}\n";
+  if (!out) std::fprintf(stderr, "cannot write %s\n", json_path.c_str());
 }
 
 // Consumes --demo-* from argv (Google Benchmark refuses flags it does not know).
