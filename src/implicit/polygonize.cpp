@@ -6,12 +6,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/memory_advice.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/geometry.h"
+#include "warpkit/implicit/warp_bounds.h"
 
 namespace warpkit::implicit {
 
@@ -87,30 +93,113 @@ int parity(const std::array<int, 4>& p) {
   return inversions % 2 == 0 ? 1 : -1;
 }
 
+// A per-sample array left uninitialised: every stage writes each entry before reading it,
+// in parallel, so the pages are first touched by the thread that uses them (std::vector
+// would zero the whole grid on one thread first).
+// Large ones are 2 MiB aligned and advised as transparent huge pages (core/memory_advice.h):
+// the demo grid's arrays (6.3 M samples, 87 MB) otherwise cost some 21 000 page faults, a
+// large share of a sparse run in perf's profile.
+struct FreeDeleter {
+  void operator()(void* p) const { std::free(p); }
+};
+
+template <class T>
+struct SampleArray {
+  std::unique_ptr<T[], FreeDeleter> data;
+  void allocate(long long n) {
+    constexpr std::size_t huge_page = std::size_t{1} << 21;
+    const std::size_t bytes = std::max<std::size_t>(1, static_cast<std::size_t>(n) * sizeof(T));
+    void* p = nullptr;
+    if (bytes >= huge_page) {
+      p = std::aligned_alloc(huge_page, (bytes + huge_page - 1) / huge_page * huge_page);
+      if (p) memory::advise_huge_pages(p, (bytes + huge_page - 1) / huge_page * huge_page);
+    }
+    if (!p) p = std::malloc(bytes);
+    if (!p) throw std::bad_alloc();
+    data.reset(static_cast<T*>(p));
+  }
+  T& operator[](std::size_t i) { return data[i]; }
+  const T& operator[](std::size_t i) const { return data[i]; }
+};
+
 struct EdgeCrossings {
-  std::vector<std::uint8_t> mask;    // per sample: bit d set where edge d crosses the surface
-  std::vector<std::uint32_t> first;  // per sample: id of the vertex on its first crossing edge
+  SampleArray<std::uint8_t> mask;    // per sample: bit d set where edge d crosses the surface
+  SampleArray<std::uint32_t> first;  // per sample: id of the vertex on its first crossing edge
   std::size_t vertex_count = 0;
 };
 
 /// Planes of samples per block between progress reports and cancellation checks.
 constexpr long long kPlanesPerBlock = 8;
 
+/// Points per Field::values call when sampling: small batches reuse the heap instead of
+/// mapping (and faulting in) fresh pages for every call's temporaries.
+constexpr Eigen::Index kBatch = 2048;
+
+/// Sparse evaluation: cells along a side of the largest blocks (the first level tested) and of
+/// the smallest (whose samples are all evaluated when it cannot be skipped).
+constexpr long long kTopCells = 32;
+constexpr long long kLeafCells = 4;
+
+/// A block is skipped when |g(c)| > L·r·(1 + kBoundSlack) + kValueSlack·h: the relative slack
+/// covers the rounding of L·r, the absolute one (a millionth of a cell) the rounding of g
+/// itself, so every sample's computed value, not only the exact one, has g(c)'s sign.
+constexpr double kBoundSlack = 1e-6;
+constexpr double kValueSlack = 1e-6;
+
+// A Lipschitz constant of the marched field on a box of the grid: the field's own, times the
+// warp inverse's over the box in field mode (g = f∘D⁻¹; warp_bounds.h).
+struct FieldBound {
+  double field_lipschitz = 0.0;
+  const Warp* warp = nullptr;
+  std::optional<double> on(const Bounds& box) const {
+    if (!warp) return field_lipschitz;
+    const std::optional<InverseBound> b = inverse_bound(*warp, box);
+    if (!b) return std::nullopt;
+    return field_lipschitz * b->lipschitz;
+  }
+};
+
+// Values of `points` in batches of kBatch (one thread: called inside parallel loops).
+void values_in_batches(const Field& field, ConstPointsView points, double* out) {
+  for (Eigen::Index b = 0; b < points.rows(); b += kBatch) {
+    const Eigen::Index m = std::min(kBatch, points.rows() - b);
+    field.values(ConstPointsView(points.data() + 3 * b, m, 3), out + b);
+  }
+}
+
+// The leaf blocks of the sparse path: which are evaluated (active), the others skipped.
+struct SparsePlan {
+  long long leaf = kLeafCells;
+  std::array<long long, 3> blocks = {0, 0, 0};  // leaf blocks along x, y, z
+  std::vector<std::uint8_t> active;             // per leaf block
+  SampleArray<std::uint8_t> needed;             // per sample: in some active leaf block
+  std::size_t tested = 0;                       // block centres evaluated
+
+  std::size_t block(long long ib, long long jb, long long kb) const {
+    return static_cast<std::size_t>((kb * blocks[1] + jb) * blocks[0] + ib);
+  }
+};
+
 // Everything one marching run needs to share between its stages.
 struct March {
   const Field& field;
   const Grid& grid;
   const PolygonizeOptions& options;
-  std::vector<double> values;
+  SampleArray<double> values;
   EdgeCrossings edges;
   TriangleMesh mesh;
   std::size_t no_preimage = 0;
   std::size_t unconverged = 0;
+  SparsePlan plan;
+  bool sparse = false;
+  std::size_t evaluated = 0;
 
   bool defined(long long s) const { return !std::isinf(values[static_cast<std::size_t>(s)]); }
   bool inside(long long s) const { return values[static_cast<std::size_t>(s)] < 0; }
 
   void sample();
+  void plan_blocks(const FieldBound& bound);
+  void sample_sparse();
   void find_crossings();
   void place_vertices();
   void emit_triangles();
@@ -125,7 +214,7 @@ struct March {
 };
 
 void March::sample() {
-  values.assign(static_cast<std::size_t>(grid.samples()), 0.0);
+  values.allocate(grid.samples());
   const long long nz = grid.sz(), plane = grid.plane();
   std::size_t undefined = 0;
   // One batch (one virtual call per field node) per z-plane of samples; progress and
@@ -139,19 +228,151 @@ void March::sample() {
       PointMatrix points(plane, 3);
       for (long long j = 0; j < grid.sy(); ++j)
         for (long long i = 0; i < grid.sx(); ++i) points.row(j * grid.sx() + i) = grid.position(i, j, k).transpose();
-      double* out = values.data() + k * plane;
-      field.values(ConstPointsView(points.data(), plane, 3), out);
+      double* out = values.data.get() + k * plane;
+      values_in_batches(field, ConstPointsView(points.data(), plane, 3), out);
       for (long long s = 0; s < plane; ++s) undefined += std::isinf(out[s]) ? 1 : 0;
     }
   }
   options.run.check_cancel();
   no_preimage = undefined;
+  evaluated = static_cast<std::size_t>(grid.samples());
+}
+
+// Decides block by block, coarse to fine, where the field keeps one sign: a block of cells
+// (corners and centre c, half-diagonal r) is skipped when |g(c)| > L·r, L the field's
+// Lipschitz constant on it, since then |g(x) − g(c)| ≤ L·|x − c| < |g(c)| everywhere in the
+// closed block. Others split in eight until kLeafCells; those leaves are evaluated in full.
+void March::plan_blocks(const FieldBound& bound) {
+  const long long leaf = plan.leaf;
+  for (int a = 0; a < 3; ++a) plan.blocks[a] = (grid.cells[a] + leaf - 1) / leaf;
+  const std::size_t leaves = static_cast<std::size_t>(plan.blocks[0] * plan.blocks[1] * plan.blocks[2]);
+  plan.active.assign(leaves, 0);
+  struct Block {
+    std::array<long long, 3> first;  // lowest cell
+    long long size;                  // cells along a side (clipped to the grid)
+  };
+  std::vector<Block> level, next;
+  for (long long k = 0; k < grid.cells[2]; k += kTopCells)
+    for (long long j = 0; j < grid.cells[1]; j += kTopCells)
+      for (long long i = 0; i < grid.cells[0]; i += kTopCells) level.push_back({{i, j, k}, kTopCells});
+  PointMatrix centres;
+  std::vector<double> radius, value, lipschitz;
+  while (!level.empty()) {
+    options.run.check_cancel();
+    const Eigen::Index n = static_cast<Eigen::Index>(level.size());
+    centres.resize(n, 3);
+    radius.resize(level.size());
+    value.resize(level.size());
+    lipschitz.resize(level.size());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Eigen::Index b = 0; b < n; ++b) {
+      const Block& blk = level[static_cast<std::size_t>(b)];
+      const Vec3 lo = grid.position(blk.first[0], blk.first[1], blk.first[2]);
+      const Vec3 hi = grid.position(std::min(blk.first[0] + blk.size, grid.cells[0]),
+                                    std::min(blk.first[1] + blk.size, grid.cells[1]),
+                                    std::min(blk.first[2] + blk.size, grid.cells[2]));
+      centres.row(b) = (0.5 * (lo + hi)).transpose();
+      radius[static_cast<std::size_t>(b)] = 0.5 * (hi - lo).norm();
+      const std::optional<double> l = bound.on(Bounds{lo, hi});
+      lipschitz[static_cast<std::size_t>(b)] = l ? *l : -1.0;  // −1: no bound on this block
+    }
+#pragma omp parallel for schedule(dynamic)
+    for (Eigen::Index b = 0; b < n; b += kBatch) {
+      const Eigen::Index m = std::min(kBatch, n - b);
+      field.values(ConstPointsView(centres.data() + 3 * b, m, 3), value.data() + b);
+    }
+    plan.tested += level.size();
+    next.clear();
+    for (std::size_t b = 0; b < level.size(); ++b) {
+      const Block& blk = level[b];
+      const double v = value[b], l = lipschitz[b];
+      // Never skipped without a bound or where the centre has no preimage (+∞).
+      const bool skip =
+          l >= 0 && std::isfinite(v) && std::abs(v) > l * radius[b] * (1.0 + kBoundSlack) + kValueSlack * grid.h;
+      if (skip || blk.size <= leaf) {
+        std::array<long long, 3> lo, hi;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = blk.first[a] / leaf;
+          hi[a] = std::min(blk.first[a] + blk.size, grid.cells[a]);
+          hi[a] = (hi[a] + leaf - 1) / leaf;
+        }
+        for (long long kb = lo[2]; kb < hi[2]; ++kb)
+          for (long long jb = lo[1]; jb < hi[1]; ++jb)
+            for (long long ib = lo[0]; ib < hi[0]; ++ib) plan.active[plan.block(ib, jb, kb)] = skip ? 0 : 1;
+        continue;
+      }
+      const long long half = blk.size / 2;
+      for (int c = 0; c < 8; ++c) {
+        const std::array<long long, 3> first = {blk.first[0] + (c & 1) * half, blk.first[1] + ((c >> 1) & 1) * half,
+                                                blk.first[2] + ((c >> 2) & 1) * half};
+        if (first[0] < grid.cells[0] && first[1] < grid.cells[1] && first[2] < grid.cells[2])
+          next.push_back({first, half});
+      }
+    }
+    std::swap(level, next);
+  }
+  // Every sample of an active leaf block (its closed box: corners shared with neighbours) is
+  // evaluated.
+  plan.needed.allocate(grid.samples());
+  std::memset(plan.needed.data.get(), 0, static_cast<std::size_t>(grid.samples()));
+  for (long long kb = 0; kb < plan.blocks[2]; ++kb)
+    for (long long jb = 0; jb < plan.blocks[1]; ++jb)
+      for (long long ib = 0; ib < plan.blocks[0]; ++ib) {
+        if (!plan.active[plan.block(ib, jb, kb)]) continue;
+        const long long k1 = std::min((kb + 1) * leaf, grid.cells[2]);
+        const long long j1 = std::min((jb + 1) * leaf, grid.cells[1]);
+        const long long i1 = std::min((ib + 1) * leaf, grid.cells[0]);
+        for (long long k = kb * leaf; k <= k1; ++k)
+          for (long long j = jb * leaf; j <= j1; ++j)
+            std::fill_n(plan.needed.data.get() + grid.index(ib * leaf, j, k), i1 - ib * leaf + 1, std::uint8_t{1});
+      }
+}
+
+// Only the samples of the active leaf blocks are evaluated. The others are never read: a
+// sample outside every active block lies only in skipped blocks, so every edge and cell at it
+// lies in a skipped block and keeps one sign (no crossing, no triangle); find_crossings and
+// emit_triangles look at active blocks only.
+void March::sample_sparse() {
+  values.allocate(grid.samples());
+  const long long nz = grid.sz(), plane = grid.plane();
+  std::size_t undefined = 0, count = 0;
+  for (long long k0 = 0; k0 < nz; k0 += kPlanesPerBlock) {
+    options.run.check_cancel();
+    options.run.report(0.8 * static_cast<double>(k0) / static_cast<double>(nz), "sampling");
+    const long long k1 = std::min(nz, k0 + kPlanesPerBlock);
+#pragma omp parallel for schedule(dynamic) reduction(+ : undefined, count)
+    for (long long k = k0; k < k1; ++k) {
+      std::vector<long long> gathered;
+      PointMatrix points;
+      std::vector<double> out;
+      for (long long j = 0; j < grid.sy(); ++j)
+        for (long long i = 0, s = grid.index(0, j, k); i < grid.sx(); ++i, ++s)
+          if (plan.needed[static_cast<std::size_t>(s)]) gathered.push_back(s);
+      const Eigen::Index m = static_cast<Eigen::Index>(gathered.size());
+      points.resize(m, 3);
+      for (Eigen::Index q = 0; q < m; ++q) {
+        const long long s = gathered[static_cast<std::size_t>(q)] - k * plane;
+        points.row(q) = grid.position(s % grid.sx(), s / grid.sx(), k).transpose();
+      }
+      out.resize(static_cast<std::size_t>(m));
+      values_in_batches(field, ConstPointsView(points.data(), m, 3), out.data());
+      for (Eigen::Index q = 0; q < m; ++q) {
+        const double v = out[static_cast<std::size_t>(q)];
+        values[static_cast<std::size_t>(gathered[static_cast<std::size_t>(q)])] = v;
+        undefined += std::isinf(v) ? 1 : 0;
+      }
+      count += static_cast<std::size_t>(m);
+    }
+  }
+  options.run.check_cancel();
+  no_preimage = undefined;
+  evaluated = count;
 }
 
 void March::find_crossings() {
   const long long nz = grid.sz(), plane = grid.plane();
-  edges.mask.assign(static_cast<std::size_t>(grid.samples()), 0);
-  edges.first.assign(static_cast<std::size_t>(grid.samples()), 0);
+  edges.mask.allocate(grid.samples());
+  edges.first.allocate(grid.samples());
   std::vector<std::size_t> plane_count(static_cast<std::size_t>(nz), 0);
 #pragma omp parallel for schedule(dynamic)
   for (long long k = 0; k < nz; ++k) {
@@ -159,6 +380,9 @@ void March::find_crossings() {
     for (long long j = 0; j < grid.sy(); ++j)
       for (long long i = 0; i < grid.sx(); ++i) {
         const long long s = grid.index(i, j, k);
+        edges.mask[static_cast<std::size_t>(s)] = 0;
+        // A sample outside every active block has no crossing edge (see sample_sparse).
+        if (sparse && !plan.needed[static_cast<std::size_t>(s)]) continue;
         if (!defined(s)) continue;
         unsigned m = 0;
         for (int d = 0; d < edge_directions; ++d) {
@@ -166,6 +390,7 @@ void March::find_crossings() {
           const long long i2 = i + (b & 1), j2 = j + ((b >> 1) & 1), k2 = k + ((b >> 2) & 1);
           if (i2 >= grid.sx() || j2 >= grid.sy() || k2 >= grid.sz()) continue;
           const long long t = grid.index(i2, j2, k2);
+          if (sparse && !plan.needed[static_cast<std::size_t>(t)]) continue;  // in a skipped block
           if (defined(t) && inside(s) != inside(t)) m |= 1u << d;
         }
         edges.mask[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(m);
@@ -192,15 +417,22 @@ void March::find_crossings() {
   }
 }
 
-// Root of f on every crossing edge of a z-plane, batched: each iteration evaluates the current
-// probe of every unfinished edge in one call. Illinois (regula falsi that halves the stale end's
-// value) with a bisection step whenever the bracket did not halve over two steps or an end is +∞.
+// Root of f on every crossing edge, batched by groups of z-planes: each iteration evaluates the
+// current probe of every unfinished edge of the group in one call. Illinois (regula falsi that
+// halves the stale end's value) with a bisection step whenever the bracket did not halve over
+// two steps or an end is +∞.
 void March::place_vertices() {
   mesh.positions.resize(static_cast<Eigen::Index>(edges.vertex_count), 3);
-  const long long nz = grid.sz();
+  // Tasks of kPlanesPerRootTask planes: each Illinois step is one field call per task, whose
+  // fixed cost (a virtual call and temporaries per node) dominates the long tail of steps with
+  // few unfinished edges; fewer, larger tasks make fewer calls. Each edge is solved on its
+  // own, so the grouping changes no vertex.
+  constexpr long long kPlanesPerRootTask = 4;
+  const long long tasks = (grid.sz() + kPlanesPerRootTask - 1) / kPlanesPerRootTask;
   std::size_t failed = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : failed)
-  for (long long k = 0; k < nz; ++k) {
+  for (long long task = 0; task < tasks; ++task) {
+    const long long k_begin = task * kPlanesPerRootTask, k_end = std::min(grid.sz(), k_begin + kPlanesPerRootTask);
     // Per edge: the inside end (t_in, f_in < 0) and the outside end (t_out, f_out ≥ 0), t ∈ [0, 1]
     // along a → b.
     struct Root {
@@ -212,34 +444,36 @@ void March::place_vertices() {
       std::uint32_t id;
     };
     std::vector<Root> roots;
-    for (long long j = 0; j < grid.sy(); ++j)
-      for (long long i = 0; i < grid.sx(); ++i) {
-        const long long s = grid.index(i, j, k);
-        const unsigned m = edges.mask[static_cast<std::size_t>(s)];
-        if (!m) continue;
-        for (int d = 0; d < edge_directions; ++d) {
-          if (!(m & (1u << d))) continue;
-          const int bits = d + 1;
-          const long long i2 = i + (bits & 1), j2 = j + ((bits >> 1) & 1), k2 = k + ((bits >> 2) & 1);
-          const long long t = grid.index(i2, j2, k2);
-          Root r;
-          r.a = grid.position(i, j, k);
-          r.b = grid.position(i2, j2, k2);
-          const double fa = values[static_cast<std::size_t>(s)], fb = values[static_cast<std::size_t>(t)];
-          if (fa < 0) {
-            r.t_in = 0, r.f_in = fa, r.t_out = 1, r.f_out = fb;
-          } else {
-            r.t_in = 1, r.f_in = fb, r.t_out = 0, r.f_out = fa;
+    for (long long k = k_begin; k < k_end; ++k) {
+      for (long long j = 0; j < grid.sy(); ++j)
+        for (long long i = 0; i < grid.sx(); ++i) {
+          const long long s = grid.index(i, j, k);
+          const unsigned m = edges.mask[static_cast<std::size_t>(s)];
+          if (!m) continue;
+          for (int d = 0; d < edge_directions; ++d) {
+            if (!(m & (1u << d))) continue;
+            const int bits = d + 1;
+            const long long i2 = i + (bits & 1), j2 = j + ((bits >> 1) & 1), k2 = k + ((bits >> 2) & 1);
+            const long long t = grid.index(i2, j2, k2);
+            Root r;
+            r.a = grid.position(i, j, k);
+            r.b = grid.position(i2, j2, k2);
+            const double fa = values[static_cast<std::size_t>(s)], fb = values[static_cast<std::size_t>(t)];
+            if (fa < 0) {
+              r.t_in = 0, r.f_in = fa, r.t_out = 1, r.f_out = fb;
+            } else {
+              r.t_in = 1, r.f_in = fb, r.t_out = 0, r.f_out = fa;
+            }
+            r.width_before = 2.0;
+            r.tol_t = options.root_tolerance * grid.h / (r.b - r.a).norm();
+            r.last_side = 0;
+            r.bisect = false;
+            r.done = r.f_out == 0;  // the outside sample lies on the surface
+            r.id = vertex_on(s, d);
+            roots.push_back(r);
           }
-          r.width_before = 2.0;
-          r.tol_t = options.root_tolerance * grid.h / (r.b - r.a).norm();
-          r.last_side = 0;
-          r.bisect = false;
-          r.done = r.f_out == 0;  // the outside sample lies on the surface
-          r.id = vertex_on(s, d);
-          roots.push_back(r);
         }
-      }
+    }
     std::vector<std::size_t> active;
     PointMatrix probes;
     std::vector<double> probe_t, probe_f;
@@ -308,6 +542,10 @@ void March::emit_triangles() {
     auto& out = layers[static_cast<std::size_t>(k)];
     for (long long j = 0; j < ny; ++j)
       for (long long i = 0; i < nx; ++i) {
+        if (sparse && !plan.active[plan.block(i / plan.leaf, j / plan.leaf, k / plan.leaf)]) {
+          i = (i / plan.leaf + 1) * plan.leaf - 1;  // a skipped block keeps one sign: no triangles
+          continue;
+        }
         const long long s0 = grid.index(i, j, k);
         for (const Tet& tet : tets) {
           std::array<long long, 4> s;
@@ -371,30 +609,34 @@ void March::emit_triangles() {
         }
       }
   }
-  std::size_t total = 0;
-  for (const auto& l : layers) total += l.size();
-  mesh.triangles.reserve(total);
-  for (const auto& l : layers) mesh.triangles.insert(mesh.triangles.end(), l.begin(), l.end());
+  std::vector<std::size_t> first(layers.size() + 1, 0);
+  for (std::size_t k = 0; k < layers.size(); ++k) first[k + 1] = first[k] + layers[k].size();
+  mesh.triangles.resize(first.back());
+#pragma omp parallel for schedule(static)
+  for (long long k = 0; k < nz; ++k)
+    std::copy(layers[static_cast<std::size_t>(k)].begin(), layers[static_cast<std::size_t>(k)].end(),
+              mesh.triangles.begin() + static_cast<std::ptrdiff_t>(first[static_cast<std::size_t>(k)]));
 }
 
 void March::set_normals() {
   const Eigen::Index n = mesh.positions.rows();
   mesh.normals.resize(n, 3);
   std::vector<double> v(static_cast<std::size_t>(n));
-  constexpr Eigen::Index chunk = 4096;
-#pragma omp parallel for schedule(dynamic)
+  // Chunks of kBatch keep the gradients' temporaries (a Jacobian per point) on the heap.
+  constexpr Eigen::Index chunk = kBatch;
+  bool any_zero = false;
+#pragma omp parallel for schedule(dynamic) reduction(|| : any_zero)
   for (Eigen::Index begin = 0; begin < n; begin += chunk) {
     const Eigen::Index m = std::min(chunk, n - begin);
     field.gradients(ConstPointsView(mesh.positions.data() + 3 * begin, m, 3), v.data() + begin,
                     PointsView(mesh.normals.data() + 3 * begin, m, 3));
-  }
-  bool any_zero = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double len = mesh.normals.row(i).norm();
-    if (len > 0 && std::isfinite(len)) mesh.normals.row(i) /= len;
-    else {
-      mesh.normals.row(i).setZero();
-      any_zero = true;
+    for (Eigen::Index i = begin; i < begin + m; ++i) {
+      const double len = mesh.normals.row(i).norm();
+      if (len > 0 && std::isfinite(len)) mesh.normals.row(i) /= len;
+      else {
+        mesh.normals.row(i).setZero();
+        any_zero = true;
+      }
     }
   }
   if (!any_zero) return;
@@ -477,9 +719,28 @@ Grid make_grid(const Bounds& box, const PolygonizeOptions& o, bool margin) {
   return g;
 }
 
-PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOptions& options) {
-  March m{field, grid, options, {}, {}, {}, 0, 0};
-  m.sample();
+// The bound the sparse path uses, or nullopt for dense: options.dense, a field without a
+// Lipschitz constant, or a warp whose kind has no inverse bound (warp_bounds.h). Blocks where
+// a known warp's bound fails (a taper's scale reaching 0) are evaluated.
+std::optional<FieldBound> sparse_bound(const Field& f, const Warp* warp, const PolygonizeOptions& options) {
+  if (options.dense) return std::nullopt;
+  const std::optional<double> l = f.lipschitz();
+  if (!l || !std::isfinite(*l)) return std::nullopt;
+  if (warp && !inverse_bound_known(*warp)) return std::nullopt;
+  return FieldBound{*l, warp};
+}
+
+// `field` is what is marched (a WarpedField in field mode); `bound` from sparse_bound.
+PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOptions& options,
+                       const std::optional<FieldBound>& bound) {
+  March m{field, grid, options, {}, {}, {}, 0, 0, {}, false, 0};
+  if (bound) {
+    m.sparse = true;
+    m.plan_blocks(*bound);
+    m.sample_sparse();
+  } else {
+    m.sample();
+  }
   options.run.check_cancel();
   m.find_crossings();
   options.run.check_cancel();
@@ -498,6 +759,9 @@ PolygonizeResult march(const Field& field, const Grid& grid, const PolygonizeOpt
   for (int a = 0; a < 3; ++a) st.cells[a] = static_cast<int>(grid.cells[static_cast<std::size_t>(a)]);
   st.no_preimage = m.no_preimage;
   st.unconverged = m.unconverged;
+  st.sparse = m.sparse;
+  st.evaluated_samples = m.evaluated;
+  st.tested_blocks = m.plan.tested;
   return result;
 }
 
@@ -509,12 +773,14 @@ PolygonizeResult empty_result(const Bounds& b) {
   return r;
 }
 
-void finish_stats(PolygonizeResult& r, const Field& g, Clock::time_point start) {
+void finish_stats(PolygonizeResult& r, const Field& g, const PolygonizeOptions& options, Clock::time_point start) {
+  r.stats.boundary_edges = boundary_edge_count(r.mesh);
   r.stats.seconds = seconds_since(start);
   const Clock::time_point d = Clock::now();
-  r.stats.max_deviation = surface_deviation(g, r.mesh, &r.stats.deviation_skipped);
-  r.stats.max_centroid_deviation = centroid_deviation(g, r.mesh);
-  r.stats.boundary_edges = boundary_edge_count(r.mesh);
+  if (options.measure_deviation) {
+    r.stats.max_deviation = surface_deviation(g, r.mesh, &r.stats.deviation_skipped);
+    r.stats.max_centroid_deviation = centroid_deviation(g, r.mesh);
+  }
   r.stats.deviation_seconds = seconds_since(d);
 }
 
@@ -525,8 +791,9 @@ PolygonizeResult polygonize(const Field& field, const PolygonizeOptions& options
   check_options(options);
   const Bounds box = options.bounds ? *options.bounds : padded_field_bounds(field, options);
   if (box.empty()) return empty_result(box);
-  PolygonizeResult r = march(field, make_grid(box, options, !options.bounds), options);
-  finish_stats(r, field, start);
+  const Grid grid = make_grid(box, options, !options.bounds);
+  PolygonizeResult r = march(field, grid, options, sparse_bound(field, nullptr, options));
+  finish_stats(r, field, options, start);
   return r;
 }
 
@@ -540,7 +807,8 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
   if (options.mode == PolygonizeMode::mesh) {
     const Bounds rest = options.bounds ? *options.bounds : padded_field_bounds(*field, options);
     if (rest.empty()) return empty_result(rest);
-    PolygonizeResult r = march(*field, make_grid(rest, options, !options.bounds), options);
+    const Grid grid = make_grid(rest, options, !options.bounds);
+    PolygonizeResult r = march(*field, grid, options, sparse_bound(*field, nullptr, options));
     TriangleMesh& mesh = r.mesh;
     const Eigen::Index n = mesh.positions.rows();
     std::vector<Mat3> jacobians(static_cast<std::size_t>(n));
@@ -550,7 +818,7 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
       mesh.normals.row(i) =
           transform_normal(jacobians[static_cast<std::size_t>(i)], mesh.normals.row(i).transpose())
               .transpose();
-    finish_stats(r, warped, start);
+    finish_stats(r, warped, options, start);
     return r;
   }
 
@@ -580,8 +848,9 @@ PolygonizeResult polygonize(const FieldPtr& field, const std::shared_ptr<const W
     box = box.padded(options.padding * longest_side(box));
     margin = true;
   }
-  PolygonizeResult r = march(warped, make_grid(box, options, margin), options);
-  finish_stats(r, warped, start);
+  const Grid grid = make_grid(box, options, margin);
+  PolygonizeResult r = march(warped, grid, options, sparse_bound(*field, warp.get(), options));
+  finish_stats(r, warped, options, start);
   return r;
 }
 
@@ -629,20 +898,47 @@ double centroid_deviation(const Field& g, const TriangleMesh& mesh, std::size_t*
 }
 
 std::size_t boundary_edge_count(const TriangleMesh& mesh) {
-  std::vector<std::uint64_t> keys;
-  keys.reserve(3 * mesh.triangles.size());
-  for (const auto& t : mesh.triangles)
+  // Every triangle edge filed under its lower vertex (compressed rows), then each vertex's few
+  // upper ends sorted on their own, in parallel: an edge in one triangle appears once.
+  // The rows are filled in parallel (atomic slots: the order inside a row varies, the sorted
+  // row and so the count do not).
+  std::size_t n = static_cast<std::size_t>(mesh.positions.rows());
+  for (const auto& t : mesh.triangles) n = std::max<std::size_t>(n, 1 + std::max({t[0], t[1], t[2]}));
+  const long long triangles = static_cast<long long>(mesh.triangles.size());
+  std::vector<std::size_t> start(n + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (long long f = 0; f < triangles; ++f)
     for (int e = 0; e < 3; ++e) {
-      const std::uint64_t a = t[e], b = t[(e + 1) % 3];
-      keys.push_back(std::min(a, b) << 32 | std::max(a, b));
+      const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
+#pragma omp atomic
+      ++start[std::min(t[e], t[(e + 1) % 3]) + 1];
     }
-  std::sort(keys.begin(), keys.end());
+  for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> upper(start[n]);
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
+#pragma omp parallel for schedule(static)
+  for (long long f = 0; f < triangles; ++f)
+    for (int e = 0; e < 3; ++e) {
+      const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+      std::size_t slot;
+#pragma omp atomic capture
+      slot = next[std::min(a, b)]++;
+      upper[slot] = std::max(a, b);
+    }
   std::size_t boundary = 0;
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j] == keys[i]) ++j;
-    boundary += j - i == 1 ? 1 : 0;
-    i = j;
+  const long long vertices = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) reduction(+ : boundary)
+  for (long long v = 0; v < vertices; ++v) {
+    const auto first = upper.begin() + static_cast<std::ptrdiff_t>(start[static_cast<std::size_t>(v)]);
+    const auto last = upper.begin() + static_cast<std::ptrdiff_t>(start[static_cast<std::size_t>(v) + 1]);
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i;
+      while (j != last && *j == *i) ++j;
+      boundary += j - i == 1 ? 1 : 0;
+      i = j;
+    }
   }
   return boundary;
 }

@@ -1,0 +1,33 @@
+#pragma once
+// The core's one operating-system hint, in one place: big arrays written once (a binding's
+// influences, the polygoniser's per-sample grids) asked to be backed by transparent huge pages
+// before their first write. On Linux (THP in "madvise" mode) that turns some 20,000 4-KiB page
+// faults of a million-point bind or a 256³ grid into a few dozen; anywhere else — the WebAssembly
+// build, other systems — the call compiles to nothing and the results are the same, so the
+// core stays portable C++17. Advice only: it never changes what is computed.
+
+#include <cstddef>
+#include <cstdint>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace warpkit::memory {
+
+/// Advises transparent huge pages over the whole 2-MiB pages inside [data, data + bytes); does
+/// nothing for less than 8 MiB (a few pages' faults are cheap) or without Linux's madvise.
+inline void advise_huge_pages(const void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
+  if (bytes < 4 * huge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+}  // namespace warpkit::memory
