@@ -23,6 +23,11 @@ std::string reason(int error) { return std::strerror(error); }
 }  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view bytes, const RunOptions& run) {
+  write_file_atomically(path, [bytes](const ByteSink& sink) { sink(bytes); }, run);
+}
+
+void write_file_atomically(const std::string& path, const std::function<void(const ByteSink&)>& produce,
+                           const RunOptions& run) {
   const std::size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
   const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -60,26 +65,41 @@ void write_file_atomically(const std::string& path, std::string_view bytes, cons
     fail("", error);
   }
 
-  const char* p = bytes.data();
-  std::size_t left = bytes.size();
+  bool closed = false;  // the descriptor was closed (and the temporary file removed) on a failure
   const auto cancelled = [&] {
     if (!run.cancelled()) return false;
     ::close(fd);
+    closed = true;
     ::unlink(temp_path.c_str());
     return true;
   };
   constexpr std::size_t kChunk = std::size_t{8} << 20;  // cancellation checked every 8 MiB
-  while (left > 0) {
-    if (cancelled()) throw Cancelled();
-    const ssize_t n = ::write(fd, p, std::min(left, kChunk));
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      fail("", error);
+  const ByteSink sink = [&](std::string_view piece) {
+    const char* p = piece.data();
+    std::size_t left = piece.size();
+    while (left > 0) {
+      if (cancelled()) throw Cancelled();
+      const ssize_t n = ::write(fd, p, std::min(left, kChunk));
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const int error = errno;
+        ::close(fd);
+        closed = true;
+        fail("", error);
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  };
+  try {
+    produce(sink);
+  } catch (...) {
+    // A failure of the producer itself (a LossError, …): the file is still open.
+    if (!closed) {
+      ::close(fd);
+      ::unlink(temp_path.c_str());
+    }
+    throw;
   }
   if (run.cancelled()) {
     ::close(fd);

@@ -14,32 +14,6 @@
 namespace warpkit {
 namespace mesh_io_detail {
 
-std::size_t replace_tokens(const std::string& bytes, std::size_t cursor, std::size_t record,
-                           const int* indices, const std::string* replacements, int count,
-                           std::string& out) {
-  const char* b = bytes.data();
-  const char* e = b + bytes.size();
-  const char* p = b + record;
-  int token = 0;
-  for (int k = 0; k < count; ++k) {
-    const char* te = p;
-    for (;;) {
-      while (p < e && is_blank(*p)) ++p;
-      te = p;
-      while (te < e && !is_blank(*te)) ++te;
-      if (token == indices[k]) break;
-      ++token;
-      p = te;
-    }
-    out.append(b + cursor, static_cast<std::size_t>(p - (b + cursor)));
-    out += replacements[k];
-    cursor = static_cast<std::size_t>(te - b);
-    p = te;
-    ++token;
-  }
-  return cursor;
-}
-
 void triangle_normal(const double* a, const double* b, const double* c, double* n) {
   const Vec3 pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pc(c[0], c[1], c[2]);
   const Vec3 cross = (pb - pa).cross(pc - pa);
@@ -311,21 +285,28 @@ void check_finite(const Mesh& mesh) {
 
 namespace {
 
-/// serialize_mesh; `glb`: a glTF is written binary (.glb), else as .gltf text.
-std::string serialize(const Mesh& mesh, MeshFormat format, bool glb) {
+/// serialize_mesh into `sink`; `glb`: a glTF is written binary (.glb), else as .gltf text. The
+/// lossless OBJ and PLY writers stream their records (Output); the others hand on one string.
+void serialize(const Mesh& mesh, MeshFormat format, bool glb, const ByteSink& sink) {
   check_finite(mesh);
   if (lossless_path(mesh, format)) {
     switch (format) {
       case MeshFormat::obj:
-        return write_obj_lossless(mesh);
-      case MeshFormat::ply:
-        return write_ply_lossless(mesh);
+      case MeshFormat::ply: {
+        Output out(sink);
+        if (format == MeshFormat::obj)
+          write_obj_lossless(mesh, out);
+        else
+          write_ply_lossless(mesh, out);
+        out.flush();
+        return;
+      }
       case MeshFormat::stl:
-        return write_stl_lossless(mesh);
+        return sink(write_stl_lossless(mesh));
       case MeshFormat::off:
-        return write_off_lossless(mesh);
+        return sink(write_off_lossless(mesh));
       case MeshFormat::gltf:
-        return write_gltf_lossless(mesh, glb);
+        return sink(write_gltf_lossless(mesh, glb));
     }
   }
   const std::vector<std::string> lost = losses(mesh, format);
@@ -348,38 +329,46 @@ std::string serialize(const Mesh& mesh, MeshFormat format, bool glb) {
   }
   switch (format) {
     case MeshFormat::obj:
-      return write_obj_fresh(mesh);
+      return sink(write_obj_fresh(mesh));
     case MeshFormat::ply:
-      return write_ply_fresh(mesh);
+      return sink(write_ply_fresh(mesh));
     case MeshFormat::stl:
-      return write_stl_fresh(mesh);
+      return sink(write_stl_fresh(mesh));
     case MeshFormat::off:
-      return write_off_fresh(mesh);
+      return sink(write_off_fresh(mesh));
     case MeshFormat::gltf:
-      return write_gltf_fresh(mesh, glb);
+      return sink(write_gltf_fresh(mesh, glb));
   }
-  return {};
 }
 
 }  // namespace
 
 std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
   // A glTF goes back into the container it came from; a fresh one is a .glb.
-  return serialize(mesh, format, !(mesh.source && mesh.source->format == MeshFormat::gltf) ||
-                                     mesh.source->binary);
+  const bool glb =
+      !(mesh.source && mesh.source->format == MeshFormat::gltf) || mesh.source->binary;
+  std::string bytes;
+  bool first = true;
+  serialize(mesh, format, glb, [&](std::string_view piece) {
+    if (first && mesh.source) bytes.reserve(mesh.source->bytes.size() + piece.size());
+    first = false;
+    bytes.append(piece);
+  });
+  return bytes;
 }
 
 void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run) {
   const MeshFormat format = format_from_path(path);
-  std::string bytes;
+  const bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
+                                        path.compare(path.size() - 4, 4, ".GLB") == 0);
+  // Streamed: the records go to the file as they are written (nothing is renamed onto `path`
+  // unless all of them were).
   try {
-    const bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
-                                          path.compare(path.size() - 4, 4, ".GLB") == 0);
-    bytes = serialize(mesh, format, glb);
+    write_file_atomically(
+        path, [&](const ByteSink& sink) { serialize(mesh, format, glb, sink); }, run);
   } catch (const LossError& e) {
     throw LossError(path + ": " + e.what());
   }
-  write_file_atomically(path, bytes, run);
 }
 
 /// (io/gltf.h; here, not in gltf_format.cpp, so that builds without glTF have it too)

@@ -17,6 +17,7 @@
 #include "core/number_text.h"
 #include "core/printable_text.h"
 #include "warpkit/core/errors.h"
+#include "warpkit/io/atomic_file.h"  // ByteSink
 #include "warpkit/mesh/mesh.h"
 
 namespace warpkit {
@@ -217,12 +218,87 @@ inline bool same_point(const double* a, const double* b) {
   return std::memcmp(a, b, 3 * sizeof(double)) == 0;
 }
 
+/// Where the streaming writers put a file's bytes: small pieces (numbers, edited records) are
+/// gathered in a buffer of about kFlush bytes that is handed to the sink whenever it fills; long
+/// unchanged spans of the source go to the sink directly, never copied. So writing a deformed
+/// mesh builds no whole-file string: the file goes out record by record.
+class Output {
+ public:
+  static constexpr std::size_t kFlush = std::size_t{1} << 20;  ///< buffer size handed on, bytes
+  static constexpr std::size_t kDirect = 64 << 10;  ///< spans at least this long skip the buffer
+
+  explicit Output(const ByteSink& sink) : sink_(sink) { buffer_.reserve(kFlush + (64 << 10)); }
+  Output(const Output&) = delete;
+  Output& operator=(const Output&) = delete;
+
+  /// The buffer, for appending small pieces (call flush_if_full after each record).
+  std::string& text() { return buffer_; }
+  void append(const char* p, std::size_t n) {
+    if (n >= kDirect) {
+      flush();
+      sink_(std::string_view(p, n));
+    } else {
+      buffer_.append(p, n);
+    }
+  }
+  /// bytes[from, from + n) (n = npos: to the end).
+  void append(const std::string& bytes, std::size_t from, std::size_t n) {
+    n = std::min(n, bytes.size() - from);
+    append(bytes.data() + from, n);
+  }
+  Output& operator+=(const std::string& s) {
+    buffer_ += s;
+    return *this;
+  }
+  Output& operator+=(char c) {
+    buffer_ += c;
+    return *this;
+  }
+  void flush_if_full() {
+    if (buffer_.size() >= kFlush) flush();
+  }
+  /// Hands the buffer on (call once at the end).
+  void flush() {
+    if (buffer_.empty()) return;
+    sink_(buffer_);
+    buffer_.clear();
+  }
+
+ private:
+  const ByteSink& sink_;
+  std::string buffer_;
+};
+
 /// Replaces whitespace-separated tokens of one record: `replacements[k]` (if non-empty) for
 /// token `indices[k]` (increasing) of the record starting at `record`. Appends the bytes from
 /// `cursor` up to the last replaced token's end to `out`, and returns the new cursor.
+/// (`Out`: std::string or Output.)
+template <class Out>
 std::size_t replace_tokens(const std::string& bytes, std::size_t cursor, std::size_t record,
                            const int* indices, const std::string* replacements, int count,
-                           std::string& out);
+                           Out& out) {
+  const char* b = bytes.data();
+  const char* e = b + bytes.size();
+  const char* p = b + record;
+  int token = 0;
+  for (int k = 0; k < count; ++k) {
+    const char* te = p;
+    for (;;) {
+      while (p < e && is_blank(*p)) ++p;
+      te = p;
+      while (te < e && !is_blank(*te)) ++te;
+      if (token == indices[k]) break;
+      ++token;
+      p = te;
+    }
+    out.append(b + cursor, static_cast<std::size_t>(p - (b + cursor)));
+    out += replacements[k];
+    cursor = static_cast<std::size_t>(te - b);
+    p = te;
+    ++token;
+  }
+  return cursor;
+}
 
 /// Per-format parsers (obj_format.cpp, …): fill `mesh` and its source from `source->bytes`.
 void parse_obj(Mesh& mesh, MeshSource& source);
@@ -231,9 +307,10 @@ void parse_stl(Mesh& mesh, MeshSource& source);
 void parse_off(Mesh& mesh, MeshSource& source);
 void parse_gltf(Mesh& mesh, MeshSource& source);  ///< gltf_format.cpp (.gltf and .glb)
 
-/// Lossless writers: `mesh.source` is of their format and the faces are as read.
-std::string write_obj_lossless(const Mesh& mesh);
-std::string write_ply_lossless(const Mesh& mesh);
+/// Lossless writers: `mesh.source` is of their format and the faces are as read. OBJ and PLY
+/// stream their output (Output); call flush at the end.
+void write_obj_lossless(const Mesh& mesh, Output& out);
+void write_ply_lossless(const Mesh& mesh, Output& out);
 std::string write_stl_lossless(const Mesh& mesh);
 std::string write_off_lossless(const Mesh& mesh);
 std::string write_gltf_lossless(const Mesh& mesh, bool binary);  ///< binary: .glb, else .gltf

@@ -380,7 +380,7 @@ bool has_relative_index(const std::string& bytes, std::size_t record) {
 
 void parse_obj(Mesh& mesh, MeshSource& source) { ObjParser(mesh, source).run(); }
 
-std::string write_obj_lossless(const Mesh& mesh) {
+void write_obj_lossless(const Mesh& mesh, Output& out) {
   const MeshSource& s = *mesh.source;
   const std::string& bytes = s.bytes;
   const std::size_t original_vertices = s.position_values / 3;
@@ -409,7 +409,10 @@ std::string write_obj_lossless(const Mesh& mesh) {
   for (std::size_t i = 0; i < original_normals; ++i)
     if (!same_point(&mesh.normals[3 * i], &s.normals[3 * i]))
       normal_edits.push_back({s.normal_record[i], Edit::normal, static_cast<std::uint32_t>(i)});
-  if (vertex_edits.empty() && normal_edits.empty() && added == 0 && !refined) return bytes;
+  if (vertex_edits.empty() && normal_edits.empty() && added == 0 && !refined) {
+    out.append(bytes, 0, std::string::npos);
+    return;
+  }
 
   if (refined && (added_vertices > 0 || added_uvs > 0 || added > 0)) {
     // Inserted v/vt/vn lines would shift what a later `l` or `p` names relatively.
@@ -475,8 +478,6 @@ std::string write_obj_lossless(const Mesh& mesh) {
     edits.swap(all);
   }
 
-  std::string out;
-  out.reserve(bytes.size() + edits.size() * 16 + (added + added_vertices) * 64);
   std::size_t cursor = 0;
   static const int kXyz[3] = {1, 2, 3};
   std::string numbers[3];
@@ -505,6 +506,7 @@ std::string write_obj_lossless(const Mesh& mesh) {
           ++n;
         }
         cursor = replace_tokens(bytes, cursor, edit.offset, idx, numbers, n, out);
+        out.flush_if_full();
         break;
       }
       case Edit::insert_vertices:
@@ -514,24 +516,28 @@ std::string write_obj_lossless(const Mesh& mesh) {
         const std::vector<double>& values = vertices ? mesh.positions : mesh.normals;
         for (std::size_t i = vertices ? original_vertices : original_normals; i < values.size() / 3;
              ++i) {
-          out += vertices ? "v " : "vn ";
-          append_number(out, values[3 * i]);
-          out += ' ';
-          append_number(out, values[3 * i + 1]);
-          out += ' ';
-          append_number(out, values[3 * i + 2]);
-          out += s.eol;
+          std::string& text = out.text();
+          text += vertices ? "v " : "vn ";
+          append_number(text, values[3 * i]);
+          text += ' ';
+          append_number(text, values[3 * i + 1]);
+          text += ' ';
+          append_number(text, values[3 * i + 2]);
+          text += s.eol;
+          out.flush_if_full();
         }
         break;
       }
       case Edit::insert_uvs: {
         reach(edit.offset);
         for (std::size_t i = s.uv_count; i < mesh.uv_count(); ++i) {
-          out += "vt ";
-          append_number(out, mesh.uvs[2 * i]);
-          out += ' ';
-          append_number(out, mesh.uvs[2 * i + 1]);
-          out += s.eol;
+          std::string& text = out.text();
+          text += "vt ";
+          append_number(text, mesh.uvs[2 * i]);
+          text += ' ';
+          append_number(text, mesh.uvs[2 * i + 1]);
+          text += s.eol;
+          out.flush_if_full();
         }
         break;
       }
@@ -547,13 +553,14 @@ std::string write_obj_lossless(const Mesh& mesh) {
         if (end > edit.offset && bytes[end - 1] == '\r') --end;
         for (std::uint32_t g = output_face(edit.index), k = 0; k < pieces(edit.index); ++g, ++k) {
           if (k > 0) out += s.eol;
-          append_face_line(out, mesh, g);
+          append_face_line(out.text(), mesh, g);
           if (k == 0 && comment != std::string::npos) {
             out += ' ';
             out.append(bytes, comment, (comment < end ? end : comment) - comment);
           }
         }
         cursor = end;
+        out.flush_if_full();
         break;
       }
       case Edit::face: {
@@ -583,12 +590,12 @@ std::string write_obj_lossless(const Mesh& mesh) {
         }
         cursor = replace_tokens(bytes, cursor, edit.offset, token_indices.data(), token_text.data(),
                                 static_cast<int>(token_indices.size()), out);
+        out.flush_if_full();
         break;
       }
     }
   }
   out.append(bytes, cursor, std::string::npos);
-  return out;
 }
 
 std::string write_obj_fresh(const Mesh& m) {

@@ -2,6 +2,8 @@
 #include "io/ply_codec.h"
 
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 namespace warpkit::mesh_io_detail {
 
@@ -118,6 +120,150 @@ std::string value_text(const Mesh& mesh, const PlyProperty& prop, double v) {
     text = std::to_string(static_cast<long long>(v));
   }
   return text;
+}
+
+namespace {
+
+template <class U>
+U byte_swap(U u) {
+  if constexpr (sizeof(U) == 1) return u;
+  if constexpr (sizeof(U) == 2) return static_cast<U>(__builtin_bswap16(u));
+  if constexpr (sizeof(U) == 4) return __builtin_bswap32(u);
+  if constexpr (sizeof(U) == 8) return __builtin_bswap64(u);
+}
+template <std::size_t N>
+struct Bits;
+template <>
+struct Bits<1> {
+  using type = std::uint8_t;
+};
+template <>
+struct Bits<2> {
+  using type = std::uint16_t;
+};
+template <>
+struct Bits<4> {
+  using type = std::uint32_t;
+};
+template <>
+struct Bits<8> {
+  using type = std::uint64_t;
+};
+
+/// The tight loop of decode_column for one value type; `Swap`: the file's byte order is not the
+/// host's.
+template <class T, bool Swap>
+bool decode_loop(const unsigned char* p, std::size_t stride, std::size_t count, double* out,
+                 std::size_t out_stride) {
+  using U = typename Bits<sizeof(T)>::type;
+  bool finite = true;
+  for (std::size_t k = 0; k < count; ++k, p += stride) {
+    U u;
+    std::memcpy(&u, p, sizeof u);
+    if constexpr (Swap) u = byte_swap(u);
+    T v;
+    std::memcpy(&v, &u, sizeof v);
+    const double d = static_cast<double>(v);
+    if constexpr (!std::is_integral_v<T>) finite &= std::isfinite(d);
+    out[k * out_stride] = d;
+  }
+  return finite;
+}
+
+template <class T>
+bool decode_typed(const unsigned char* p, std::size_t stride, std::size_t count, bool swap,
+                  double* out, std::size_t out_stride) {
+  return swap ? decode_loop<T, true>(p, stride, count, out, out_stride)
+              : decode_loop<T, false>(p, stride, count, out, out_stride);
+}
+
+template <class T, bool Swap>
+void encode_loop(const Mesh& mesh, const PlyProperty& prop, const double* in,
+                 std::size_t in_stride, std::size_t count, char* p, std::size_t stride) {
+  using U = typename Bits<sizeof(T)>::type;
+  for (std::size_t k = 0; k < count; ++k, p += stride) {
+    const double v = in[k * in_stride];
+    T t;
+    if constexpr (std::is_same_v<T, float>) {
+      t = static_cast<float>(v);
+      if (std::isinf(t) && !std::isinf(v)) [[unlikely]]
+        checked_float(v, mesh, "PLY float property vertex.", &prop.name);  // throws
+    } else if constexpr (std::is_same_v<T, double>) {
+      t = v;
+    } else {
+      // In range and integral (NaN fails both): else check_integer's LossError.
+      if (!(v >= static_cast<double>(std::numeric_limits<T>::min()) &&
+            v <= static_cast<double>(std::numeric_limits<T>::max()) && v == std::floor(v)))
+          [[unlikely]]
+        check_integer(mesh, prop, v);  // throws
+      t = static_cast<T>(v);
+    }
+    U u;
+    std::memcpy(&u, &t, sizeof u);
+    if constexpr (Swap) u = byte_swap(u);
+    std::memcpy(p, &u, sizeof u);
+  }
+}
+
+template <class T>
+void encode_typed(const Mesh& mesh, const PlyProperty& prop, bool swap, const double* in,
+                  std::size_t in_stride, std::size_t count, char* p, std::size_t stride) {
+  if (swap)
+    encode_loop<T, true>(mesh, prop, in, in_stride, count, p, stride);
+  else
+    encode_loop<T, false>(mesh, prop, in, in_stride, count, p, stride);
+}
+
+}  // namespace
+
+bool decode_column(const unsigned char* records, std::size_t stride, std::size_t offset,
+                   std::size_t count, PlyType t, bool big, double* out, std::size_t out_stride) {
+  const unsigned char* p = records + offset;
+  const bool swap = big != kHostBigEndian;
+  switch (t) {
+    case PlyType::int8:
+      return decode_typed<std::int8_t>(p, stride, count, swap, out, out_stride);
+    case PlyType::uint8:
+      return decode_typed<std::uint8_t>(p, stride, count, swap, out, out_stride);
+    case PlyType::int16:
+      return decode_typed<std::int16_t>(p, stride, count, swap, out, out_stride);
+    case PlyType::uint16:
+      return decode_typed<std::uint16_t>(p, stride, count, swap, out, out_stride);
+    case PlyType::int32:
+      return decode_typed<std::int32_t>(p, stride, count, swap, out, out_stride);
+    case PlyType::uint32:
+      return decode_typed<std::uint32_t>(p, stride, count, swap, out, out_stride);
+    case PlyType::float32:
+      return decode_typed<float>(p, stride, count, swap, out, out_stride);
+    case PlyType::float64:
+      return decode_typed<double>(p, stride, count, swap, out, out_stride);
+  }
+  return true;
+}
+
+void encode_column(const Mesh& mesh, const PlyProperty& prop, bool big, const double* in,
+                   std::size_t in_stride, std::size_t count, char* records, std::size_t stride,
+                   std::size_t offset) {
+  char* p = records + offset;
+  const bool swap = big != kHostBigEndian;
+  switch (prop.type) {
+    case PlyType::int8:
+      return encode_typed<std::int8_t>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::uint8:
+      return encode_typed<std::uint8_t>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::int16:
+      return encode_typed<std::int16_t>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::uint16:
+      return encode_typed<std::uint16_t>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::int32:
+      return encode_typed<std::int32_t>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::uint32:
+      return encode_typed<std::uint32_t>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::float32:
+      return encode_typed<float>(mesh, prop, swap, in, in_stride, count, p, stride);
+    case PlyType::float64:
+      return encode_typed<double>(mesh, prop, swap, in, in_stride, count, p, stride);
+  }
 }
 
 void walk_binary_record(const MeshSource& s, std::size_t record, std::size_t* slot_offset) {

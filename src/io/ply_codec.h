@@ -110,6 +110,20 @@ void store_value(const Mesh& mesh, char* p, const PlyProperty& prop, bool big, d
 /// `v` as ascii text of the property's type (checked as check_integer does).
 std::string value_text(const Mesh& mesh, const PlyProperty& prop, double v);
 
+/// Bulk conversion of whole fixed-size binary records (the fast path of reading and writing;
+/// load_value and store_value are the per-property path it must agree with bit for bit).
+/// decode_column: the property of type `t` at byte `offset` of `count` records of `stride` bytes
+/// from `records`, as doubles into out[k · out_stride]. Returns false when a value is not finite
+/// (out is then filled anyway; the caller reports the first such value by the per-property path).
+bool decode_column(const unsigned char* records, std::size_t stride, std::size_t offset,
+                   std::size_t count, PlyType t, bool big, double* out, std::size_t out_stride);
+/// encode_column: in[k · in_stride] stored into the property `prop` at byte `offset` of each
+/// of `count` records of `stride` bytes at `records`, as store_value stores it (and checked
+/// as it checks: LossError).
+void encode_column(const Mesh& mesh, const PlyProperty& prop, bool big, const double* in,
+                   std::size_t in_stride, std::size_t count, char* records, std::size_t stride,
+                   std::size_t offset);
+
 /// Byte offsets (binary) or token indices (ascii) of the slots of a variable-size vertex record.
 void walk_binary_record(const MeshSource& s, std::size_t record, std::size_t* slot_offset);
 void walk_ascii_record(const MeshSource& s, std::size_t record, int* slot_token);

@@ -213,11 +213,15 @@ class PlyParser {
     }
   }
 
-  void begin_vertices(const PlyElement& el) {
+  /// `sized`: the arrays are sized (zeroed) for the values to be stored by index; else the
+  /// caller appends them.
+  void begin_vertices(const PlyElement& el, bool sized = true) {
     if (el.count >= kNoIndex) fail_line(el.line, "more than 4294967294 vertices");
-    mesh_.positions.resize(3 * el.count);
-    if (source_.slot_property[kNx] >= 0) mesh_.normals.resize(3 * el.count);
-    if (source_.slot_property[kU] >= 0) mesh_.uvs.resize(2 * el.count);
+    if (sized) {
+      mesh_.positions.resize(3 * el.count);
+      if (source_.slot_property[kNx] >= 0) mesh_.normals.resize(3 * el.count);
+      if (source_.slot_property[kU] >= 0) mesh_.uvs.resize(2 * el.count);
+    }
     if (vertex_colours_) mesh_.colored_vertices = el.count;
   }
   void begin_faces(const PlyElement& el) {
@@ -275,7 +279,7 @@ class PlyParser {
         fixed &= !p.is_list;
         stride += type_size(p.type);
       }
-      if (is_vertex) begin_vertices(el);
+      if (is_vertex) begin_vertices(el, !fixed);
       if (is_face) begin_faces(el);
       if (fixed && !is_vertex) {  // skipped wholesale (sizes were checked against the file)
         at += el.count * stride;
@@ -300,14 +304,8 @@ class PlyParser {
           offset[used] = o;
           slots[used++] = s;
         }
-        for (std::size_t i = 0; i < el.count; ++i, at += stride) {
-          for (int u = 0; u < used; ++u) {
-            const PlyProperty& prop = el.properties[source_.slot_property[slots[u]]];
-            const std::size_t where = at + offset[u];
-            vertex_value(i, slots[u], load_value(base + where, prop.type, big),
-                         [&](const std::string& m) { fail_byte(where, m); });
-          }
-        }
+        fixed_vertices(el, at, stride, offset, slots, used);
+        at += el.count * stride;
         continue;
       }
       if (is_face && el.properties.size() == 1 && type_size(el.properties[0].count_type) == 1 &&
@@ -369,12 +367,71 @@ class PlyParser {
     }
   }
 
-  /// The common binary face element: only `list uchar int|uint vertex_indices`.
+  /// Fixed-size binary vertex records, converted a block of whole records at a time, column by
+  /// column (decode_column), and appended to the arrays (nothing sized and zeroed first). A
+  /// block with a value that is not finite is read again value by value, which reports the
+  /// first one exactly as the per-property path does.
+  void fixed_vertices(const PlyElement& el, std::size_t at, std::size_t stride,
+                      const std::size_t* offset, const int* slots, int used) {
+    const auto* base = reinterpret_cast<const unsigned char*>(source_.bytes.data());
+    const bool big = source_.big_endian;
+    mesh_.positions.reserve(3 * el.count);
+    if (source_.slot_property[kNx] >= 0) mesh_.normals.reserve(3 * el.count);
+    if (source_.slot_property[kU] >= 0) mesh_.uvs.reserve(2 * el.count);
+    constexpr std::size_t kBlock = 1024;  // records per block: its 64 KiB of doubles stay in L2
+    std::vector<double> scratch(8 * kBlock);  // on the heap: small stacks (WebAssembly) too
+    double* xyz = scratch.data();
+    double* normal = xyz + 3 * kBlock;
+    double* uv = normal + 3 * kBlock;
+    for (std::size_t first = 0; first < el.count; first += kBlock) {
+      const std::size_t n = std::min(kBlock, static_cast<std::size_t>(el.count - first));
+      const unsigned char* records = base + at + first * stride;
+      bool finite = true;
+      for (int u = 0; u < used; ++u) {
+        const int slot = slots[u];
+        const PlyType type = el.properties[source_.slot_property[slot]].type;
+        double* out = slot <= kZ ? xyz + slot : slot <= kNz ? normal + (slot - kNx) : uv + (slot - kU);
+        finite &= decode_column(records, stride, offset[u], n, type, big, out,
+                                slot <= kNz ? 3 : 2);
+      }
+      if (!finite) [[unlikely]] {  // (throws: a value of this block is not finite)
+        mesh_.positions.resize(3 * el.count);
+        if (source_.slot_property[kNx] >= 0) mesh_.normals.resize(3 * el.count);
+        if (source_.slot_property[kU] >= 0) mesh_.uvs.resize(2 * el.count);
+        for (std::size_t i = first; i < first + n; ++i)
+          for (int u = 0; u < used; ++u) {
+            const PlyProperty& prop = el.properties[source_.slot_property[slots[u]]];
+            const std::size_t where = at + i * stride + offset[u];
+            vertex_value(i, slots[u], load_value(base + where, prop.type, big),
+                         [&](const std::string& m) { fail_byte(where, m); });
+          }
+      }
+      mesh_.positions.insert(mesh_.positions.end(), xyz, xyz + 3 * n);
+      if (source_.slot_property[kNx] >= 0)
+        mesh_.normals.insert(mesh_.normals.end(), normal, normal + 3 * n);
+      if (source_.slot_property[kU] >= 0) mesh_.uvs.insert(mesh_.uvs.end(), uv, uv + 2 * n);
+    }
+  }
+
+  /// The common binary face element: only `list uchar int|uint vertex_indices`. The indices
+  /// of many faces are decoded into a small buffer and appended at once; a face with an index
+  /// out of range is read again index by index, which reports the first such index.
   void face_records(const PlyElement& el, std::size_t& at) {
     const auto* base = reinterpret_cast<const unsigned char*>(source_.bytes.data());
     const std::size_t size = source_.bytes.size();
     const bool big = source_.big_endian;
+    const bool swap = big != kHostBigEndian;
     const bool is_signed = el.properties[0].type == PlyType::int32;
+    constexpr std::size_t kBuffer = 4096;  // indices per append (a face has at most 255)
+    std::vector<std::uint32_t> corners(kBuffer), offsets(kBuffer / 3);
+    std::size_t corner_used = 0, offset_used = 0;
+    const auto flush = [&] {
+      mesh_.corner_positions.insert(mesh_.corner_positions.end(), corners.data(),
+                                    corners.data() + corner_used);
+      mesh_.face_offsets.insert(mesh_.face_offsets.end(), offsets.data(),
+                                offsets.data() + offset_used);
+      corner_used = offset_used = 0;
+    };
     for (std::size_t i = 0; i < el.count; ++i) {
       if (at >= size)
         fail_byte(size, "file ends inside element face record " + std::to_string(i) + " (of " +
@@ -385,17 +442,36 @@ class PlyParser {
       if (4 * n > size - at)
         fail_byte(count_at,
                   "list of " + std::to_string(n) + " items runs past the end of the file");
-      for (unsigned q = 0; q < n; ++q, at += 4) {
-        const auto bits = static_cast<std::uint32_t>(load_bits(base + at, 4, big));
-        const long long index = is_signed ? static_cast<long long>(static_cast<std::int32_t>(bits))
-                                          : static_cast<long long>(bits);
-        const std::size_t where = at;
-        face_index(index, [&](const std::string& m) { fail_byte(where, m); });
+      if (corner_used + n > kBuffer || offset_used == offsets.size()) flush();
+      bool out_of_range = false;
+      for (unsigned q = 0; q < n; ++q) {
+        std::uint32_t bits;
+        std::memcpy(&bits, base + at + 4 * q, 4);
+        if (swap) bits = __builtin_bswap32(bits);
+        // A negative int becomes huge as an unsigned 64-bit number: out of range too.
+        const auto index = is_signed ? static_cast<std::uint64_t>(static_cast<std::int64_t>(
+                                           static_cast<std::int32_t>(bits)))
+                                     : static_cast<std::uint64_t>(bits);
+        out_of_range |= index >= vertex_count_;
+        corners[corner_used + q] = bits;
       }
-      if (mesh_.corner_positions.size() >= kNoIndex)
-        fail_byte(count_at, "more than 4294967294 face corners");
-      mesh_.face_offsets.push_back(static_cast<std::uint32_t>(mesh_.corner_positions.size()));
+      if (out_of_range) [[unlikely]] {
+        flush();
+        for (unsigned q = 0; q < n; ++q) {
+          const std::size_t where = at + 4 * q;
+          const auto bits = static_cast<std::uint32_t>(load_bits(base + where, 4, big));
+          face_index(is_signed ? static_cast<long long>(static_cast<std::int32_t>(bits))
+                               : static_cast<long long>(bits),
+                     [&](const std::string& m) { fail_byte(where, m); });  // throws
+        }
+      }
+      at += 4 * n;
+      corner_used += n;
+      const std::size_t total = mesh_.corner_positions.size() + corner_used;
+      if (total >= kNoIndex) fail_byte(count_at, "more than 4294967294 face corners");
+      offsets[offset_used++] = static_cast<std::uint32_t>(total);
     }
+    flush();
   }
 
   /// Ascii data: whitespace-separated tokens; records usually one per line.

@@ -189,8 +189,8 @@ bool ply_refinable(const Mesh& mesh) {
   return false;
 }
 
-std::string write_ply_lossless(const Mesh& mesh) {
-  if (!mesh.face_origin.empty()) return write_ply_refined(mesh);
+void write_ply_lossless(const Mesh& mesh, Output& out) {
+  if (!mesh.face_origin.empty()) return out.append(write_ply_refined(mesh), 0, std::string::npos);
   const MeshSource& s = *mesh.source;
   const PlyElement& el = s.elements[s.vertex_element];
   const bool normals = mesh.normal_binding == AttributeBinding::per_vertex;
@@ -213,23 +213,47 @@ std::string write_ply_lossless(const Mesh& mesh) {
   };
 
   int slots[6];
-  if (s.binary) {
-    // The original values are decoded from the bytes themselves (no copy was kept).
-    const auto* base = reinterpret_cast<const unsigned char*>(s.bytes.data());
-    std::string out;
+  if (s.binary && !variable) {
+    // Whole records, a block at a time: the block's bytes copied from the source into a small
+    // buffer, every position (and normal) column stored over them (encode_column), the buffer
+    // handed on. An unchanged value stores the bits it was read from (a float property holds
+    // the double of a float, which rounds back to that float; an integer one an integral value
+    // in range), so the output is byte-identical where nothing moved, with no comparison.
     std::size_t fixed_offset[kSlotCount] = {};
     for (int slot = 0; slot < kSlotCount; ++slot) {
       const int pi = s.slot_property[slot];
       for (int q = 0; q < pi; ++q) fixed_offset[slot] += type_size(el.properties[q].type);
     }
+    const std::size_t stride = s.vertex_stride;
+    const std::size_t records = n * stride;
+    out.append(s.bytes, 0, s.vertex_data_begin);
+    out.flush();
+    constexpr std::size_t kBlockBytes = 256 << 10;  // the buffer stays in L2
+    const std::size_t per_block = std::max<std::size_t>(1, kBlockBytes / std::max<std::size_t>(stride, 1));
+    std::string block;
+    for (std::size_t first = 0; first < n; first += per_block) {
+      const std::size_t count = std::min(per_block, n - first);
+      block.assign(s.bytes, s.vertex_data_begin + first * stride, count * stride);
+      for (int slot = kX; slot <= last_slot; ++slot) {
+        const double* in = slot <= kZ ? &mesh.positions[3 * first + slot]
+                                      : &mesh.normals[3 * first + slot - kNx];
+        encode_column(mesh, el.properties[s.slot_property[slot]], s.big_endian, in, 3, count,
+                      block.data(), stride, fixed_offset[slot]);
+      }
+      out.append(block.data(), block.size());
+      out.flush();
+    }
+    out.append(s.bytes, s.vertex_data_begin + records, std::string::npos);
+    return;
+  }
+  if (s.binary) {
+    // Variable-size records (a list property among the vertex's): value by value; the
+    // original values are decoded from the bytes themselves (no copy was kept).
+    const auto* base = reinterpret_cast<const unsigned char*>(s.bytes.data());
+    std::string copy;
     std::size_t offset[kSlotCount];
     for (std::size_t i = 0; i < n; ++i) {
-      if (variable) {
-        walk_binary_record(s, s.vertex_record[i], offset);
-      } else {
-        for (int slot = kX; slot <= last_slot; ++slot)
-          offset[slot] = s.vertex_data_begin + i * s.vertex_stride + fixed_offset[slot];
-      }
+      walk_binary_record(s, s.vertex_record[i], offset);
       int count = 0;
       for (int slot = kX; slot <= last_slot; ++slot) {
         const double old = load_value(base + offset[slot],
@@ -237,14 +261,13 @@ std::string write_ply_lossless(const Mesh& mesh) {
         if (!same_bits(value(i, slot), old)) slots[count++] = slot;
       }
       if (!count) continue;
-      if (out.empty()) out = s.bytes;
+      if (copy.empty()) copy = s.bytes;
       for (int k = 0; k < count; ++k)
-        store_value(mesh, &out[offset[slots[k]]], el.properties[s.slot_property[slots[k]]],
+        store_value(mesh, &copy[offset[slots[k]]], el.properties[s.slot_property[slots[k]]],
                     s.big_endian, value(i, slots[k]));
     }
-    return out.empty() ? s.bytes : out;
+    return out.append(copy.empty() ? s.bytes : copy, 0, std::string::npos);
   }
-  std::string out;
   std::size_t cursor = 0;
   int fixed_token[kSlotCount];
   for (int slot = 0; slot < kSlotCount; ++slot) fixed_token[slot] = s.slot_property[slot];
@@ -253,7 +276,6 @@ std::string write_ply_lossless(const Mesh& mesh) {
   for (std::size_t i = 0; i < n; ++i) {
     const int count = changed_slots(i, slots);
     if (!count) continue;
-    if (out.empty()) out.reserve(s.bytes.size() + 16 * n);
     int token_of[kSlotCount];
     if (variable)
       walk_ascii_record(s, s.vertex_record[i], token_of);
@@ -270,10 +292,9 @@ std::string write_ply_lossless(const Mesh& mesh) {
       text[k] = value_text(mesh, el.properties[s.slot_property[order[k]]], value(i, order[k]));
     }
     cursor = replace_tokens(s.bytes, cursor, s.vertex_record[i], tokens, text, count, out);
+    out.flush_if_full();
   }
-  if (cursor == 0) return s.bytes;
   out.append(s.bytes, cursor, std::string::npos);
-  return out;
 }
 
 std::string write_ply_fresh(const Mesh& m) {

@@ -2,6 +2,7 @@
 /// \file atomic_file.h
 /// Writing a file so that it is either completely written or not changed at all.
 
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,16 @@ namespace warpkit {
 /// cancelled write removes the temporary file and throws Cancelled, leaving `path` as it was.
 /// \throw Error with the reason ("cannot write out.obj: No space left on device").
 void write_file_atomically(const std::string& path, std::string_view bytes,
+                           const RunOptions& run = {});
+
+/// Receives a file's bytes piece by piece, in order (the streaming write_file_atomically).
+using ByteSink = std::function<void(std::string_view piece)>;
+
+/// write_file_atomically of the bytes `produce` hands to its sink, in order: each piece is
+/// written as it comes, so no whole-file buffer is built (the mesh writers stream the records of
+/// a deformed mesh straight from the file they read). Same guarantees as above; an exception
+/// thrown by `produce` removes the temporary file, leaves `path` untouched and propagates.
+void write_file_atomically(const std::string& path, const std::function<void(const ByteSink&)>& produce,
                            const RunOptions& run = {});
 
 /// The whole contents of a file. \throw InputError (in_file) when it cannot be opened or read.
