@@ -43,6 +43,8 @@ bench: build
 	if command -v blender >/dev/null; then blender -b --factory-startup -noaudio --python-exit-code 1 \
 	  -P bench/blender_simpledeform.py -- --warpkit $(BUILD_RELEASE)/apps/warpkit/warpkit --out build/bench/blender.json; fi
 	python3 bench/global_warps_results.py $(BUILD_RELEASE)
+	# Mesh I/O (issue 11 target 5): MB/s beside memcpy, deform vs cat end to end, peak memory
+	python3 bench/io_end_to_end.py $(BUILD_RELEASE)
 
 # The Blender add-on with the compiled module, installable from Blender's Preferences
 # (docs/blender.md): build/release/warpkit_blender.zip.

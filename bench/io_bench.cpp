@@ -1,7 +1,15 @@
-// Mesh I/O throughput (issue 2: a million-vertex OBJ parses ≥ 3× tinyobjloader's ~60 MB/s;
-// binary PLY near memory speed). Files are generated in memory: a 1000 × 1000 vertex grid with
-// slightly irregular coordinates and 2 million triangles. Reported as bytes/second of file.
+// Mesh I/O throughput (issue 11 target 5: OBJ parse ≥ 1 GB/s on both cores, OBJ write ≥ 600 MB/s,
+// binary PLY parse and write ≥ 3 GB/s, a quarter of memcpy). Files are generated in memory: a
+// 1000 × 1000 vertex grid with slightly irregular coordinates and 2 million triangles. Reported
+// as bytes/second of file (bytes_per_second), beside a memcpy of the same bytes in the same run
+// (BM_CopyObjBytes, BM_CopyPlyBytes: into a buffer already touched, as the parsers' output
+// arrays are reused from one iteration to the next). bench/io_end_to_end.py turns these into
+// MB/s and ratios in build/bench/results.json.
 #include <benchmark/benchmark.h>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <charconv>
 #include <cstring>
@@ -87,16 +95,32 @@ void BM_ParseObj(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(text.size()));
 }
 
+/// Writes `m` as `format` through the streaming serialize_mesh into a buffer reused from one
+/// iteration to the next (what write_mesh hands to the file), so the figure is the writer's and
+/// not the allocator's; compare with BM_Copy*Bytes.
+void serialize_into_buffer(benchmark::State& state, const warpkit::Mesh& m, warpkit::MeshFormat format,
+                           std::size_t size_hint) {
+  std::string buffer(2 * size_hint, '\0');
+  std::size_t used = 0;
+  const warpkit::ByteSink sink = [&](std::string_view piece) {
+    if (used + piece.size() > buffer.size()) buffer.resize(2 * (used + piece.size()));
+    std::memcpy(&buffer[used], piece.data(), piece.size());
+    used += piece.size();
+  };
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    used = 0;
+    warpkit::serialize_mesh(m, format, sink);
+    bytes = used;
+    benchmark::DoNotOptimize(buffer.data());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(bytes));
+}
+
 void BM_SerializeObjDeformed(benchmark::State& state) {
   warpkit::Mesh m = warpkit::parse_mesh(grid_obj(), warpkit::MeshFormat::obj, "grid.obj");
   shift_all(m);
-  std::size_t bytes = 0;
-  for (auto _ : state) {
-    const std::string out = warpkit::serialize_mesh(m, warpkit::MeshFormat::obj);
-    bytes = out.size();
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(bytes));
+  serialize_into_buffer(state, m, warpkit::MeshFormat::obj, grid_obj().size());
 }
 
 void BM_ParsePlyBinary(benchmark::State& state) {
@@ -111,29 +135,43 @@ void BM_ParsePlyBinary(benchmark::State& state) {
 void BM_SerializePlyBinaryDeformed(benchmark::State& state) {
   warpkit::Mesh m = warpkit::parse_mesh(grid_ply(), warpkit::MeshFormat::ply, "grid.ply");
   shift_all(m);
-  for (auto _ : state) {
-    const std::string out = warpkit::serialize_mesh(m, warpkit::MeshFormat::ply);
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(grid_ply().size()));
+  serialize_into_buffer(state, m, warpkit::MeshFormat::ply, grid_ply().size());
 }
 
-/// memcpy of the same bytes: the "memory speed" binary PLY is compared with.
-void BM_CopyPlyBytes(benchmark::State& state) {
-  const std::string& bytes = grid_ply();
+/// memcpy of `bytes` into a buffer touched once before the loop: the memory speed of this machine.
+void copy_bytes(benchmark::State& state, const std::string& bytes) {
+  std::string copy(bytes.size(), '\0');
   for (auto _ : state) {
-    std::string copy = bytes;
+    std::memcpy(copy.data(), bytes.data(), bytes.size());
     benchmark::DoNotOptimize(copy.data());
+    benchmark::ClobberMemory();
   }
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(bytes.size()));
 }
+void BM_CopyObjBytes(benchmark::State& state) { copy_bytes(state, grid_obj()); }
+void BM_CopyPlyBytes(benchmark::State& state) { copy_bytes(state, grid_ply()); }
 
-BENCHMARK(BM_ParseObj)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SerializeObjDeformed)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ParsePlyBinary)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SerializePlyBinaryDeformed)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CopyPlyBytes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ParseObj)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SerializeObjDeformed)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ParsePlyBinary)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SerializePlyBinaryDeformed)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CopyObjBytes)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CopyPlyBytes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Freed arrays are reused by the next iteration instead of being returned to the kernel and
+  // faulted in again (a page fault costs ~10 µs on these VMs): the figures are the parsers' and
+  // writers' on warm memory, as the memcpy they are compared with. The first-touch cost of a
+  // fresh process is in the end-to-end figures (bench/io_end_to_end.py).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest (64-bit)
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

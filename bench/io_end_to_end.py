@@ -1,8 +1,15 @@
 #!/usr/bin/env python3
-"""Issue 11 target 5, end to end: `warpkit -q deform twist.json IN OUT` against `cat IN > OUT`.
+"""Issue 11 target 5 (mesh I/O) from one run: throughput beside memcpy, and end to end.
 
   bench/io_end_to_end.py BUILD_DIR [--inputs build/bench-inputs] [--rounds 7]
                          [--out build/bench/results.json]
+
+Throughput: BUILD_DIR/bench/warpkit_io_bench (Google Benchmark, medians of 5, real time) gives
+MB/s of OBJ parse and write and binary PLY parse and write, each beside a memcpy of the same
+bytes in the same run; merged under "io" into results.json with the targets (OBJ parse >= 1 GB/s,
+OBJ write >= 600 MB/s, PLY parse and write >= 3 GB/s).
+
+End to end: `warpkit -q deform twist.json IN OUT` against `cat IN > OUT`.
 
 Inputs: the million-vertex sphere OBJ written by the wires benchmark (`warpkit_wires_bench
 --write=DIR`, made here when missing) and the same sphere as a binary little-endian float32 PLY
@@ -60,13 +67,39 @@ def peak_rss_bytes(cmd):
     return int(m.group(1)) * 1024
 
 
+def throughput(build):
+    exe = os.path.join(build, "bench", "warpkit_io_bench")
+    out = subprocess.run([exe, "--benchmark_format=json", "--benchmark_repetitions=5",
+                          "--benchmark_report_aggregates_only=true"],
+                         check=True, capture_output=True, text=True).stdout
+    mbps = {}
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            # bytes of file over real (wall) time: both threads of the OBJ parse count
+            mbps[b["run_name"].removeprefix("BM_")] = b["bytes_per_second"] / 1e6
+    rows = (("obj_parse", "ParseObj", "CopyObjBytes", 1000.0),
+            ("obj_write", "SerializeObjDeformed", "CopyObjBytes", 600.0),
+            ("ply_parse", "ParsePlyBinary", "CopyPlyBytes", 3000.0),
+            ("ply_write", "SerializePlyBinaryDeformed", "CopyPlyBytes", 3000.0))
+    results = {}
+    for name, bench, copy, target in rows:
+        r = {"MB_per_s": mbps[bench], "memcpy_MB_per_s": mbps[copy], "target_MB_per_s": target}
+        r["fraction_of_memcpy"] = r["MB_per_s"] / r["memcpy_MB_per_s"]
+        results[name] = r
+        print("%-10s %8.0f MB/s (target >= %g), memcpy %8.0f MB/s, %.3f of memcpy"
+              % (name, r["MB_per_s"], target, r["memcpy_MB_per_s"], r["fraction_of_memcpy"]))
+    return results
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("build")
     p.add_argument("--inputs", default="build/bench-inputs")
     p.add_argument("--rounds", type=int, default=7)
     p.add_argument("--out", default="build/bench/results.json")
+    p.add_argument("--skip-throughput", action="store_true", help="only the end-to-end figures")
     args = p.parse_args()
+    io = {} if args.skip_throughput else throughput(args.build)
     exe = os.path.join(args.build, "apps", "warpkit", "warpkit")
     os.makedirs(args.inputs, exist_ok=True)
     obj = os.path.join(args.inputs, "sphere_1m.obj")
@@ -113,6 +146,8 @@ def main():
     if os.path.exists(args.out):
         with open(args.out) as f:
             merged = json.load(f)
+    if io:
+        merged["io"] = io
     merged["io_end_to_end"] = results
     with open(args.out, "w") as f:
         json.dump(merged, f, indent=2)

@@ -343,13 +343,17 @@ void serialize(const Mesh& mesh, MeshFormat format, bool glb, const ByteSink& si
 
 }  // namespace
 
-std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
+void serialize_mesh(const Mesh& mesh, MeshFormat format, const ByteSink& sink) {
   // A glTF goes back into the container it came from; a fresh one is a .glb.
   const bool glb =
       !(mesh.source && mesh.source->format == MeshFormat::gltf) || mesh.source->binary;
+  serialize(mesh, format, glb, sink);
+}
+
+std::string serialize_mesh(const Mesh& mesh, MeshFormat format) {
   std::string bytes;
   bool first = true;
-  serialize(mesh, format, glb, [&](std::string_view piece) {
+  serialize_mesh(mesh, format, [&](std::string_view piece) {
     if (first && mesh.source) bytes.reserve(mesh.source->bytes.size() + piece.size());
     first = false;
     bytes.append(piece);

@@ -302,6 +302,9 @@ std::size_t replace_tokens(const std::string& bytes, std::size_t cursor, std::si
 
 /// Per-format parsers (obj_format.cpp, …): fill `mesh` and its source from `source->bytes`.
 void parse_obj(Mesh& mesh, MeshSource& source);
+/// parse_obj in `chunks` pieces of whole lines parsed in parallel (1: the serial parser); the
+/// result, errors included, is the same for every `chunks` (parse_obj picks it by size and threads).
+void parse_obj_chunked(Mesh& mesh, MeshSource& source, std::size_t chunks);
 void parse_ply(Mesh& mesh, MeshSource& source);
 void parse_stl(Mesh& mesh, MeshSource& source);
 void parse_off(Mesh& mesh, MeshSource& source);

@@ -2,7 +2,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <unordered_set>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "io/mesh_source.h"
 #include "warpkit/io/mesh_io.h"
@@ -23,6 +28,23 @@ struct ForwardReference {
   std::size_t line = 0;
   IndexKind kind{"", ""};
 };
+
+/// Parses a (possibly negative) decimal index at p; returns the end of its digits or nullptr.
+const char* parse_index(const char* p, const char* e, long long& out) {
+  bool negative = false;
+  if (p < e && (*p == '-' || *p == '+')) negative = (*p++ == '-');
+  const char* start = p;
+  unsigned long long v = 0;
+  while (p < e && *p >= '0' && *p <= '9') {
+    if (v > 1'000'000'000'000ULL) return nullptr;  // absurdly long: not an index we can hold
+    v = v * 10 + static_cast<unsigned>(*p - '0');
+    ++p;
+  }
+  if (p == start) return nullptr;
+  out = negative ? -static_cast<long long>(v) : static_cast<long long>(v);
+  return p;
+}
+
 
 class ObjParser {
  public:
@@ -68,24 +90,8 @@ class ObjParser {
         polyline(ke, line.end);
       } else if (key == "p") {
         point(ke, line.end);
-      } else if (key == "o") {
-        name_once(rest_of_line(ke, line.end), mesh_.objects, objects_);
-      } else if (key == "g") {
-        for (const char* q = skip_space(ke, line.end); q < line.end; q = skip_space(q, line.end)) {
-          const char* qe = token_end(q, line.end);
-          name_once(std::string(q, qe), mesh_.groups, groups_);
-          q = qe;
-        }
-      } else if (key == "usemtl") {
-        name_once(rest_of_line(ke, line.end), mesh_.materials, materials_);
-      } else if (key == "mtllib") {
-        mesh_.material_libraries.push_back(rest_of_line(ke, line.end));
-      } else if (key == "s") {
-        ++mesh_.smoothing_statements;
       } else {
-        // vp, cstype, curv, surf, … and anything unknown: kept as text, never converted.
-        const std::string what = "OBJ statement '" + std::string(key) + "'";
-        if (extra_.insert(what).second) mesh_.extra_data.push_back(what);
+        statement(key, ke, line.end);
       }
     }
     check_forward(forward_v_, mesh_.vertex_count());
@@ -93,6 +99,33 @@ class ObjParser {
     check_forward(forward_vn_, mesh_.normal_count());
     finish();
   }
+
+ /// The statements that name nothing by index (o, g, usemtl, mtllib, s, and the unknown ones):
+  /// `key` ends at `ke`, the line at `e`. (Also replayed, in file order, by the chunked parse.)
+  void statement(std::string_view key, const char* ke, const char* e) {
+    if (key == "o") {
+      name_once(rest_of_line(ke, e), mesh_.objects, objects_);
+    } else if (key == "g") {
+      for (const char* q = skip_space(ke, e); q < e; q = skip_space(q, e)) {
+        const char* qe = token_end(q, e);
+        name_once(std::string(q, qe), mesh_.groups, groups_);
+        q = qe;
+      }
+    } else if (key == "usemtl") {
+      name_once(rest_of_line(ke, e), mesh_.materials, materials_);
+    } else if (key == "mtllib") {
+      mesh_.material_libraries.push_back(rest_of_line(ke, e));
+    } else if (key == "s") {
+      ++mesh_.smoothing_statements;
+    } else {
+      // vp, cstype, curv, surf, … and anything unknown: kept as text, never converted.
+      extra("OBJ statement '" + std::string(key) + "'");
+    }
+  }
+  void extra(const std::string& what) {
+    if (extra_.insert(what).second) mesh_.extra_data.push_back(what);
+  }
+  void finish_counts() { finish(); }
 
  private:
   /// Sizes the arrays from a quick count of `v ` and `f ` lines (faces counted as triangles), so
@@ -169,22 +202,6 @@ class ObjParser {
     if (n != 3) fail("normal needs 3 numbers, got " + std::to_string(n));
     mesh_.normals.insert(mesh_.normals.end(), v, v + 3);
     source_.normal_record.push_back(record);
-  }
-
-  /// Parses a (possibly negative) decimal index at p; returns the end of its digits or nullptr.
-  static const char* parse_index(const char* p, const char* e, long long& out) {
-    bool negative = false;
-    if (p < e && (*p == '-' || *p == '+')) negative = (*p++ == '-');
-    const char* start = p;
-    unsigned long long v = 0;
-    while (p < e && *p >= '0' && *p <= '9') {
-      if (v > 1'000'000'000'000ULL) return nullptr;  // absurdly long: not an index we can hold
-      v = v * 10 + static_cast<unsigned>(*p - '0');
-      ++p;
-    }
-    if (p == start) return nullptr;
-    out = negative ? -static_cast<long long>(v) : static_cast<long long>(v);
-    return p;
   }
 
   /// 0-based index of a 1-based or relative OBJ index, checked against `count` defined so far.
@@ -378,7 +395,361 @@ bool has_relative_index(const std::string& bytes, std::size_t record) {
 
 }  // namespace
 
-void parse_obj(Mesh& mesh, MeshSource& source) { ObjParser(mesh, source).run(); }
+namespace {
+
+/// One chunk of whole lines of an OBJ parsed on its own thread (parse_obj_chunked). Indices that
+/// depend on what came before the chunk (relative ones) are kept as fix-ups for the merge; any
+/// line the fast path does not take as it is (an error, `l`, `p`, a bad corner…) marks the chunk
+/// failed, and the whole file is then parsed again by ObjParser, which gives the exact error and
+/// line. So the fast path only has to be right on the files it accepts.
+struct ObjChunk {
+  const char* begin = nullptr;
+  const char* end = nullptr;
+  bool failed = false;
+  std::vector<double> positions, uvs, normals;
+  std::vector<std::size_t> vertex_record, normal_record, face_record;
+  std::vector<std::uint32_t> face_ends;  ///< corner count after each face, in the chunk
+  std::vector<std::uint32_t> corner_positions, corner_uvs, corner_normals;  ///< uvs/normals: empty
+                                                                             ///< until one is named
+  struct FixUp {
+    std::size_t corner;  ///< in the chunk
+    int kind;            ///< 0 v, 1 vt, 2 vn
+    long long local;     ///< count before the line within the chunk + the (negative) index
+  };
+  std::vector<FixUp> fixups;
+  std::vector<std::uint32_t> relative_normal_faces;  ///< in the chunk
+  std::vector<std::string> comments;
+  /// In file order: a statement for ObjParser::statement (key != nullptr), or an extra_data
+  /// entry the fast path found (what).
+  struct Event {
+    const char* key = nullptr;
+    const char* key_end = nullptr;
+    const char* line_end = nullptr;
+    const char* what = nullptr;
+  };
+  std::vector<Event> events;
+  std::size_t colored_vertices = 0;
+  long long max_index[3] = {0, 0, 0};  ///< largest positive v, vt, vn index named
+  std::size_t insert_at[3] = {0, 0, 0};  ///< after the last v, vt, vn line (0: none)
+  bool seen_weights = false, seen_uvw = false;
+
+  std::size_t vertex_lines = 0, face_lines = 0;  ///< estimate()
+
+  /// Counts the `v ` and `f ` lines (a quick pass), to size the arrays once.
+  void estimate() {
+    for (const char* p = begin; p < end;) {
+      if (end - p > 1 && p[1] == ' ') {
+        vertex_lines += p[0] == 'v';
+        face_lines += p[0] == 'f';
+      }
+      const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+      if (!nl) break;
+      p = static_cast<const char*>(nl) + 1;
+    }
+  }
+  /// Room for `vertices` and `faces` (taken as quads at most: capacity is not touched memory).
+  void reserve(std::size_t vertices, std::size_t faces) {
+    positions.reserve(3 * vertices);
+    vertex_record.reserve(vertices);
+    face_record.reserve(faces);
+    face_ends.reserve(faces);
+    corner_positions.reserve(4 * faces);
+  }
+  void parse(const std::string& bytes, bool first_chunk);
+
+ private:
+  bool corner(const char* p, const char* te, std::uint32_t out[3], bool& relative_normal);
+  /// Appends a corner's vt or vn index; the array is only made (absent entries for the corners
+  /// before) at the first index named. \pre called before the corner's position is appended.
+  void push_attribute(std::vector<std::uint32_t>& corners, std::uint32_t value) {
+    if (corners.size() == corner_positions.size() && (value != kNoIndex || !corners.empty())) {
+      corners.push_back(value);
+    } else if (value != kNoIndex) {
+      corners.assign(corner_positions.size(), kNoIndex);
+      corners.push_back(value);
+    }
+  }
+};
+
+bool ObjChunk::corner(const char* p, const char* te, std::uint32_t out[3], bool& relative_normal) {
+  out[1] = out[2] = kNoIndex;
+  const std::size_t counts[3] = {positions.size() / 3, uvs.size() / 2, normals.size() / 3};
+  const auto resolve = [&](long long index, int kind) {
+    if (index == 0 || index >= static_cast<long long>(kNoIndex) ||
+        index <= -static_cast<long long>(kNoIndex))
+      return false;
+    if (index > 0) {
+      max_index[kind] = std::max(max_index[kind], index);
+      out[kind] = static_cast<std::uint32_t>(index - 1);
+    } else {
+      fixups.push_back({corner_positions.size(), kind, static_cast<long long>(counts[kind]) + index});
+      out[kind] = 0;
+      if (kind == 2) relative_normal = true;
+    }
+    return true;
+  };
+  long long index = 0;
+  const char* q = parse_index(p, te, index);
+  if (!q || !resolve(index, 0)) return false;
+  if (q == te) return true;
+  if (*q != '/') return false;
+  ++q;
+  if (q < te && *q != '/') {
+    q = parse_index(q, te, index);
+    if (!q || !resolve(index, 1)) return false;
+    if (q == te) return true;
+    if (*q != '/') return false;
+  } else if (q == te) {
+    return false;
+  }
+  ++q;  // the second '/'
+  q = parse_index(q, te, index);
+  return q && q == te && resolve(index, 2);
+}
+
+void ObjChunk::parse(const std::string& bytes, bool first_chunk) {
+  const char* p = begin;
+  if (first_chunk && end - p >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
+  const auto fail = [](const std::string&) { throw std::runtime_error(""); };
+  try {
+    while (p < end) {
+      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      const char* stop = nl ? nl : end;
+      const char* line_end = (stop > p && stop[-1] == '\r') ? stop - 1 : stop;
+      const char* line = p;
+      const char* next = nl ? nl + 1 : end;
+      p = next;
+      const char* k = skip_space(line, line_end);
+      if (k == line_end) continue;
+      if (*k == '#') {
+        comments.emplace_back(skip_space(k + 1, line_end), line_end);
+        continue;
+      }
+      const char* ke = token_end(k, line_end);
+      const std::size_t key_size = static_cast<std::size_t>(ke - k);
+      const std::size_t record = static_cast<std::size_t>(line - bytes.data());
+      const std::size_t after = static_cast<std::size_t>(next - bytes.data());
+      if (key_size == 1 && *k == 'v') {
+        double v[7];
+        const int n = read_numbers(ke, line_end, v, 7, "vertex coordinate", fail);
+        if (n < 3 || n == 5 || n > 7) return void(failed = true);
+        if (n == 4 && !seen_weights) {
+          seen_weights = true;
+          events.push_back({nullptr, nullptr, nullptr, "vertex weights (v x y z w)"});
+        }
+        if (n >= 6) ++colored_vertices;
+        positions.insert(positions.end(), v, v + 3);
+        vertex_record.push_back(record);
+        insert_at[0] = after;
+      } else if (key_size == 2 && k[0] == 'v' && k[1] == 't') {
+        double v[3];
+        const int n = read_numbers(ke, line_end, v, 3, "texture coordinate", fail);
+        if (n < 1 || n > 3) return void(failed = true);
+        if (n == 3 && !seen_uvw) {
+          seen_uvw = true;
+          events.push_back({nullptr, nullptr, nullptr, "3D texture coordinates (vt u v w)"});
+        }
+        uvs.push_back(v[0]);
+        uvs.push_back(n > 1 ? v[1] : 0.0);
+        insert_at[1] = after;
+      } else if (key_size == 2 && k[0] == 'v' && k[1] == 'n') {
+        double v[3];
+        if (read_numbers(ke, line_end, v, 3, "normal", fail) != 3) return void(failed = true);
+        normals.insert(normals.end(), v, v + 3);
+        normal_record.push_back(record);
+        insert_at[2] = after;
+      } else if (key_size == 1 && *k == 'f') {
+        std::size_t n = 0;
+        bool relative = false;
+        for (const char* q = skip_space(ke, line_end); q < line_end && *q != '#';
+             q = skip_space(q, line_end)) {
+          const char* te = token_end(q, line_end);
+          std::uint32_t c[3];
+          if (n == kMaxFaceCorners || !corner(q, te, c, relative)) return void(failed = true);
+          push_attribute(corner_uvs, c[1]);  // (before the position: it counts the corners)
+          push_attribute(corner_normals, c[2]);
+          corner_positions.push_back(c[0]);
+          ++n;
+          q = te;
+        }
+        if (n < 3 || corner_positions.size() >= kNoIndex) return void(failed = true);
+        if (relative) relative_normal_faces.push_back(static_cast<std::uint32_t>(face_ends.size()));
+        face_ends.push_back(static_cast<std::uint32_t>(corner_positions.size()));
+        face_record.push_back(record);
+      } else if ((key_size == 1 && (*k == 'l' || *k == 'p'))) {
+        return void(failed = true);  // they resolve indices line by line: the serial parser
+      } else {
+        events.push_back({k, ke, line_end, nullptr});
+      }
+    }
+  } catch (const std::exception&) {
+    failed = true;  // a token that is not a number, a value not finite: ObjParser reports it
+  }
+}
+
+}  // namespace
+
+/// Parses the OBJ in `chunks` pieces of whole lines, on as many threads as OpenMP gives, and
+/// merges them in file order into exactly what ObjParser gives (the same arrays, records,
+/// names and extra data, in the same order; tests/io/obj_chunked_test.cpp). Any failed chunk,
+/// or an index the merge finds out of range, parses the file again with ObjParser, which
+/// throws its error with its line.
+void parse_obj_chunked(Mesh& mesh, MeshSource& source, std::size_t chunks) {
+  const std::string& bytes = source.bytes;
+  const std::string_view text = bytes;
+  const auto serial = [&] {
+    // Back to the state before parsing (the chunk results are discarded).
+    Mesh blank;
+    blank.format = mesh.format;
+    blank.source_name = mesh.source_name;
+    mesh = std::move(blank);
+    source.vertex_record.clear();
+    source.normal_record.clear();
+    source.face_record.clear();
+    source.relative_normal_faces.clear();
+    source.vertex_insert_at = source.uv_insert_at = source.normal_insert_at = 0;
+    source.eol = "\n";
+    ObjParser(mesh, source).run();
+  };
+  if (text.empty() || chunks <= 1) return serial();
+  check_no_nul(text, 0, mesh.source_name, "OBJ");
+
+  std::vector<ObjChunk> parts(chunks);
+  const char* base = bytes.data();
+  const char* last = base + bytes.size();
+  const char* at = base;
+  for (std::size_t k = 0; k < chunks; ++k) {
+    parts[k].begin = at;
+    const char* cut = k + 1 == chunks ? last : base + bytes.size() * (k + 1) / chunks;
+    if (cut < at) cut = at;
+    // A chunk ends after a line's '\n' (or at the end of the file).
+    const void* nl = cut < last ? std::memchr(cut, '\n', static_cast<std::size_t>(last - cut)) : nullptr;
+    at = k + 1 == chunks ? last : nl ? static_cast<const char*>(nl) + 1 : last;
+    if (k + 1 < chunks && cut == last) at = last;
+    parts[k].end = at;
+  }
+  const long long count = static_cast<long long>(chunks);
+#pragma omp parallel for schedule(static, 1)
+  for (long long k = 0; k < count; ++k) parts[static_cast<std::size_t>(k)].estimate();
+  // Chunk 0's arrays become the mesh's (the others are appended): room for the whole file.
+  std::size_t vertex_lines = 0, face_lines = 0;
+  for (const ObjChunk& part : parts) {
+    vertex_lines += part.vertex_lines;
+    face_lines += part.face_lines;
+  }
+#pragma omp parallel for schedule(static, 1)
+  for (long long k = 0; k < count; ++k) {
+    ObjChunk& part = parts[static_cast<std::size_t>(k)];
+    if (k == 0)
+      part.reserve(vertex_lines, face_lines);
+    else
+      part.reserve(part.vertex_lines, part.face_lines);
+    part.parse(bytes, k == 0);
+  }
+  for (const ObjChunk& part : parts)
+    if (part.failed) return serial();
+
+  // Totals and range checks (an index past the final count, a relative one before the start).
+  std::size_t totals[3] = {0, 0, 0}, corners = 0, faces = 0;
+  for (const ObjChunk& part : parts) {
+    totals[0] += part.positions.size() / 3;
+    totals[1] += part.uvs.size() / 2;
+    totals[2] += part.normals.size() / 3;
+    corners += part.corner_positions.size();
+    faces += part.face_ends.size();
+  }
+  if (totals[0] >= kNoIndex - 1 || corners >= kNoIndex) return serial();
+  for (const ObjChunk& part : parts)
+    for (int kind = 0; kind < 3; ++kind)
+      if (static_cast<unsigned long long>(part.max_index[kind]) > totals[kind]) return serial();
+  {
+    std::size_t before[3] = {0, 0, 0};
+    for (const ObjChunk& part : parts) {
+      for (const ObjChunk::FixUp& f : part.fixups)
+        if (static_cast<long long>(before[f.kind]) + f.local < 0) return serial();
+      before[0] += part.positions.size() / 3;
+      before[1] += part.uvs.size() / 2;
+      before[2] += part.normals.size() / 3;
+    }
+  }
+
+  // The merge: chunk 0's arrays moved in, the others appended, indices and offsets shifted.
+  const auto append = [](auto& to, auto& from) {
+    if (to.empty()) {
+      to = std::move(from);
+    } else {
+      to.insert(to.end(), from.begin(), from.end());
+    }
+    from = {};
+  };
+  {
+    const auto eol_at = static_cast<const char*>(std::memchr(base, '\n', bytes.size()));
+    if (eol_at) source.eol = (eol_at > base && eol_at[-1] == '\r') ? "\r\n" : "\n";
+  }
+  ObjParser names(mesh, source);  // o, g, usemtl, … and extra data, replayed in file order
+  mesh.face_offsets.reserve(faces + 1);
+  mesh.face_offsets.push_back(0);
+  std::size_t before[3] = {0, 0, 0}, corner_base = 0, face_base = 0;
+  for (ObjChunk& part : parts) {
+    const std::size_t counts[3] = {part.positions.size() / 3, part.uvs.size() / 2,
+                                   part.normals.size() / 3};
+    const std::size_t part_corners = part.corner_positions.size();
+    for (const ObjChunk::FixUp& f : part.fixups) {
+      std::vector<std::uint32_t>& array =
+          f.kind == 0 ? part.corner_positions : f.kind == 1 ? part.corner_uvs : part.corner_normals;
+      array[f.corner] = static_cast<std::uint32_t>(static_cast<long long>(before[f.kind]) + f.local);
+    }
+    append(mesh.positions, part.positions);
+    append(mesh.uvs, part.uvs);
+    append(mesh.normals, part.normals);
+    append(source.vertex_record, part.vertex_record);
+    append(source.normal_record, part.normal_record);
+    append(source.face_record, part.face_record);
+    append(mesh.corner_positions, part.corner_positions);
+    for (std::uint32_t e : part.face_ends)
+      mesh.face_offsets.push_back(static_cast<std::uint32_t>(corner_base + e));
+    // A chunk that named no uv (normal) has none of its corners' entries: all absent.
+    for (int kind = 1; kind < 3; ++kind) {
+      std::vector<std::uint32_t>& from = kind == 1 ? part.corner_uvs : part.corner_normals;
+      std::vector<std::uint32_t>& to = kind == 1 ? mesh.corner_uvs : mesh.corner_normals;
+      if (totals[kind] == 0) continue;  // none in the file: no per-corner array (as ObjParser)
+      if (from.empty()) {
+        to.insert(to.end(), part_corners, kNoIndex);
+      } else {
+        append(to, from);
+      }
+    }
+    for (std::uint32_t f : part.relative_normal_faces)
+      source.relative_normal_faces.push_back(static_cast<std::uint32_t>(face_base + f));
+    for (std::string& comment : part.comments) mesh.comments.push_back(std::move(comment));
+    for (const ObjChunk::Event& e : part.events) {
+      if (e.key)
+        names.statement(std::string_view(e.key, static_cast<std::size_t>(e.key_end - e.key)),
+                        e.key_end, e.line_end);
+      else
+        names.extra(e.what);
+    }
+    mesh.colored_vertices += part.colored_vertices;
+    if (part.insert_at[0]) source.vertex_insert_at = part.insert_at[0];
+    if (part.insert_at[1]) source.uv_insert_at = part.insert_at[1];
+    if (part.insert_at[2]) source.normal_insert_at = part.insert_at[2];
+    for (int kind = 0; kind < 3; ++kind) before[kind] += counts[kind];
+    corner_base += part_corners;
+    face_base += part.face_ends.size();
+  }
+  names.finish_counts();
+}
+
+void parse_obj(Mesh& mesh, MeshSource& source) {
+  // Threads only pay off on big files; a chunk of at least 1 MiB per thread.
+  constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+  std::size_t chunks = 1;
+#ifdef _OPENMP
+  chunks = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+#endif
+  chunks = std::min(chunks, std::max<std::size_t>(1, source.bytes.size() / kChunkBytes));
+  parse_obj_chunked(mesh, source, chunks);
+}
 
 void write_obj_lossless(const Mesh& mesh, Output& out) {
   const MeshSource& s = *mesh.source;

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "warpkit/core/run_options.h"
+#include "warpkit/io/atomic_file.h"  // ByteSink
 #include "warpkit/mesh/mesh.h"  // MeshFormat, Mesh
 
 namespace warpkit {
@@ -43,6 +44,12 @@ Mesh parse_mesh(std::string_view bytes, MeshFormat format, const std::string& so
 ///        "STL cannot hold texture coordinates (vt) of mesh.obj; write .obj or .ply";
 ///        Error when a position, normal or uv is NaN or infinite (nothing is written).
 std::string serialize_mesh(const Mesh& mesh, MeshFormat format);
+
+/// serialize_mesh handing the bytes to `sink` piece by piece, in order, instead of building one
+/// string: the lossless OBJ and PLY rewrites pass unchanged spans of the source straight through
+/// and their edited records in pieces of about 1 MiB (what write_mesh streams into the file).
+/// \throw as serialize_mesh; a LossError may come after some pieces were handed on.
+void serialize_mesh(const Mesh& mesh, MeshFormat format, const ByteSink& sink);
 
 /// Writes `mesh` to `path` in the format of its extension, atomically (write_file_atomically):
 /// on any failure the previous file at `path` is left as it was and no partial file remains.
