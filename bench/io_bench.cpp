@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   // faulted in again (a page fault costs ~10 µs on these VMs): the figures are the parsers' and
   // writers' on warm memory, as the memcpy they are compared with. The first-touch cost of a
   // fresh process is in the end-to-end figures (bench/io_end_to_end.py).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest (64-bit)
+  mallopt(M_MMAP_MAX, 0);  // every block from the heap, even those over 32 MiB
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
   benchmark::Initialize(&argc, argv);

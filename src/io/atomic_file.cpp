@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "warpkit/core/errors.h"
@@ -119,27 +120,16 @@ std::string read_file(const std::string& path) {
     ::close(fd);
     throw InputError::in_file(path, "cannot read: " + reason(error));
   }
-  // Read straight into a buffer of the file's size (no intermediate copies); keep reading in case
-  // the file is longer than stat said (a pipe, or a file still growing).
-  std::string bytes(info.st_size > 0 ? static_cast<std::size_t>(info.st_size) : std::size_t{1} << 16, '\0');
-  std::size_t used = 0;
+  // Read through a small buffer that stays in cache into a string with room for the whole
+  // file: each byte of the string is written once (a string sized first would be zeroed, then
+  // overwritten by read(): twice the memory traffic of a big mesh). Reading goes on until end
+  // of file, in case it is longer than stat said (a pipe, or a file still growing).
+  std::string bytes;
+  if (info.st_size > 0) bytes.reserve(static_cast<std::size_t>(info.st_size));
+  constexpr std::size_t kBuffer = 256 << 10;
+  const std::unique_ptr<char[]> buffer(new char[kBuffer]);
   for (;;) {
-    if (used == bytes.size()) {  // full: probe for more before growing
-      char probe[4096];
-      const ssize_t n = ::read(fd, probe, sizeof probe);
-      if (n == 0) break;
-      if (n > 0) {
-        bytes.resize(2 * bytes.size());
-        std::memcpy(&bytes[used], probe, static_cast<std::size_t>(n));
-        used += static_cast<std::size_t>(n);
-        continue;
-      }
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      throw InputError::in_file(path, "cannot read: " + reason(error));
-    }
-    const ssize_t n = ::read(fd, &bytes[used], bytes.size() - used);
+    const ssize_t n = ::read(fd, buffer.get(), kBuffer);
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -147,9 +137,8 @@ std::string read_file(const std::string& path) {
       ::close(fd);
       throw InputError::in_file(path, "cannot read: " + reason(error));
     }
-    used += static_cast<std::size_t>(n);
+    bytes.append(buffer.get(), static_cast<std::size_t>(n));
   }
-  bytes.resize(used);
   ::close(fd);
   return bytes;
 }
