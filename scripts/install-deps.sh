@@ -16,6 +16,7 @@ packages=(
   libpng-dev           # PNG output of `warpkit render`
   libosmesa6-dev       # headless OpenGL (Mesa llvmpipe) for `warpkit render`
   libgtest-dev libgmock-dev libbenchmark-dev
+  time                 # GNU /usr/bin/time -v: peak memory of warpkit deform in make bench (bench/io_end_to_end.py)
   blender              # the Blender add-on's tests and the Lattice modifier reference (Blender 3.4, headless)
   emscripten           # the editor's WebAssembly core (web/core; ships its prebuilt system libraries)
   nodejs               # the editor's bundle (esbuild, three.js from npm ci) and its tests

@@ -365,11 +365,18 @@ void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run
   const MeshFormat format = format_from_path(path);
   const bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
                                         path.compare(path.size() - 4, 4, ".GLB") == 0);
-  // Streamed: the records go to the file as they are written (nothing is renamed onto `path`
-  // unless all of them were).
   try {
-    write_file_atomically(
-        path, [&](const ByteSink& sink) { serialize(mesh, format, glb, sink); }, run);
+    if ((format == MeshFormat::obj || format == MeshFormat::ply) && lossless_path(mesh, format)) {
+      // Streamed: the records go to the file as they are written (nothing is renamed onto
+      // `path` unless all of them were). What can be checked first is, before the file is made.
+      check_finite(mesh);
+      write_file_atomically(
+          path, [&](const ByteSink& sink) { serialize(mesh, format, glb, sink); }, run);
+      return;
+    }
+    std::string bytes;
+    serialize(mesh, format, glb, [&](std::string_view piece) { bytes.append(piece); });
+    write_file_atomically(path, bytes, run);
   } catch (const LossError& e) {
     throw LossError(path + ": " + e.what());
   }

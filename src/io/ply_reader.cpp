@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 
 #include "io/ply_codec.h"
@@ -304,12 +305,46 @@ class PlyParser {
           offset[used] = o;
           slots[used++] = s;
         }
+        const std::size_t end = at + el.count * stride;
+        if (k + 1 < source_.elements.size() && static_cast<int>(k + 1) == face_element_ &&
+            common_faces(source_.elements[k + 1])) {
+          // The usual file: vertices, then faces. Both are parsed at once, on two threads; a
+          // vertex error comes first in the file, so it is the one reported.
+          const PlyElement& faces = source_.elements[k + 1];
+          begin_faces(faces);
+          std::size_t face_at = end;
+          std::exception_ptr errors[2];
+          const bool two = el.count * stride > (std::size_t{1} << 20);
+#pragma omp parallel sections num_threads(2) if (two)
+          {
+#pragma omp section
+            {
+              try {
+                fixed_vertices(el, at, stride, offset, slots, used);
+              } catch (...) {
+                errors[0] = std::current_exception();
+              }
+            }
+#pragma omp section
+            {
+              try {
+                face_records(faces, face_at);
+              } catch (...) {
+                errors[1] = std::current_exception();
+              }
+            }
+          }
+          for (const std::exception_ptr& e : errors)
+            if (e) std::rethrow_exception(e);
+          at = face_at;
+          ++k;  // the faces are read
+          continue;
+        }
         fixed_vertices(el, at, stride, offset, slots, used);
-        at += el.count * stride;
+        at = end;
         continue;
       }
-      if (is_face && el.properties.size() == 1 && type_size(el.properties[0].count_type) == 1 &&
-          type_size(el.properties[0].type) == 4) {
+      if (is_face && common_faces(el)) {
         face_records(el, at);
         continue;
       }
@@ -411,6 +446,11 @@ class PlyParser {
         mesh_.normals.insert(mesh_.normals.end(), normal, normal + 3 * n);
       if (source_.slot_property[kU] >= 0) mesh_.uvs.insert(mesh_.uvs.end(), uv, uv + 2 * n);
     }
+  }
+
+  static bool common_faces(const PlyElement& el) {
+    return el.properties.size() == 1 && el.properties[0].is_list &&
+           type_size(el.properties[0].count_type) == 1 && type_size(el.properties[0].type) == 4;
   }
 
   /// The common binary face element: only `list uchar int|uint vertex_indices`. The indices
