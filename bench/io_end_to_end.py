@@ -76,7 +76,8 @@ def throughput(build):
     for b in json.loads(out)["benchmarks"]:
         if b.get("aggregate_name") == "median":
             # bytes of file over real (wall) time: both threads of the OBJ parse count
-            mbps[b["run_name"].removeprefix("BM_")] = b["bytes_per_second"] / 1e6
+            name = b["run_name"].removeprefix("BM_").removesuffix("/real_time")
+            mbps[name] = b["bytes_per_second"] / 1e6
     rows = (("obj_parse", "ParseObj", "CopyObjBytes", 1000.0),
             ("obj_write", "SerializeObjDeformed", "CopyObjBytes", 600.0),
             ("ply_parse", "ParsePlyBinary", "CopyPlyBytes", 3000.0),

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -751,6 +752,76 @@ void parse_obj(Mesh& mesh, MeshSource& source) {
   parse_obj_chunked(mesh, source, chunks);
 }
 
+namespace {
+
+/// Rewrites the changed numbers of `value` (3 of them) on the record at `record`, against `old`
+/// (as read); appends from `cursor` to `out`, returns the new cursor (replace_tokens).
+template <class Out>
+std::size_t rewrite_xyz(const std::string& bytes, std::size_t cursor, std::size_t record,
+                        const double* value, const double* old, std::string* numbers, Out& out) {
+  static const int kXyz[3] = {1, 2, 3};
+  int idx[3], n = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (same_bits(value[a], old[a])) continue;  // unchanged numbers keep their text
+    numbers[n].clear();
+    append_number(numbers[n], value[a]);
+    idx[n] = kXyz[a];
+    ++n;
+  }
+  return replace_tokens(bytes, cursor, record, idx, numbers, n, out);
+}
+
+/// The usual deform (positions changed; no normal, face or inserted line): the vertex records
+/// rewritten in rounds, each round cut into one piece per thread, formatted at once into
+/// buffers reused from round to round and handed on in file order. The bytes are those of the
+/// one-thread loop (each piece starts at its first record's line and ends at the next one's).
+void write_vertex_edits(const Mesh& mesh, const std::vector<Edit>& edits, Output& out) {
+  const MeshSource& s = *mesh.source;
+  const std::string& bytes = s.bytes;
+  int threads = 1;
+#ifdef _OPENMP
+  threads = std::max(1, omp_get_max_threads());
+#endif
+  constexpr std::size_t kPiece = 8192;  // records per thread and round (~0.5 MB of text)
+  const auto count = static_cast<std::size_t>(threads);
+  std::vector<std::string> pieces(count);
+  std::vector<std::size_t> ends(count, 0);
+  std::size_t cursor = 0;
+  for (std::size_t first = 0; first < edits.size(); first += kPiece * count) {
+    const std::size_t last = std::min(edits.size(), first + kPiece * count);
+    const std::size_t per = (last - first + count - 1) / count;
+#pragma omp parallel for schedule(static, 1) if (threads > 1 && last - first > 2048)
+    for (int t = 0; t < threads; ++t) {
+      std::string& piece = pieces[static_cast<std::size_t>(t)];
+      piece.clear();
+      const std::size_t b = first + static_cast<std::size_t>(t) * per;
+      const std::size_t e = std::min(last, b + per);
+      if (b >= e) continue;
+      std::size_t c = b == 0 ? 0 : edits[b].offset;
+      std::string numbers[3];
+      for (std::size_t i = b; i < e; ++i) {
+        const std::uint32_t v = edits[i].index;
+        c = rewrite_xyz(bytes, c, edits[i].offset, &mesh.positions[3 * v], &s.positions[3 * v],
+                        numbers, piece);
+      }
+      if (e < edits.size()) {
+        piece.append(bytes, c, edits[e].offset - c);
+        c = edits[e].offset;
+      }
+      ends[static_cast<std::size_t>(t)] = c;
+    }
+    for (std::size_t t = 0; t < count; ++t)
+      if (!pieces[t].empty() || first + t * per < last) {
+        out.append(pieces[t].data(), pieces[t].size());
+        cursor = std::max(cursor, ends[t]);
+      }
+    out.flush_if_full();
+  }
+  out.append(bytes, cursor, std::string::npos);
+}
+
+}  // namespace
+
 void write_obj_lossless(const Mesh& mesh, Output& out) {
   const MeshSource& s = *mesh.source;
   const std::string& bytes = s.bytes;
@@ -840,17 +911,22 @@ void write_obj_lossless(const Mesh& mesh, Output& out) {
                                  return a.offset == b.offset && a.kind == b.kind;
                                }),
                    face_edits.end());
-  std::vector<Edit> edits(vertex_edits.size() + normal_edits.size());
-  std::merge(vertex_edits.begin(), vertex_edits.end(), normal_edits.begin(), normal_edits.end(),
-             edits.begin());
-  {
-    std::vector<Edit> all(edits.size() + face_edits.size());
-    std::merge(edits.begin(), edits.end(), face_edits.begin(), face_edits.end(), all.begin());
+  std::vector<Edit> edits;
+  if (normal_edits.empty() && face_edits.empty()) {
+    // The usual deform: positions only, already in file order.
+    return write_vertex_edits(mesh, vertex_edits, out);
+  } else {
+    edits.reserve(vertex_edits.size() + normal_edits.size());
+    std::merge(vertex_edits.begin(), vertex_edits.end(), normal_edits.begin(), normal_edits.end(),
+               std::back_inserter(edits));
+    std::vector<Edit> all;
+    all.reserve(edits.size() + face_edits.size());
+    std::merge(edits.begin(), edits.end(), face_edits.begin(), face_edits.end(),
+               std::back_inserter(all));
     edits.swap(all);
   }
 
   std::size_t cursor = 0;
-  static const int kXyz[3] = {1, 2, 3};
   std::string numbers[3];
   std::vector<int> token_indices;
   std::vector<std::string> token_text;
@@ -868,15 +944,7 @@ void write_obj_lossless(const Mesh& mesh, Output& out) {
                                                     : &mesh.normals[3 * edit.index];
         const double* old =
             edit.kind == Edit::vertex ? &s.positions[3 * edit.index] : &s.normals[3 * edit.index];
-        int idx[3], n = 0;
-        for (int a = 0; a < 3; ++a) {
-          if (same_bits(v[a], old[a])) continue;  // unchanged numbers keep their text
-          numbers[n].clear();
-          append_number(numbers[n], v[a]);
-          idx[n] = kXyz[a];
-          ++n;
-        }
-        cursor = replace_tokens(bytes, cursor, edit.offset, idx, numbers, n, out);
+        cursor = rewrite_xyz(bytes, cursor, edit.offset, v, old, numbers, out);
         out.flush_if_full();
         break;
       }

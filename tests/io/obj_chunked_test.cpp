@@ -225,5 +225,48 @@ TEST(ObjChunkedTest, relative_index_before_the_first_vertex_is_reported_at_its_l
   }
 }
 
+TEST(ObjChunkedTest, parallel_vertex_rewrite_changes_exactly_the_moved_numbers) {
+  // Enough vertex lines for several rounds of pieces on every thread (write_vertex_edits): each
+  // line of the output is the input line, or a vertex line whose moved numbers read back as
+  // exactly the moved values and whose other tokens keep their text.
+  constexpr int kVertices = 40000;
+  std::string text = "# many vertices\r\n";
+  for (int k = 0; k < kVertices; ++k)
+    text += "v " + std::to_string(k) + ".5 1.000000e+00 -" + std::to_string(k % 97) + "  # c" +
+            std::to_string(k) + "\r\n";
+  text += "f 1 2 3\r\nf -1 -2 -3";
+  Mesh m = parse_mesh(text, MeshFormat::obj, "many.obj");
+  for (int k = 0; k < kVertices; ++k) {
+    if (k % 3 != 1) m.positions[3 * k] += 0.25;  // x of two vertices in three
+    if (k % 5 == 0) m.positions[3 * k + 2] = -m.positions[3 * k + 2] - 1;
+  }
+  const std::string out = serialize_mesh(m, MeshFormat::obj);
+  std::size_t a = 0, b = 0;
+  int vertex = -1;
+  while (a < text.size() || b < out.size()) {
+    std::size_t ae = text.find('\n', a), be = out.find('\n', b);
+    if (ae == std::string::npos) ae = text.size();
+    if (be == std::string::npos) be = out.size();
+    const std::string in_line = text.substr(a, ae - a), out_line = out.substr(b, be - b);
+    if (in_line.rfind("v ", 0) == 0) {
+      ++vertex;
+      const Mesh one = parse_mesh(out_line.substr(0, out_line.find('#')) + "\n", MeshFormat::obj, "line.obj");
+      ASSERT_EQ(one.vertex_count(), 1u) << out_line;
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(one.positions[c], m.positions[3 * vertex + c]) << "vertex " << vertex << ": " << out_line;
+      // The comment and, where y did not move, y's text stay.
+      ASSERT_NE(out_line.find("1.000000e+00 "), std::string::npos) << out_line;
+      ASSERT_EQ(out_line.substr(out_line.find('#')), in_line.substr(in_line.find('#'))) << out_line;
+      if (vertex % 3 == 1)
+        ASSERT_EQ(out_line.substr(0, out_line.find(' ', 2)), in_line.substr(0, in_line.find(' ', 2)));
+    } else {
+      ASSERT_EQ(out_line, in_line);
+    }
+    a = ae + 1;
+    b = be + 1;
+  }
+  EXPECT_EQ(vertex + 1, kVertices);
+}
+
 }  // namespace
 }  // namespace warpkit
