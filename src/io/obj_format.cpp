@@ -782,7 +782,7 @@ void write_vertex_edits(const Mesh& mesh, const std::vector<Edit>& edits, Output
 #ifdef _OPENMP
   threads = std::max(1, omp_get_max_threads());
 #endif
-  constexpr std::size_t kPiece = 8192;  // records per thread and round (~0.5 MB of text)
+  constexpr std::size_t kPiece = 32768;  // records per thread and round (~2 MB of text)
   const auto count = static_cast<std::size_t>(threads);
   std::vector<std::string> pieces(count);
   std::vector<std::size_t> ends(count, 0);
