@@ -43,6 +43,8 @@ bench: build
 	# Sparse polygoniser (issue 11 targets 4, 6): library and CLI, dense vs sparse, 1 vs 2 threads
 	$(BUILD_RELEASE)/bench/warpkit_implicit_bench --demo-json=build/bench/implicit.json
 	python3 bench/implicit_cli_bench.py $(BUILD_RELEASE) --out build/bench/implicit_cli.json
+	# Mesh I/O (issue 11 target 5): MB/s beside memcpy, deform vs cat end to end, peak memory
+	python3 bench/io_end_to_end.py $(BUILD_RELEASE)
 
 # The Blender add-on with the compiled module, installable from Blender's Preferences
 # (docs/blender.md): build/release/warpkit_blender.zip.
