@@ -200,10 +200,17 @@ Mesh MeshAnimator::deform(const Rig& rig, const RunOptions& run) {
 
 void MeshAnimator::check_frame(const Rig& rig, long long frame, const FrameWarning& warn) {
   const PointSetName points{"vertices", "vertex", rest_.source_name};
-  for (const DomainFinding& f : check_domain(rig, binding_)) {
+  const std::string at_frame = " (at frame " + std::to_string(frame) + ")";
+  std::vector<DomainFinding> findings;
+  try {
+    findings = check_domain(rig, binding_);
+  } catch (const InputError& e) {  // e.g. a stored binding this frame cannot reuse
+    throw InputError::at_path(e.file(), e.location(), e.message() + at_frame);
+  }
+  for (const DomainFinding& f : findings) {
     if (f.invalid)
       throw InputError::at_path(rig_.source_name(), f.path(),
-                                describe(f, points) + " (at frame " + std::to_string(frame) + ")");
+                                describe(f, points) + at_frame);
     if (warn) warn(rig_.source_name() + ": " + f.path() + ": " + describe(f, points));
   }
 }

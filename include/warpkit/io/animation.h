@@ -109,7 +109,8 @@ class MeshAnimator {
   /// through the binding: each stage that folds the mesh passed to `warn` as the line the CLI
   /// prints (`rig.json: deformers[0]: bend folds ... of mesh.obj (first: vertex 3)`).
   /// \throw InputError at the rig file and `deformers[i]` for the first stage undefined on the
-  /// mesh, the message ending in `(at frame F)`.
+  /// mesh, or the InputError of a stored binding (io/binding_file.h) this frame cannot reuse;
+  /// either message ends in `(at frame F)`.
   void check_frame(const Rig& rig, long long frame, const FrameWarning& warn = {});
 
   /// One file of a frame sequence exactly as `warpkit animate RIG IN PATTERN` writes it, the one
