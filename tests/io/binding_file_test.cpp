@@ -65,7 +65,10 @@ PointMatrix grid(int n) {
 ConstPointsView view(const PointMatrix& p) { return ConstPointsView(p.data(), p.rows(), 3); }
 
 bool same_bits(const PointMatrix& a, const PointMatrix& b) {
-  return a.rows() == b.rows() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+  if (a.rows() != b.rows()) return false;
+  // An empty matrix (a stage that binds nothing) has no data pointer: memcmp's arguments must
+  // not be null even for 0 bytes.
+  return a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
 struct Fixture {
