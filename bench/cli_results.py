@@ -21,6 +21,8 @@ import sys
 import tempfile
 import time
 
+from results_file import merge_results
+
 SPHERE = "build/bench-inputs/sphere_1m.obj"
 RIGS = {
     "twist": "bench/data/twist_1m.json",
@@ -87,14 +89,7 @@ def main():
             animate = {k + "_frames_per_s": 48 / statistics.median(v) for k, v in runs.items()}
 
     section = {"rounds": args.rounds, "median_ms": med, "ratios": ratios, "animate": animate}
-    results = {}
-    if os.path.exists(args.out):
-        with open(args.out) as f:
-            results = json.load(f)
-    results["warpkit_bench"] = section
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump(results, f, indent=2)
+    merge_results(args.out, "warpkit_bench", section)
 
     print(f"warpkit bench on 1,000,000 vertices, median of {args.rounds} rounds (ms):")
     print(f"  {'rig':14s} {'bind 1t':>9s} {'bind 2t':>9s} {'deform 1t':>10s} {'deform 2t':>10s} {'× twist 1t':>11s} {'× twist 2t':>11s}")

@@ -15,6 +15,8 @@ import os
 import subprocess
 import sys
 
+from results_file import merge_results
+
 
 def warps_bench(build):
     out = subprocess.run([os.path.join(build, "bench", "warpkit_warps_bench"), "--benchmark_format=json"],
@@ -81,14 +83,7 @@ def main():
             target = 5.0 if name.endswith("f32") else 3.0
             section["targets"][name] = {"value": value, "target": ">= %g" % target, "holds": value >= target}
 
-    results = {}
-    if os.path.exists(args.out):
-        with open(args.out) as f:
-            results = json.load(f)
-    results["global_warps"] = section
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump(results, f, indent=2)
+    merge_results(args.out, "global_warps", section)
 
     print("global warps, 1M points (medians, ms):")
     for name, value in sorted(ms.items()):

@@ -30,6 +30,8 @@ import subprocess
 import sys
 import time
 
+from results_file import merge_results
+
 
 def obj_to_ply(obj_path, ply_path):
     """The OBJ's vertices and faces as a binary little-endian float32 PLY."""
@@ -142,16 +144,9 @@ def main():
         for f in (out, copy):
             os.remove(f)
     results["obj"]["target_peak_rss_over_file"] = 3.0
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    merged = {}
-    if os.path.exists(args.out):
-        with open(args.out) as f:
-            merged = json.load(f)
     if io:
-        merged["io"] = io
-    merged["io_end_to_end"] = results
-    with open(args.out, "w") as f:
-        json.dump(merged, f, indent=2)
+        merge_results(args.out, "io", io)
+    merge_results(args.out, "io_end_to_end", results)
     return 0
 
 

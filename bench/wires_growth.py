@@ -19,7 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from wires_results import merge_results, wires_bench  # noqa: E402
+from results_file import merge_results  # noqa: E402
+from wires_results import wires_bench  # noqa: E402
 
 
 def series(ms, family, key):

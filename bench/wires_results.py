@@ -13,6 +13,8 @@ import json
 import os
 import subprocess
 
+from results_file import merge_results
+
 
 def wires_bench(build, bench_filter=None):
     cmd = [os.path.join(build, "bench", "warpkit_wires_bench"), "--benchmark_format=json"]
@@ -27,19 +29,6 @@ def wires_bench(build, bench_filter=None):
             name = "/".join(p for p in parts if not p.startswith(("iterations:", "repeats:", "real_time")))
             medians[name] = b["real_time"]  # ms (Unit(kMillisecond))
     return medians
-
-
-def merge_results(path, section, data):
-    """Writes data under `section` of the JSON file at path, keeping its other sections."""
-    results = {}
-    if os.path.exists(path):
-        with open(path) as f:
-            results = json.load(f)
-    results[section] = data
-    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    with open(path, "w") as f:
-        json.dump(results, f, indent=2)
-    print("wrote", path)
 
 
 def main():
