@@ -209,6 +209,22 @@ MeshFormat format_from_path(const std::string& path) {
       path, "unknown mesh format (the name must end in .obj, .ply, .stl, .off, .gltf or .glb)");
 }
 
+void mesh_io_detail::attach_source(Mesh& mesh, std::shared_ptr<MeshSource> source) {
+  mesh.encoding = !source->binary      ? "ascii"
+                  : source->big_endian ? "binary_big_endian"
+                                       : "binary_little_endian";
+  if (!source->binary) {
+    source->positions = mesh.positions;
+    source->normals = mesh.normals;
+  }
+  source->position_values = mesh.positions.size();
+  source->normal_values = mesh.normals.size();
+  source->face_count = mesh.face_count();
+  source->corner_count = mesh.corner_count();
+  source->uv_count = mesh.uv_count();
+  mesh.source = std::move(source);
+}
+
 namespace {
 
 Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source_name) {
@@ -235,19 +251,7 @@ Mesh parse_owned(std::string bytes, MeshFormat format, const std::string& source
       parse_gltf(mesh, *source);
       break;
   }
-  mesh.encoding = !source->binary      ? "ascii"
-                  : source->big_endian ? "binary_big_endian"
-                                       : "binary_little_endian";
-  if (!source->binary) {
-    source->positions = mesh.positions;
-    source->normals = mesh.normals;
-  }
-  source->position_values = mesh.positions.size();
-  source->normal_values = mesh.normals.size();
-  source->face_count = mesh.face_count();
-  source->corner_count = mesh.corner_count();
-  source->uv_count = mesh.uv_count();
-  mesh.source = std::move(source);
+  mesh_io_detail::attach_source(mesh, std::move(source));
   return mesh;
 }
 

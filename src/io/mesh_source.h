@@ -305,6 +305,10 @@ void parse_obj(Mesh& mesh, MeshSource& source);
 /// parse_obj in `chunks` pieces of whole lines parsed in parallel (1: the serial parser); the
 /// result, errors included, is the same for every `chunks` (parse_obj picks it by size and threads).
 void parse_obj_chunked(Mesh& mesh, MeshSource& source, std::size_t chunks);
+/// After a parser filled `mesh` from `source`: the mesh's encoding, the source's snapshot of the
+/// parsed positions and normals (text formats: what the lossless writer compares against) and
+/// its counts, and `mesh.source` set. The last step of every parse (mesh_io.cpp).
+void attach_source(Mesh& mesh, std::shared_ptr<MeshSource> source);
 void parse_ply(Mesh& mesh, MeshSource& source);
 void parse_stl(Mesh& mesh, MeshSource& source);
 void parse_off(Mesh& mesh, MeshSource& source);

@@ -24,14 +24,7 @@ Mesh parse_in_chunks(const std::string& text, std::size_t chunks) {
   mesh.format = MeshFormat::obj;
   mesh.source_name = "chunked.obj";
   mesh_io_detail::parse_obj_chunked(mesh, *source, chunks);
-  source->positions = mesh.positions;
-  source->normals = mesh.normals;
-  source->position_values = mesh.positions.size();
-  source->normal_values = mesh.normals.size();
-  source->face_count = mesh.face_count();
-  source->corner_count = mesh.corner_count();
-  source->uv_count = mesh.uv_count();
-  mesh.source = std::move(source);
+  mesh_io_detail::attach_source(mesh, std::move(source));  // as read_mesh finishes a parse
   return mesh;
 }
 
