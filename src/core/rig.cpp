@@ -52,11 +52,13 @@ void stage_weights(std::size_t s, const StageWeight& weight, ConstPointsView inp
 /// `js` (when not null) receives J'. `run_unweighted` writes D(p) into out (and J into js).
 void run_weighted(std::size_t s, const StageWeight& weight, PointsView out, Mat3* js,
                   const std::vector<double>* vertex,
-                  const std::function<void(PointsView, Mat3*)>& run_unweighted) {
-  const PointMatrix before = out;
+                  const std::function<void(PointsView, Mat3*)>& run_unweighted,
+                  RigBinding::Scratch& scratch) {
+  PointMatrix& before = scratch.before;
+  before = out;  // reuses the buffer when the count is unchanged
   const ConstPointsView p(before.data(), before.rows(), 3);
-  std::vector<double> w;
-  std::vector<Vec3> gradients;
+  std::vector<double>& w = scratch.w;
+  std::vector<Vec3>& gradients = scratch.gradients;
   stage_weights(s, weight, p, vertex, w, js ? &gradients : nullptr);
   run_unweighted(out, js);
   if (js)
@@ -101,7 +103,7 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
                 " points but the rig is bound to " + std::to_string(n));
   binding.rebound.clear();
   binding.stages.resize(rig.size());
-  std::vector<Mat3> stage_jacobians;
+  std::vector<Mat3>& stage_jacobians = binding.scratch.jacobians;
   if (jacobians) {
     for (Eigen::Index i = 0; i < n; ++i) jacobians[i].setIdentity();
     stage_jacobians.resize(static_cast<std::size_t>(n));
@@ -144,7 +146,7 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
           s < binding.weights.stages.size() && !binding.weights.stages[s].empty()
               ? &binding.weights.stages[s]
                                                                      : nullptr;
-      run_weighted(s, *stage.weight, out, js, vertex, unweighted);
+      run_weighted(s, *stage.weight, out, js, vertex, unweighted, binding.scratch);
     } else {
       unweighted(out, js);
     }
@@ -206,6 +208,7 @@ std::optional<std::size_t> Rig::first_per_vertex_stage() const {
 void Rig::apply(ConstPointsView in, PointsView out) const {
   // First enabled stage reads `in`, every later one works in place on `out`; a bound stage
   // binds once (BoundDeformer::apply).
+  RigBinding::Scratch scratch;  // shared by the weighted stages of this call
   bool first = true;
   for (std::size_t s = 0; s < stages_.size(); ++s) {
     const Stage& stage = stages_[s];
@@ -214,9 +217,12 @@ void Rig::apply(ConstPointsView in, PointsView out) const {
       stage.warp->apply(first ? in : as_const(out), out);
     } else {
       if (first && out.data() != in.data()) out = in;
-      run_weighted(s, *stage.weight, out, nullptr, nullptr, [&stage](PointsView o, Mat3*) {
-        stage.warp->apply(ConstPointsView(o.data(), o.rows(), 3), o);
-      });
+      run_weighted(
+          s, *stage.weight, out, nullptr, nullptr,
+          [&stage](PointsView o, Mat3*) {
+            stage.warp->apply(ConstPointsView(o.data(), o.rows(), 3), o);
+          },
+          scratch);
     }
     first = false;
   }
@@ -312,6 +318,14 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
   RigBinding b;
   b.rest = rest;
   b.weights = std::move(weights);
+  bool binds = false;  // a rig of global warps binds nothing: no pass, no output buffer
+  for (std::size_t s = 0; s < rig.size(); ++s)
+    binds = binds || (rig.stage(s).enabled &&
+                      dynamic_cast<const BoundDeformer*>(rig.stage(s).warp.get()));
+  if (!binds) {
+    b.stages.resize(rig.size());
+    return b;
+  }
   PointMatrix out(rest.rows(), 3);
   run_stages(rig, b, PointsView(out.data(), out.rows(), 3), nullptr, run, {}, true);
   return b;

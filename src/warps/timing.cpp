@@ -27,9 +27,12 @@ DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat,
   if (repeat < 1) throw std::invalid_argument("time_deform: repeat must be >= 1");
   std::vector<double> binds, deforms, totals;
   PointMatrix out(points.rows(), 3);
+  // Each repeat binds afresh; every deform re-deforms through the first binding, as a frame
+  // loop or an editor drag does (the same binding, its scratch buffers kept: RigBinding::Scratch).
+  RigBinding binding = bind(rig, points, run);
   for (int r = 0; r < repeat; ++r) {
     auto start = std::chrono::steady_clock::now();
-    RigBinding binding = bind(rig, points, run);
+    RigBinding fresh = bind(rig, points, run);
     const double bind_ms = ms_since(start);
     start = std::chrono::steady_clock::now();
     deform(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run);

@@ -241,6 +241,34 @@ TEST(WeightTest, changing_a_mask_rebinds_nothing) {
   EXPECT_FALSE(rig.stage(0).weight);  // written as the default, so parsed as none
 }
 
+// deform() keeps a weighted stage's buffers in the binding (RigBinding::Scratch): a second and
+// third call through the same binding, with Jacobians and without, after an edit of a mask,
+// give the bits of a fresh binding's first call (nothing of the last call leaks into the next).
+TEST(WeightTest, redeforming_through_one_binding_reuses_nothing_stale) {
+  Rig rig = rig_of(with(kWires, R"({"mask": "sphere", "center": [0, 0, 0], "radius": 1.5})") + ", " +
+                   with(kTwist, R"({"mask": "gradient", "axis": [0, 0, 1], "range": [-0.5, 0.5]})"));
+  const PointMatrix p = random_points(300, 0.9, 9);
+  RigBinding b = bind(rig, view_of(p));
+  const auto expect_fresh = [&](const char* when) {
+    Deformed kept{PointMatrix(p.rows(), 3), std::vector<Mat3>(static_cast<std::size_t>(p.rows()))};
+    deform(rig, b, PointsView(kept.points.data(), p.rows(), 3), kept.jacobians.data());
+    PointMatrix plain(p.rows(), 3);
+    deform(rig, b, PointsView(plain.data(), p.rows(), 3));
+    const Deformed fresh = run(rig, p);
+    for (Eigen::Index i = 0; i < p.rows(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      ASSERT_TRUE(same_bits(kept.points.row(i).data(), fresh.points.row(i).data(), 3)) << when << i;
+      ASSERT_TRUE(same_bits(plain.row(i).data(), fresh.points.row(i).data(), 3)) << when << i;
+      ASSERT_TRUE(same_bits(kept.jacobians[k].data(), fresh.jacobians[k].data(), 9)) << when << i;
+    }
+  };
+  expect_fresh("first calls, point ");
+  expect_fresh("again, point ");
+  set_parameter(rig, 1, "weight.range", "[-0.2, 0.9]");
+  expect_fresh("after a mask edit, point ");
+  EXPECT_TRUE(b.rebound.empty());
+}
+
 TEST(WeightTest, stage_weights_are_the_mask_on_the_stages_input) {
   // A twist, then a gradient along x weighting a shear: w is the mask at the twisted points.
   const Rig rig = rig_of(with(kTwist, "") + ", " +

@@ -116,6 +116,17 @@ struct RigBinding {
   /// where deform() (and everything that runs the stages through the binding) would rebind a
   /// stage, it throws InputError naming this file, the stage and what differs instead.
   std::string reuse_only;
+  /// Buffers deform() keeps from call to call (a weighted stage's input and weights, the
+  /// per-stage Jacobians), so that re-deforming through one binding allocates nothing: a fresh
+  /// buffer of megabytes per call pays its page faults again whenever the allocator has given
+  /// the memory back (docs/performance.md, "Allocation in the frame loop"). Not part of what
+  /// the binding means: binding files and comparisons ignore it.
+  struct Scratch {
+    PointMatrix before;             ///< a weighted stage's input
+    std::vector<double> w;          ///< its weights
+    std::vector<Vec3> gradients;    ///< their gradients (a mask, with Jacobians)
+    std::vector<Mat3> jacobians;    ///< one stage's Jacobians, before the chain rule
+  } scratch;
 
   std::size_t point_count() const { return static_cast<std::size_t>(rest.rows()); }
 };

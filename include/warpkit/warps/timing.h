@@ -12,14 +12,15 @@ namespace warpkit {
 /// Medians over the repeats, milliseconds.
 struct DeformTiming {
   double bind_ms = 0;    ///< bind(rig, points): every bound stage bound once, on its input
-  double deform_ms = 0;  ///< deform(rig, binding, out): every stage evaluated, nothing rebound
+  double deform_ms = 0;  ///< deform(rig, binding, out) through a reused binding: nothing rebound
   double total_ms = 0;   ///< median of bind + deform per repeat
   std::size_t vertices = 0;
   int repeat = 0;
 };
 
-/// Binds the rig to `points` and deforms them through the binding (core/rig.h), `repeat`
-/// times, timing the two calls separately. \throw Error if a deform rebinds a stage.
+/// Binds the rig to `points` `repeat` times (each a fresh binding), and re-deforms the points
+/// `repeat` times through one binding made before the first repeat, as a frame loop does
+/// (core/rig.h); the two calls are timed separately. \throw Error if a deform rebinds a stage.
 /// \pre repeat ≥ 1. \throw std::invalid_argument when repeat < 1.
 DeformTiming time_deform(const Rig& rig, ConstPointsView points, int repeat,
                          const RunOptions& run = {});
