@@ -1,9 +1,13 @@
 // `make bench-editor` (docs/performance.md, "Editor"): in headless chromium (SwiftShader WebGL),
 // a 100,000-vertex UV sphere and a rig of 4 wires; 60 drag frames through
 // window.warpkit.moveControlPoint, each = set_parameter + deform through the binding in the
-// worker (deform_ms) + positions into the GPU buffer and one frame drawn (upload_ms); then the
+// worker (deform_ms) + positions into the GPU buffer, overlay and renderer.render issued
+// (upload_ms; SwiftShader rasterises it afterwards in the GPU process); then the
 // WebAssembly deform alone (Scene.benchDeform, median of 15) beside the native
-// `warpkit bench --threads 1` deform_ms of the same rig and mesh. Prints one JSON line.
+// `warpkit bench --threads 1` deform_ms of the same rig and mesh. move_period_ms: the wall time
+// of the 60 moveControlPoint calls over 60 (each awaited, so it holds everything serial in a
+// move: the messages, the panels' refresh after each move, and any wait on the GPU process).
+// Prints one JSON line.
 import { chromium } from '@playwright/test';
 import { execFileSync, spawn } from 'node:child_process';
 import fs from 'node:fs';
@@ -71,11 +75,13 @@ try {
     await w.loadMesh('sphere_100k.obj', new TextEncoder().encode(mesh));
     await w.setRig(rigText);
     const p0 = JSON.parse(rigText).deformers[0].wires[1].deformed.points[1];
+    const start = performance.now();
     for (let k = 0; k < frames; ++k) {
       const s = 0.1 * Math.sin(k / 5);
       await w.moveControlPoint(0, 1, 1, [p0[0] + s, p0[1] + s, p0[2]]);
     }
-    return { frames: w.frameTimes().slice(-frames), wasm_deform_ms: await w.benchDeform(15),
+    const period = (performance.now() - start) / frames;
+    return { frames: w.frameTimes().slice(-frames), period, wasm_deform_ms: await w.benchDeform(15),
              vertices: (await w.positions()).length / 3 };
   }, { mesh: fs.readFileSync(meshFile, 'utf8'), rigText: fs.readFileSync(rigFile, 'utf8'), frames: kFrames });
   await browser.close();
@@ -85,6 +91,7 @@ try {
   console.log(JSON.stringify({
     vertices: result.vertices, wires: 4, frames: result.frames.length,
     frame_median_ms: median(total), frame_deform_median_ms: median(deform), frame_upload_median_ms: median(upload),
+    move_period_ms: result.period,
     wasm_deform_ms: result.wasm_deform_ms, native_deform_ms: native.deform_ms,
     wasm_over_native: result.wasm_deform_ms / native.deform_ms,
   }));

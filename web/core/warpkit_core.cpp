@@ -218,6 +218,13 @@ class Scene {
   }
 
   emscripten::val positions() const { return view(deformed_); }
+  /// The deformed positions rounded to float32 (what the GPU buffer holds), in a buffer kept
+  /// from call to call: a drag frame allocates nothing.
+  emscripten::val positions32() {
+    positions32_.resize(deformed_.size());
+    std::copy(deformed_.begin(), deformed_.end(), positions32_.begin());
+    return view(positions32_);
+  }
   emscripten::val rest() const { return view(mesh_.positions); }
   emscripten::val triangles() const { return view(triangles_); }
   emscripten::val bytes() const {
@@ -245,6 +252,7 @@ class Scene {
   RigBinding binding_ = bind(Rig(), points_view(static_cast<const double*>(nullptr), 0));
   std::vector<double> deformed_;
   std::vector<double> scratch_;  ///< redeform's output until it succeeds
+  std::vector<float> positions32_;  ///< positions32()'s buffer
   std::vector<std::uint32_t> triangles_;
   std::vector<float> influence_;
   std::string bytes_;
@@ -268,6 +276,7 @@ EMSCRIPTEN_BINDINGS(warpkit_core) {
       .function("benchDeform", &Scene::bench_deform)
       .function("influence", &Scene::influence)
       .function("positions", &Scene::positions)
+      .function("positions32", &Scene::positions32)
       .function("rest", &Scene::rest)
       .function("triangles", &Scene::triangles)
       .function("bytes", &Scene::bytes)

@@ -20,10 +20,14 @@ worker.onmessage = (e) => {
   else p.resolve(result);
 };
 function call(op, ...args) {
+  return callTransferring(op, [], ...args);
+}
+// As call, handing the ArrayBuffers in `transfer` (among the args) over to the worker.
+function callTransferring(op, transfer, ...args) {
   return new Promise((resolve, reject) => {
     const id = nextId++;
     pending.set(id, { resolve, reject });
-    worker.postMessage({ id, op, args });
+    worker.postMessage({ id, op, args }, transfer);
   });
 }
 
@@ -58,6 +62,9 @@ const meshMaterial = new THREE.MeshStandardMaterial({ color: 0xd8d0c4, flatShadi
 const heatMaterial = new THREE.MeshStandardMaterial({ vertexColors: true, flatShading: true, roughness: 0.8, side: THREE.DoubleSide });
 const geometry = new THREE.BufferGeometry();
 const mesh3 = new THREE.Mesh(geometry, meshMaterial);
+// The one mesh is always drawn: no culling, so a drag frame need not recompute its bounds (they
+// are recomputed when the drag ends, for picking).
+mesh3.frustumCulled = false;
 scene3.add(mesh3);
 const overlay = new THREE.Group();
 scene3.add(overlay);
@@ -179,11 +186,13 @@ function takeState(r, panels = true) {
     state.rigText = r.rig;
     state.rig = JSON.parse(r.rig);
   }
-  if (r.positions) state.positions = r.positions;
   if (r.controls) state.controls = r.controls;
   if (r.influence) state.influence = r.influence;
   if (selected.stage >= state.rig.deformers.length) selected.stage = state.rig.deformers.length - 1;
-  uploadPositions();
+  if (r.positions) {
+    state.positions = r.positions;
+    uploadPositions();
+  }
   applyHeat();
   drawOverlay();
   if (panels && !drag) {
@@ -195,10 +204,19 @@ function takeState(r, panels = true) {
 }
 
 // ---------------------------------------------------------------- overlay: R grey, W orange
+// The overlay's materials, one per kind, colour and size, kept for the page's life: a material
+// made and disposed per frame would make three.js compile its shader program again each frame.
+const overlayMaterials = new Map();
+function overlayMaterial(Kind, color, size) {
+  const key = `${Kind.name} ${color} ${size ?? ''}`;
+  if (!overlayMaterials.has(key))
+    overlayMaterials.set(key, new Kind({ color, depthTest: false, transparent: true, ...(size === undefined ? {} : { size }) }));
+  return overlayMaterials.get(key);
+}
 function lineOf(xyz, color, closed = false) {
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(xyz), 3));
-  const m = new THREE.LineBasicMaterial({ color, depthTest: false, transparent: true });
+  const m = overlayMaterial(THREE.LineBasicMaterial, color);
   const line = closed ? new THREE.LineLoop(g, m) : new THREE.Line(g, m);
   line.renderOrder = 2;
   return line;
@@ -206,7 +224,7 @@ function lineOf(xyz, color, closed = false) {
 function pointsOf(xyz, color, size) {
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(xyz), 3));
-  const p = new THREE.Points(g, new THREE.PointsMaterial({ color, size, depthTest: false, transparent: true }));
+  const p = new THREE.Points(g, overlayMaterial(THREE.PointsMaterial, color, size));
   p.renderOrder = 3;
   return p;
 }
@@ -218,15 +236,16 @@ function netOf(xyz, nu, nv, color) {
   for (let i = 0; i < nu; ++i) for (let j = 0; j + 1 < nv; ++j) seg.push(...at(i, j), ...at(i, j + 1));
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(seg), 3));
-  const l = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color, depthTest: false, transparent: true }));
+  const l = new THREE.LineSegments(g, overlayMaterial(THREE.LineBasicMaterial, color));
   l.renderOrder = 2;
   return l;
 }
 const kAxes = { x: new THREE.Vector3(1, 0, 0), y: new THREE.Vector3(0, 1, 0), z: new THREE.Vector3(0, 0, 1) };
 
 function drawOverlay() {
+  for (const o of overlay.children) o.geometry.dispose();  // each line and point set owns its geometry
   overlay.clear();
-  handleGroup.clear();
+  handleGroup.clear();  // the handles share handleGeometry and their two materials
   const d = state.diagonal;
   state.rig.deformers.forEach((stage, s) => {
     if (stage.enabled === false) return;
@@ -338,7 +357,7 @@ async function pump() {
   d.inFlight = true;
   const { stage, path } = d.handle;
   try {
-    frame(await call('setParameter', stage, path, vecText(xyz)));
+    frame(await dragFrame(stage, path, vecText(xyz)));
   } catch (e) {
     showMessage(e.message, true);
   }
@@ -346,20 +365,43 @@ async function pump() {
   if (d.pending !== null) return pump();
   if (d.done) d.done();
 }
-// Shows one drag frame's result: the upload (positions into the GPU buffer, overlay, one frame
-// drawn) is timed here, the deform (set_parameter + deform through the binding) in the worker.
-// A move outside a drag (moveControlPoint) then refreshes the panels, after the timing: a drag
-// frame does not rebuild them (endDrag does, once).
+// One drag frame in the worker: set_parameter + deform + the float32 positions, written into the
+// buffer of the frame before (handed back, so no frame allocates megabytes; worker.js dragFrame).
+let recycled = null;
+function dragFrame(stage, path, value) {
+  const buffer = recycled;
+  recycled = null;
+  return callTransferring('dragFrame', buffer ? [buffer] : [], stage, path, value, buffer);
+}
+// Shows one drag frame's result: the upload (float32 positions copied into the GPU buffer,
+// overlay, one frame drawn) is timed here, the deform (set_parameter + deform through the
+// binding + the float32 positions) in the worker. The page's Float64 positions and the mesh's
+// bounds are not kept up to date frame by frame: positions() asks the worker, and the bounds are
+// recomputed after the timing when the move is over. A move outside a drag (moveControlPoint)
+// then refreshes the panels, after the timing too: a drag frame does not rebuild them (endDrag
+// does, once).
 function frame(r) {
   const t0 = performance.now();
-  takeState(r, false);
+  state.rigText = r.rig;
+  state.rig = JSON.parse(r.rig);
+  state.controls = r.controls;
+  const attr = geometry.getAttribute('position');
+  attr.array.set(r.positions32);
+  attr.needsUpdate = true;
+  recycled = r.positions32.buffer;
+  drawOverlay();
   render();
   frames.push({ deform_ms: r.deform_ms, upload_ms: performance.now() - t0 });
   if (frames.length > kFramesKept) frames.shift();
-  if (!drag) {
-    buildStack();
-    buildProps();
-  }
+  if (!drag) afterMove();
+}
+// What a move leaves to do once it is over: bounds for picking, the panels.
+function afterMove() {
+  geometry.computeBoundingSphere();
+  geometry.computeBoundingBox();
+  buildStack();
+  buildProps();
+  showStatus();
 }
 function endDrag() {
   const d = drag;
@@ -371,8 +413,7 @@ function endDrag() {
         undoStack.push(d.before);
         redoStack.length = 0;
       }
-      buildStack();
-      buildProps();
+      afterMove();
       resolve();
     };
     if (d.inFlight || d.pending !== null) {
@@ -676,13 +717,13 @@ window.warpkit = {
   loadMesh,
   setRig: (jsonText) => setRigText(jsonText),
   getRig: async () => (await call('getRig')).rig,
-  positions: async () => (await call('getRig'), state.positions.slice()),
+  positions: async () => (await call('positions')).positions,
   moveControlPoint: async (stage, wire, index, xyz) => {
     const st = state.rig.deformers[stage];
     if (!st) throw new Error(`no stage ${stage}`);
     const before = state.rigText;
     try {
-      frame(await call('setParameter', stage, controlPointPath(st, wire, index), vecText(xyz)));
+      frame(await dragFrame(stage, controlPointPath(st, wire, index), vecText(xyz)));
     } catch (e) {
       showMessage(e.message, true);
       throw e;

@@ -39,15 +39,28 @@ const ops = {
     check(scene.setRig(text));
     return rigState(true);
   },
-  // One drag frame: set_parameter + deform through the binding, timed here (deform_ms).
   setParameter(stage, path, value) {
+    check(scene.setParameter(stage, path, value));
+    return rigState(false);
+  },
+  // One drag frame: set_parameter + deform through the binding + the float32 positions for the
+  // GPU buffer, timed here (deform_ms). The positions go into `recycled`, the buffer of the frame
+  // before that the page sent back, so that a frame allocates no megabytes: a fresh buffer's
+  // pages fault in on first touch, and on these VMs that cost more than the deform (docs/editor.md,
+  // "Frame time"). The Float64 positions stay here until positions() asks for them.
+  dragFrame(stage, path, value, recycled) {
     const t0 = performance.now();
     check(scene.setParameter(stage, path, value));
-    const positions = copy(scene.positions());
+    const view = scene.positions32();
+    const out = recycled && recycled.byteLength === view.byteLength ? new Float32Array(recycled) : new Float32Array(view.length);
+    out.set(view);
     const deform_ms = performance.now() - t0;
     const controls = [];
     for (let s = 0; s < scene.stageCount(); ++s) controls.push(scene.controls(s, 64));
-    return { rig: scene.rigText(), positions, controls, deform_ms };
+    return { rig: scene.rigText(), positions32: out, controls, deform_ms };
+  },
+  positions() {
+    return { positions: copy(scene.positions()) };
   },
   exportMesh() {
     check(scene.exportMesh());
@@ -67,7 +80,7 @@ self.onmessage = async (event) => {
     await ready;
     const result = ops[op](...args);
     const transfer = [];
-    for (const v of [result.positions, result.influence, result.bytes, result.mesh?.rest, result.mesh?.triangles])
+    for (const v of [result.positions, result.positions32, result.influence, result.bytes, result.mesh?.rest, result.mesh?.triangles])
       if (v) transfer.push(v.buffer);
     self.postMessage({ id, ...result }, transfer);
   } catch (e) {
