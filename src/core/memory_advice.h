@@ -1,7 +1,8 @@
 #pragma once
 // The core's one operating-system hint, in one place: big arrays written once (a binding's
-// influences, the polygoniser's per-sample grids) asked to be backed by transparent huge pages
-// before their first write. On Linux (THP in "madvise" mode) that turns some 20,000 4-KiB page
+// influences, the polygoniser's per-sample grids, a mesh file's bytes and the arrays parsed from
+// it, the rest points a rig is bound to) asked to be backed by transparent huge pages before
+// their first write. On Linux (THP in "madvise" mode) that turns some 20,000 4-KiB page
 // faults of a million-point bind or a 256³ grid into a few dozen; anywhere else — the WebAssembly
 // build, other systems — the call compiles to nothing and the results are the same, so the
 // core stays portable C++17. Advice only: it never changes what is computed.
@@ -28,6 +29,14 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) {
   (void)data;
   (void)bytes;
 #endif
+}
+
+/// v.reserve(n), then the advice over the storage it reserved, before anything is written to it
+/// (a std::vector or std::string; capacity is not touched memory).
+template <class Container>
+void reserve_huge(Container& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(*v.data()));
 }
 
 }  // namespace warpkit::memory

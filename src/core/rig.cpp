@@ -4,6 +4,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "core/memory_advice.h"
 #include "core/number_text.h"
 #include "warpkit/core/errors.h"
 
@@ -316,6 +317,8 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
                     " must be in [0, 1], got " + number_text(w[i]));
   }
   RigBinding b;
+  b.rest.resize(rest.rows(), 3);
+  memory::advise_huge_pages(b.rest.data(), sizeof(double) * 3 * n);
   b.rest = rest;
   b.weights = std::move(weights);
   bool binds = false;  // a rig of global warps binds nothing: no pass, no output buffer
@@ -327,6 +330,7 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
     return b;
   }
   PointMatrix out(rest.rows(), 3);
+  memory::advise_huge_pages(out.data(), sizeof(double) * 3 * n);
   run_stages(rig, b, PointsView(out.data(), out.rows(), 3), nullptr, run, {}, true);
   return b;
 }
@@ -342,6 +346,7 @@ std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding
                                              const RunOptions& run) {
   std::vector<StageReport> reports;
   PointMatrix out(binding.rest.rows(), 3);
+  memory::advise_huge_pages(out.data(), sizeof(double) * out.size());
   run_stages(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run,
              [&](std::size_t s, ConstPointsView input) {
                const DomainReport r = rig.stage(s).warp->check_domain(input);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/memory_advice.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit {
@@ -125,7 +126,7 @@ std::string read_file(const std::string& path) {
   // overwritten by read(): twice the memory traffic of a big mesh). Reading goes on until end
   // of file, in case it is longer than stat said (a pipe, or a file still growing).
   std::string bytes;
-  if (info.st_size > 0) bytes.reserve(static_cast<std::size_t>(info.st_size));
+  if (info.st_size > 0) memory::reserve_huge(bytes, static_cast<std::size_t>(info.st_size));
   constexpr std::size_t kBuffer = 256 << 10;
   const std::unique_ptr<char[]> buffer(new char[kBuffer]);
   for (;;) {

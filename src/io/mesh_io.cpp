@@ -1,5 +1,6 @@
 // Mesh file dispatch: format by extension, reading, and writing: the lossless rewrite of the
 // source format, or a fresh file (with loss checks) for conversions. See docs/mesh-formats.md.
+#include "core/memory_advice.h"
 #include "warpkit/io/mesh_io.h"
 
 #include <Eigen/Geometry>
@@ -213,7 +214,8 @@ void mesh_io_detail::attach_source(Mesh& mesh, std::shared_ptr<MeshSource> sourc
   mesh.encoding = !source->binary      ? "ascii"
                   : source->big_endian ? "binary_big_endian"
                                        : "binary_little_endian";
-  if (!source->binary) {
+  if (!source->binary) {  // the values as parsed, to tell which ones a warp changed
+    memory::reserve_huge(source->positions, mesh.positions.size());
     source->positions = mesh.positions;
     source->normals = mesh.normals;
   }

@@ -10,6 +10,7 @@
 #include <omp.h>
 #endif
 
+#include "core/memory_advice.h"
 #include "io/mesh_source.h"
 #include "warpkit/io/mesh_io.h"
 
@@ -450,11 +451,11 @@ struct ObjChunk {
   }
   /// Room for `vertices` and `faces` (taken as quads at most: capacity is not touched memory).
   void reserve(std::size_t vertices, std::size_t faces) {
-    positions.reserve(3 * vertices);
-    vertex_record.reserve(vertices);
-    face_record.reserve(faces);
-    face_ends.reserve(faces);
-    corner_positions.reserve(4 * faces);
+    memory::reserve_huge(positions, 3 * vertices);
+    memory::reserve_huge(vertex_record, vertices);
+    memory::reserve_huge(face_record, faces);
+    memory::reserve_huge(face_ends, faces);
+    memory::reserve_huge(corner_positions, 4 * faces);
   }
   void parse(const std::string& bytes, bool first_chunk);
 
@@ -688,7 +689,7 @@ void parse_obj_chunked(Mesh& mesh, MeshSource& source, std::size_t chunks) {
     if (eol_at) source.eol = (eol_at > base && eol_at[-1] == '\r') ? "\r\n" : "\n";
   }
   ObjParser names(mesh, source);  // o, g, usemtl, … and extra data, replayed in file order
-  mesh.face_offsets.reserve(faces + 1);
+  memory::reserve_huge(mesh.face_offsets, faces + 1);
   mesh.face_offsets.push_back(0);
   std::size_t before[3] = {0, 0, 0}, corner_base = 0, face_base = 0;
   for (ObjChunk& part : parts) {

@@ -5,6 +5,7 @@
 #include <exception>
 #include <limits>
 
+#include "core/memory_advice.h"
 #include "io/ply_codec.h"
 #include "warpkit/io/mesh_io.h"
 
@@ -226,9 +227,9 @@ class PlyParser {
     if (vertex_colours_) mesh_.colored_vertices = el.count;
   }
   void begin_faces(const PlyElement& el) {
-    mesh_.face_offsets.reserve(el.count + 1);
+    memory::reserve_huge(mesh_.face_offsets, el.count + 1);
     // Most faces are triangles; the file size bounds the count, so this never over-allocates much.
-    mesh_.corner_positions.reserve(3 * el.count);
+    memory::reserve_huge(mesh_.corner_positions, 3 * el.count);
     mesh_.face_offsets.push_back(0);
     if (face_colours_) mesh_.colored_faces = el.count;
   }
@@ -410,7 +411,7 @@ class PlyParser {
                       const std::size_t* offset, const int* slots, int used) {
     const auto* base = reinterpret_cast<const unsigned char*>(source_.bytes.data());
     const bool big = source_.big_endian;
-    mesh_.positions.reserve(3 * el.count);
+    memory::reserve_huge(mesh_.positions, 3 * el.count);
     if (source_.slot_property[kNx] >= 0) mesh_.normals.reserve(3 * el.count);
     if (source_.slot_property[kU] >= 0) mesh_.uvs.reserve(2 * el.count);
     constexpr std::size_t kBlock = 1024;  // records per block: its 64 KiB of doubles stay in L2
@@ -465,6 +466,11 @@ class PlyParser {
     constexpr std::size_t kBuffer = 4096;  // indices per append (a face has at most 255)
     std::vector<std::uint32_t> corners(kBuffer), offsets(kBuffer / 3);
     std::size_t corner_used = 0, offset_used = 0;
+    // Each record is a count byte and 4 bytes a corner, so the bytes left bound the corners
+    // (tightly when the faces end the file): the corner array never grows by copying.
+    const std::size_t left = size > at + el.count ? size - at - el.count : 0;
+    memory::reserve_huge(mesh_.corner_positions,
+                         std::max(mesh_.corner_positions.capacity(), left / 4));
     const auto flush = [&] {
       mesh_.corner_positions.insert(mesh_.corner_positions.end(), corners.data(),
                                     corners.data() + corner_used);
