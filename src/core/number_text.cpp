@@ -1,83 +1,81 @@
 #include "core/number_text.h"
 
 #include <fast_float/fast_float.h>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <iterator>
+#include <limits>
 
 namespace warpkit {
 
 namespace {
 
-/// Lays out the shortest digits that {fmt} found (its `{}` text: "-1.25e-07", "100", "0.001")
-/// as std::to_chars does: fixed, unless scientific is strictly shorter. A whole number in fixed
-/// notation is written exactly (2^70 as "1180591620717411303424", not padded shortest digits).
-void append_shortest(std::string& out, std::string_view fmt_text, double value) {
-  std::size_t i = 0;
-  const bool negative = fmt_text[0] == '-';
-  if (negative) ++i;
-  // The significant digits and the decimal exponent of the first one: value = 0.d1d2… × 10^(point).
-  std::string digits;
-  int point = 0;
-  bool before_dot = true;
-  for (; i < fmt_text.size() && fmt_text[i] != 'e'; ++i) {
-    const char c = fmt_text[i];
-    if (c == '.') {
-      before_dot = false;
-      continue;
-    }
-    if (digits.empty() && c == '0') {  // leading zeros: "0.001" has point -2
-      if (!before_dot) --point;
-      continue;
-    }
-    digits += c;
-    if (before_dot) ++point;
+/// The shortest round-trip digits of a finite, nonzero `value` ({fmt}'s Dragonbox, the core of
+/// its `{}`), laid out as std::to_chars does: fixed, unless scientific is strictly shorter. A
+/// whole number in fixed notation is written exactly (2^70 as "1180591620717411303424", not
+/// padded shortest digits). The text is built in a local buffer and appended once.
+template <class Real>
+void append_shortest(std::string& out, Real value) {
+  const auto decimal = fmt::detail::dragonbox::to_decimal(value);  // value = ±significand × 10^e
+  std::uint64_t significand = decimal.significand;
+  int power = decimal.exponent;
+  while (significand % 10 == 0) {  // "100" is "1" × 10^2
+    significand /= 10;
+    ++power;
   }
-  if (i < fmt_text.size()) {  // "e-07", "e+16"
-    const bool negative_exponent = fmt_text[i + 1] == '-';
-    int exponent = 0;
-    for (i += 2; i < fmt_text.size(); ++i) exponent = 10 * exponent + (fmt_text[i] - '0');
-    point += negative_exponent ? -exponent : exponent;
-  }
-  while (digits.size() > 1 && digits.back() == '0') digits.pop_back();  // "100" is "1" × 10^3
-  if (digits.empty()) {                                                 // zero
-    out += negative ? "-0" : "0";
-    return;
-  }
-  const int n = static_cast<int>(digits.size());
+  char digits[24];
+  int n = 0;
+  for (std::uint64_t q = significand; q != 0; q /= 10) digits[n++] = static_cast<char>('0' + q % 10);
+  std::reverse(digits, digits + n);
+  const int point = n + power;  // value = ±0.d1d2…dn × 10^point
   // Fixed: "123.45", "0.00012", "1200"; scientific: "1.2345e+02".
   const int exponent = point - 1;
   const int exponent_digits = std::abs(exponent) >= 100 ? 3 : 2;
   const int scientific_length = n + (n > 1 ? 1 : 0) + 2 + exponent_digits;
   const int fixed_length = point <= 0 ? 2 - point + n : (n <= point ? point : n + 1);
+  char text[64];
+  char* t = text;
+  if (value < 0) *t++ = '-';
   if (fixed_length <= scientific_length && n <= point) {
-    fmt::format_to(std::back_inserter(out), "{:.0f}", value);  // exact, with its sign
-    return;
-  }
-  if (negative) out += '-';
-  if (fixed_length <= scientific_length) {
-    if (point <= 0) {
-      out += "0.";
-      out.append(static_cast<std::size_t>(-point), '0');
-      out += digits;
-    } else {
-      out.append(digits, 0, static_cast<std::size_t>(point));
-      out += '.';
-      out.append(digits, static_cast<std::size_t>(point), std::string::npos);
+    // A whole number. Below 2^digits every integer is a double (float), and no other integer
+    // lies within half an ulp of it, so its shortest digits padded with zeros are exact; above,
+    // the exact value's digits come from {fmt}'s fixed notation.
+    if (std::fabs(value) >= std::ldexp(Real(1), std::numeric_limits<Real>::digits)) {
+      fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:.0f}"), static_cast<double>(value));
+      return;
     }
-    return;
+    t = std::copy(digits, digits + n, t);
+    t = std::fill_n(t, point - n, '0');
+  } else if (fixed_length <= scientific_length) {
+    if (point <= 0) {
+      *t++ = '0';
+      *t++ = '.';
+      t = std::fill_n(t, -point, '0');
+      t = std::copy(digits, digits + n, t);
+    } else {
+      t = std::copy(digits, digits + point, t);
+      *t++ = '.';
+      t = std::copy(digits + point, digits + n, t);
+    }
+  } else {
+    *t++ = digits[0];
+    if (n > 1) {
+      *t++ = '.';
+      t = std::copy(digits + 1, digits + n, t);
+    }
+    *t++ = 'e';
+    *t++ = exponent < 0 ? '-' : '+';
+    const int e = std::abs(exponent);
+    if (e >= 100) *t++ = static_cast<char>('0' + e / 100);
+    *t++ = static_cast<char>('0' + e / 10 % 10);
+    *t++ = static_cast<char>('0' + e % 10);
   }
-  out += digits[0];
-  if (n > 1) {
-    out += '.';
-    out.append(digits, 1, std::string::npos);
-  }
-  out += exponent < 0 ? "e-" : "e+";
-  const int e = std::abs(exponent);
-  if (e < 10) out += '0';
-  out += std::to_string(e);
+  out.append(text, static_cast<std::size_t>(t - text));
 }
 
 template <class Real>
@@ -86,12 +84,10 @@ void append_real(std::string& out, Real v) {
     out += std::signbit(v) ? "-nan" : "nan";
   } else if (std::isinf(v)) {
     out += v < 0 ? "-inf" : "inf";
+  } else if (v == 0) {
+    out += std::signbit(v) ? "-0" : "0";
   } else {
-    // {fmt}'s `{}` gives the shortest round-trip digits (Dragonbox); only the layout is ours.
-    char buffer[64];
-    const auto end = fmt::format_to_n(buffer, sizeof buffer, "{}", v).out;
-    append_shortest(out, std::string_view(buffer, static_cast<std::size_t>(end - buffer)),
-                    static_cast<double>(v));
+    append_shortest(out, v);
   }
 }
 

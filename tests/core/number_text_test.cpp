@@ -104,6 +104,22 @@ TEST(NumberTextTest, same_text_as_std_to_chars) {
     const auto rf = std::to_chars(buffer, buffer + sizeof buffer, f);
     ASSERT_EQ(text_of(f), std::string(buffer, rf.ptr)) << "i = " << i;
   }
+  // Whole numbers on both sides of 2^53 (2^24 for float), where the formatter switches from its
+  // shortest digits padded with zeros to the exact fixed digits.
+  for (int k = -3000; k <= 3000; ++k) {
+    for (const double base : {0x1p53, 0x1p54, 0x1p60, 1e15, 1e16, 1e17}) {
+      const double v = base + k * (base >= 0x1p53 ? base * 0x1p-52 : 1.0);
+      const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+      ASSERT_EQ(number_text(v), std::string(buffer, r.ptr)) << "v = " << r.ptr;
+      const auto rn = std::to_chars(buffer, buffer + sizeof buffer, -v);
+      ASSERT_EQ(number_text(-v), std::string(buffer, rn.ptr));
+    }
+    for (const float base : {0x1p24f, 0x1p25f, 1e7f, 1e8f}) {
+      const float f = base + static_cast<float>(k) * (base >= 0x1p24f ? base * 0x1p-23f : 1.0f);
+      const auto rf = std::to_chars(buffer, buffer + sizeof buffer, f);
+      ASSERT_EQ(text_of(f), std::string(buffer, rf.ptr)) << "f = " << f;
+    }
+  }
 }
 #endif
 
