@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/padded.h"
 #include "core/memory_advice.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/geometry.h"
@@ -535,11 +536,11 @@ void March::emit_triangles() {
   std::array<long long, 8> corner_offset;
   for (int c = 0; c < 8; ++c) corner_offset[c] = grid.index(c & 1, (c >> 1) & 1, (c >> 2) & 1);
   const auto& tets = cube_tets();
-  std::vector<std::vector<std::array<std::uint32_t, 3>>> layers(static_cast<std::size_t>(nz));
+  std::vector<Padded<std::vector<std::array<std::uint32_t, 3>>>> layers(static_cast<std::size_t>(nz));
   const auto& positions = mesh.positions;
 #pragma omp parallel for schedule(dynamic)
   for (long long k = 0; k < nz; ++k) {
-    auto& out = layers[static_cast<std::size_t>(k)];
+    auto& out = layers[static_cast<std::size_t>(k)].value;
     for (long long j = 0; j < ny; ++j)
       for (long long i = 0; i < nx; ++i) {
         if (sparse && !plan.active[plan.block(i / plan.leaf, j / plan.leaf, k / plan.leaf)]) {
@@ -610,11 +611,11 @@ void March::emit_triangles() {
       }
   }
   std::vector<std::size_t> first(layers.size() + 1, 0);
-  for (std::size_t k = 0; k < layers.size(); ++k) first[k + 1] = first[k] + layers[k].size();
+  for (std::size_t k = 0; k < layers.size(); ++k) first[k + 1] = first[k] + layers[k].value.size();
   mesh.triangles.resize(first.back());
 #pragma omp parallel for schedule(static)
   for (long long k = 0; k < nz; ++k)
-    std::copy(layers[static_cast<std::size_t>(k)].begin(), layers[static_cast<std::size_t>(k)].end(),
+    std::copy(layers[static_cast<std::size_t>(k)].value.begin(), layers[static_cast<std::size_t>(k)].value.end(),
               mesh.triangles.begin() + static_cast<std::ptrdiff_t>(first[static_cast<std::size_t>(k)]));
 }
 

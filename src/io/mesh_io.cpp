@@ -60,13 +60,17 @@ void append_xyz(std::string& out, const double* v) {
   append_number(out, v[2]);
 }
 
-void append_face_lists(std::string& out, const Mesh& m) {
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += std::to_string(m.face_offsets[f + 1] - m.face_offsets[f]);
-    for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c)
-      out += ' ' + std::to_string(m.corner_positions[c]);
-    out += '\n';
+void append_face_list(std::string& out, const Mesh& m, std::size_t f) {
+  append_unsigned(out, m.face_offsets[f + 1] - m.face_offsets[f]);
+  for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {
+    out += ' ';
+    append_unsigned(out, m.corner_positions[c]);
   }
+  out += '\n';
+}
+
+void append_face_lists(std::string& out, const Mesh& m) {
+  for (std::size_t f = 0; f < m.face_count(); ++f) append_face_list(out, m, f);
 }
 
 namespace {
@@ -335,9 +339,15 @@ void serialize(const Mesh& mesh, MeshFormat format, bool glb, const ByteSink& si
   }
   switch (format) {
     case MeshFormat::obj:
-      return sink(write_obj_fresh(mesh));
-    case MeshFormat::ply:
-      return sink(write_ply_fresh(mesh));
+    case MeshFormat::ply: {
+      Output out(sink);
+      if (format == MeshFormat::obj)
+        write_obj_fresh(mesh, out);
+      else
+        write_ply_fresh(mesh, out);
+      out.flush();
+      return;
+    }
     case MeshFormat::stl:
       return sink(write_stl_fresh(mesh));
     case MeshFormat::off:

@@ -14,7 +14,12 @@
 #include <string_view>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "core/number_text.h"
+#include "core/padded.h"
 #include "core/printable_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/atomic_file.h"  // ByteSink
@@ -269,6 +274,49 @@ class Output {
   std::string buffer_;
 };
 
+/// The decimal digits of `v` (no allocation, unlike std::to_string).
+inline void append_unsigned(std::string& out, std::uint64_t v) {
+  char digits[20];
+  const auto r = std::to_chars(digits, digits + sizeof digits, v);
+  out.append(digits, static_cast<std::size_t>(r.ptr - digits));
+}
+
+/// Records 0 … count − 1 written to `out` in order, record i being what `format(i, text)` appends
+/// to a text, on all threads: rounds of 32768 records per thread, each thread's run formatted
+/// into a buffer reused from round to round, the buffers handed on in record order. The bytes
+/// are those of the one-thread loop. `format` must not throw.
+template <class Format>
+void write_records(std::size_t count, const Format& format, Output& out) {
+  int threads = 1;
+#ifdef _OPENMP
+  threads = std::max(1, omp_get_max_threads());
+#endif
+  if (threads == 1 || count < 4096) {
+    for (std::size_t i = 0; i < count; ++i) {
+      format(i, out.text());
+      out.flush_if_full();
+    }
+    return;
+  }
+  constexpr std::size_t kPiece = 32768;
+  const auto n = static_cast<std::size_t>(threads);
+  std::vector<Padded<std::string>> pieces(n);
+  for (std::size_t first = 0; first < count; first += kPiece * n) {
+    const std::size_t last = std::min(count, first + kPiece * n);
+    const std::size_t per = (last - first + n - 1) / n;
+#pragma omp parallel for schedule(static, 1)
+    for (int t = 0; t < threads; ++t) {
+      std::string& piece = pieces[static_cast<std::size_t>(t)].value;
+      piece.clear();
+      const std::size_t b = first + static_cast<std::size_t>(t) * per;
+      const std::size_t e = std::min(last, b + per);
+      for (std::size_t i = b; i < e; ++i) format(i, piece);
+    }
+    for (const Padded<std::string>& piece : pieces) out.append(piece.value.data(), piece.value.size());
+    out.flush_if_full();
+  }
+}
+
 /// Replaces whitespace-separated tokens of one record: `replacements[k]` (if non-empty) for
 /// token `indices[k]` (increasing) of the record starting at `record`. Appends the bytes from
 /// `cursor` up to the last replaced token's end to `out`, and returns the new cursor.
@@ -324,8 +372,8 @@ std::string write_gltf_lossless(const Mesh& mesh, bool binary);  ///< binary: .g
 
 /// Fresh writers (a mesh built in code, or converted from another format; the loss checks are
 /// done): the whole file from the arrays, shortest round-trip numbers.
-std::string write_obj_fresh(const Mesh& mesh);
-std::string write_ply_fresh(const Mesh& mesh);  ///< ascii, double properties
+void write_obj_fresh(const Mesh& mesh, Output& out);  ///< streamed (write_records)
+void write_ply_fresh(const Mesh& mesh, Output& out);  ///< ascii, double properties; streamed
 std::string write_stl_fresh(const Mesh& mesh);  ///< ascii, fan-triangulated faces
 std::string write_off_fresh(const Mesh& mesh);
 /// A fresh glTF (`binary`: .glb): one node, one triangle primitive, vertices split where corners
@@ -339,7 +387,8 @@ bool per_vertex_values(const Mesh& mesh, const std::vector<double>& values,
                        int width, std::vector<double>& out);
 /// Appends `x y z` (shortest round-trip numbers).
 void append_xyz(std::string& out, const double* v);
-/// PLY and OFF faces: `n i0 … in-1` per line, 0-based.
+/// PLY and OFF faces: `n i0 … in-1` per line, 0-based (append_face_list: face f's line).
+void append_face_list(std::string& out, const Mesh& m, std::size_t f);
 void append_face_lists(std::string& out, const Mesh& m);
 
 /// Whether write_ply_lossless can write the refined `mesh` (refine.h) in place: every vertex

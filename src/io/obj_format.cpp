@@ -785,7 +785,7 @@ void write_vertex_edits(const Mesh& mesh, const std::vector<Edit>& edits, Output
 #endif
   constexpr std::size_t kPiece = 32768;  // records per thread and round (~2 MB of text)
   const auto count = static_cast<std::size_t>(threads);
-  std::vector<std::string> pieces(count);
+  std::vector<Padded<std::string>> pieces(count);
   std::vector<std::size_t> ends(count, 0);
   std::size_t cursor = 0;
   for (std::size_t first = 0; first < edits.size(); first += kPiece * count) {
@@ -793,7 +793,7 @@ void write_vertex_edits(const Mesh& mesh, const std::vector<Edit>& edits, Output
     const std::size_t per = (last - first + count - 1) / count;
 #pragma omp parallel for schedule(static, 1) if (threads > 1 && last - first > 2048)
     for (int t = 0; t < threads; ++t) {
-      std::string& piece = pieces[static_cast<std::size_t>(t)];
+      std::string& piece = pieces[static_cast<std::size_t>(t)].value;
       piece.clear();
       const std::size_t b = first + static_cast<std::size_t>(t) * per;
       const std::size_t e = std::min(last, b + per);
@@ -812,8 +812,8 @@ void write_vertex_edits(const Mesh& mesh, const std::vector<Edit>& edits, Output
       ends[static_cast<std::size_t>(t)] = c;
     }
     for (std::size_t t = 0; t < count; ++t)
-      if (!pieces[t].empty() || first + t * per < last) {
-        out.append(pieces[t].data(), pieces[t].size());
+      if (!pieces[t].value.empty() || first + t * per < last) {
+        out.append(pieces[t].value.data(), pieces[t].value.size());
         cursor = std::max(cursor, ends[t]);
       }
     out.flush_if_full();
@@ -1038,30 +1038,29 @@ void write_obj_lossless(const Mesh& mesh, Output& out) {
   out.append(bytes, cursor, std::string::npos);
 }
 
-std::string write_obj_fresh(const Mesh& m) {
-  std::string out;
+void write_obj_fresh(const Mesh& m, Output& out) {
   for (const std::string& c : m.comments) out += "# " + c + "\n";
   // An empty file is not a mesh (it reads as an error); an empty mesh says so.
-  if (out.empty() && m.vertex_count() == 0) out = "# empty mesh\n";
-  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
-    out += "v ";
-    append_xyz(out, &m.positions[3 * i]);
-    out += '\n';
-  }
-  for (std::size_t i = 0; i < m.uv_count(); ++i) {
-    out += "vt ";
-    append_number(out, m.uvs[2 * i]);
-    out += ' ';
-    append_number(out, m.uvs[2 * i + 1]);
-    out += '\n';
-  }
-  for (std::size_t i = 0; i < m.normal_count(); ++i) {
-    out += "vn ";
-    append_xyz(out, &m.normals[3 * i]);
-    out += '\n';
-  }
-  for (std::size_t f = 0; f < m.face_count(); ++f) {
-    out += 'f';
+  if (m.comments.empty() && m.vertex_count() == 0) out += std::string("# empty mesh\n");
+  write_records(m.vertex_count(), [&m](std::size_t i, std::string& text) {
+    text += "v ";
+    append_xyz(text, &m.positions[3 * i]);
+    text += '\n';
+  }, out);
+  write_records(m.uv_count(), [&m](std::size_t i, std::string& text) {
+    text += "vt ";
+    append_number(text, m.uvs[2 * i]);
+    text += ' ';
+    append_number(text, m.uvs[2 * i + 1]);
+    text += '\n';
+  }, out);
+  write_records(m.normal_count(), [&m](std::size_t i, std::string& text) {
+    text += "vn ";
+    append_xyz(text, &m.normals[3 * i]);
+    text += '\n';
+  }, out);
+  write_records(m.face_count(), [&m](std::size_t f, std::string& text) {
+    text += 'f';
     for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {
       const std::uint32_t v = m.corner_positions[c];
       std::uint32_t vt = kNoIndex, vn = kNoIndex;
@@ -1069,15 +1068,17 @@ std::string write_obj_fresh(const Mesh& m) {
       if (m.uv_binding == AttributeBinding::per_vertex) vt = v;
       if (m.normal_binding == AttributeBinding::per_corner) vn = m.corner_normals[c];
       if (m.normal_binding == AttributeBinding::per_vertex) vn = v;
-      out += ' ';
-      out += std::to_string(v + 1ULL);
-      if (vt != kNoIndex || vn != kNoIndex) out += '/';
-      if (vt != kNoIndex) out += std::to_string(vt + 1ULL);
-      if (vn != kNoIndex) out += '/' + std::to_string(vn + 1ULL);
+      text += ' ';
+      append_unsigned(text, v + 1ULL);
+      if (vt != kNoIndex || vn != kNoIndex) text += '/';
+      if (vt != kNoIndex) append_unsigned(text, vt + 1ULL);
+      if (vn != kNoIndex) {
+        text += '/';
+        append_unsigned(text, vn + 1ULL);
+      }
     }
-    out += '\n';
-  }
-  return out;
+    text += '\n';
+  }, out);
 }
 
 }  // namespace warpkit::mesh_io_detail

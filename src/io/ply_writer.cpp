@@ -297,7 +297,7 @@ void write_ply_lossless(const Mesh& mesh, Output& out) {
   out.append(s.bytes, cursor, std::string::npos);
 }
 
-std::string write_ply_fresh(const Mesh& m) {
+void write_ply_fresh(const Mesh& m, Output& output) {
   std::vector<double> normals, uvs;
   const bool has_normals =
       m.normal_binding != AttributeBinding::none &&
@@ -307,7 +307,8 @@ std::string write_ply_fresh(const Mesh& m) {
   std::uint32_t largest = 0;
   for (std::size_t f = 0; f < m.face_count(); ++f)
     largest = std::max(largest, m.face_offsets[f + 1] - m.face_offsets[f]);
-  std::string out = "ply\nformat ascii 1.0\n";
+  std::string& out = output.text();  // the header, then the records streamed
+  out += "ply\nformat ascii 1.0\n";
   for (const std::string& c : m.comments) out += "comment " + c + "\n";
   out += "element vertex " + std::to_string(m.vertex_count()) + "\n";
   out += "property double x\nproperty double y\nproperty double z\n";
@@ -317,22 +318,23 @@ std::string write_ply_fresh(const Mesh& m) {
   out += largest > 255 ? "property list uint uint vertex_indices\n"
                        : "property list uchar uint vertex_indices\n";
   out += "end_header\n";
-  for (std::size_t i = 0; i < m.vertex_count(); ++i) {
-    append_xyz(out, &m.positions[3 * i]);
+  write_records(m.vertex_count(), [&](std::size_t i, std::string& text) {
+    append_xyz(text, &m.positions[3 * i]);
     if (has_normals) {
-      out += ' ';
-      append_xyz(out, &normals[3 * i]);
+      text += ' ';
+      append_xyz(text, &normals[3 * i]);
     }
     if (has_uvs) {
-      out += ' ';
-      append_number(out, uvs[2 * i]);
-      out += ' ';
-      append_number(out, uvs[2 * i + 1]);
+      text += ' ';
+      append_number(text, uvs[2 * i]);
+      text += ' ';
+      append_number(text, uvs[2 * i + 1]);
     }
-    out += '\n';
-  }
-  append_face_lists(out, m);
-  return out;
+    text += '\n';
+  }, output);
+  write_records(m.face_count(), [&m](std::size_t f, std::string& text) {
+    append_face_list(text, m, f);
+  }, output);
 }
 
 }  // namespace warpkit::mesh_io_detail

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/padded.h"
 #include "core/memory_advice.h"
 #include "warpkit/core/binding.h"
 #include "warpkit/core/errors.h"
@@ -395,7 +396,7 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
   b.offsets[0] = 0;
   const std::size_t chunk = 1024, block = 32;  // a block: ~32k points, a few ms
   const std::size_t chunks = (n + chunk - 1) / chunk;
-  std::vector<std::vector<Influence>> parts(std::min(chunks, block));
+  std::vector<Padded<std::vector<Influence>>> parts(std::min(chunks, block));
   for (std::size_t c0 = 0; c0 < chunks; c0 += block) {
     run.check_cancel();
     if (chunks > block)
@@ -403,7 +404,7 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     const std::size_t c1 = std::min(chunks, c0 + block);
 #pragma omp parallel for schedule(dynamic, 1) if (c1 - c0 > 1)
     for (std::size_t c = c0; c < c1; ++c) {
-      std::vector<Influence>& part = parts[c - c0];
+      std::vector<Influence>& part = parts[c - c0].value;
       part.clear();
       const std::size_t end = std::min(n, (c + 1) * chunk);
       const Eigen::Index first = static_cast<Eigen::Index>(c * chunk);
@@ -417,7 +418,7 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
       }
     }
     std::size_t needed = b.influences.size();
-    for (std::size_t c = c0; c < c1; ++c) needed += parts[c - c0].size();
+    for (std::size_t c = c0; c < c1; ++c) needed += parts[c - c0].value.size();
     if (needed > b.influences.capacity()) {
       const double done = static_cast<double>(std::min(n, c1 * chunk));
       const double projected = 1.125 * static_cast<double>(needed) * static_cast<double>(n) / done;
@@ -426,7 +427,8 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
       memory::advise_huge_pages(b.influences.data(), b.influences.capacity() * sizeof(Influence));
     }
     for (std::size_t c = c0; c < c1; ++c)
-      b.influences.insert(b.influences.end(), parts[c - c0].begin(), parts[c - c0].end());
+      b.influences.insert(b.influences.end(), parts[c - c0].value.begin(),
+                          parts[c - c0].value.end());
   }
   run.check_cancel();
   for (std::size_t i = 0; i < n; ++i) b.offsets[i + 1] += b.offsets[i];

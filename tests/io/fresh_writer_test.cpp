@@ -1,0 +1,84 @@
+// The fresh OBJ and ASCII PLY writers (a mesh built in code: every record written from the
+// arrays) stream their records and format them on all threads (write_records): the bytes must
+// be those of one thread, and the file must read back as the mesh, number for number.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+#include <string>
+
+#include "warpkit/io/mesh_io.h"
+#include "warpkit/mesh/mesh.h"
+
+namespace warpkit {
+namespace {
+
+/// A mesh of `n` vertices with random coordinates of every magnitude, per-corner uvs and
+/// normals, and n − 2 faces of 3 to 5 corners: more records than one round of 2 × 32768.
+Mesh random_mesh(std::size_t n) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> mantissa(-1, 1);
+  std::uniform_int_distribution<int> exponent(-30, 30);
+  const auto number = [&] { return std::ldexp(mantissa(rng), exponent(rng)); };
+  Mesh m;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) m.positions.push_back(i % 7 == 0 ? double(i + a) : number());
+    for (int a = 0; a < 3; ++a) m.normals.push_back(number());
+    for (int a = 0; a < 2; ++a) m.uvs.push_back(number());
+  }
+  m.normal_binding = m.uv_binding = AttributeBinding::per_corner;
+  m.face_offsets.push_back(0);
+  for (std::size_t f = 0; f + 2 < n; ++f) {
+    const std::size_t corners = 3 + f % 3;
+    for (std::size_t k = 0; k < corners; ++k) {
+      const auto v = static_cast<std::uint32_t>((f + k) % n);
+      m.corner_positions.push_back(v);
+      m.corner_normals.push_back(static_cast<std::uint32_t>((v * 7) % n));
+      m.corner_uvs.push_back(static_cast<std::uint32_t>((v * 13) % n));
+    }
+    m.face_offsets.push_back(static_cast<std::uint32_t>(m.corner_positions.size()));
+  }
+  return m;
+}
+
+std::string written_on(int threads, const Mesh& m, MeshFormat format) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  std::string bytes = serialize_mesh(m, format);
+  omp_set_num_threads(before);
+  return bytes;
+}
+
+TEST(FreshWriterTest, obj_on_two_threads_is_the_one_thread_file_and_reads_back_exactly) {
+  const Mesh m = random_mesh(70001);
+  const std::string one = written_on(1, m, MeshFormat::obj);
+  ASSERT_EQ(written_on(2, m, MeshFormat::obj), one);
+  ASSERT_EQ(written_on(3, m, MeshFormat::obj), one);
+  const Mesh back = parse_mesh(one, MeshFormat::obj, "fresh.obj");
+  EXPECT_EQ(back.positions, m.positions);
+  EXPECT_EQ(back.normals, m.normals);
+  EXPECT_EQ(back.uvs, m.uvs);
+  EXPECT_EQ(back.face_offsets, m.face_offsets);
+  EXPECT_EQ(back.corner_positions, m.corner_positions);
+  EXPECT_EQ(back.corner_normals, m.corner_normals);
+  EXPECT_EQ(back.corner_uvs, m.corner_uvs);
+}
+
+TEST(FreshWriterTest, ascii_ply_on_two_threads_is_the_one_thread_file_and_reads_back_exactly) {
+  Mesh m = random_mesh(70001);
+  // PLY holds per-vertex attributes: the same normals and uvs bound per vertex.
+  m.normal_binding = m.uv_binding = AttributeBinding::per_vertex;
+  m.corner_normals.clear();
+  m.corner_uvs.clear();
+  const std::string one = written_on(1, m, MeshFormat::ply);
+  ASSERT_EQ(written_on(2, m, MeshFormat::ply), one);
+  const Mesh back = parse_mesh(one, MeshFormat::ply, "fresh.ply");
+  EXPECT_EQ(back.positions, m.positions);
+  EXPECT_EQ(back.normals, m.normals);
+  EXPECT_EQ(back.uvs, m.uvs);
+  EXPECT_EQ(back.face_offsets, m.face_offsets);
+  EXPECT_EQ(back.corner_positions, m.corner_positions);
+}
+
+}  // namespace
+}  // namespace warpkit
