@@ -3,6 +3,7 @@
 // (OUT a %04d-style pattern, each exactly `warpkit deform` with the rig at that time) or one
 // glTF file with a morph target per frame (OUT ending in .glb or .gltf). Every file is written
 // atomically, so Ctrl-C leaves only complete frames.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -10,6 +11,10 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "commands.h"
 #include "interrupt.h"
@@ -57,8 +62,20 @@ void run_frames(MeshAnimator& animator, std::size_t count, unsigned jobs, const 
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> workers;
   const unsigned n = static_cast<unsigned>(std::min<std::size_t>(jobs, count));
+  // The cores are shared out between the jobs: each job's own loops (deform, writing) get
+  // threads / n of them, so that n jobs never run n full OpenMP teams on the same cores (the
+  // teams' waiting threads spin, and on two cores two jobs of two threads each were slower
+  // than one job).
+  int inner = 1;
+#ifdef _OPENMP
+  inner = std::max(1, omp_get_max_threads() / static_cast<int>(n));
+#endif
   for (unsigned w = 0; w < n; ++w)
-    workers.emplace_back([&, copy = animator]() mutable {
+    workers.emplace_back([&, inner, copy = animator]() mutable {
+#ifdef _OPENMP
+      omp_set_num_threads(inner);
+#endif
+      (void)inner;
       for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < count;) {
         try {
           make(copy, i, frame_run);

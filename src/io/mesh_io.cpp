@@ -382,9 +382,10 @@ void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run
   const bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
                                         path.compare(path.size() - 4, 4, ".GLB") == 0);
   try {
-    if ((format == MeshFormat::obj || format == MeshFormat::ply) && lossless_path(mesh, format)) {
-      // Streamed: the records go to the file as they are written (nothing is renamed onto
-      // `path` unless all of them were). What can be checked first is, before the file is made.
+    if (format == MeshFormat::obj || format == MeshFormat::ply) {
+      // Streamed, lossless or fresh: the records go to the file as they are written (nothing is
+      // renamed onto `path` unless all of them were), so no whole-file string is built. What can
+      // be checked first is, before the file is made; a LossError comes before the first byte.
       check_finite(mesh);
       write_file_atomically(
           path, [&](const ByteSink& sink) { serialize(mesh, format, glb, sink); }, run);
