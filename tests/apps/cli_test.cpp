@@ -167,6 +167,26 @@ TEST(CliDeformTest, refused_conversion_keeps_previous_output) {
   EXPECT_EQ(read_text(dir / "out.stl"), "previous");
 }
 
+// The OBJ and PLY writers stream to a temporary file beside the output: a refused conversion to
+// them (found before the first byte) keeps the previous output and leaves no temporary file.
+TEST(CliDeformTest, refused_streamed_conversion_keeps_previous_output_and_no_temporary) {
+  TempDir dir;
+  write_text(dir / "q.ply",
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+             "property float z\nproperty float quality\nelement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
+  write_text(dir / "rig.json", R"({"deformers": []})");
+  write_text(dir / "out.obj", "previous");
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "q.ply") + " " +
+                         q(dir / "out.obj"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("OBJ cannot hold PLY property vertex.quality"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(dir / "out.obj"), "previous");
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename().string().find(".warpkit-"), std::string::npos)
+        << entry.path();
+}
+
 TEST(CliInfoTest, counts_and_bounding_box) {
   TempDir dir;
   write_text(dir / "cube.obj", kCube);
