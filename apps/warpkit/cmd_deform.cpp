@@ -119,6 +119,7 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     refine_for_deform(mesh, full_strength(rig), *refine, global, &weights.stages);
     if (mesh.vertex_count() != before) binding = bind(rig, vertices(), weights, run);
     deform_mesh(mesh, rig, binding, run);
+    binding = RigBinding{};  // its memory (the rest points, a copy) serves the writer instead
     printer.clear();
     write_mesh(mesh, args->output, run);
   });

@@ -345,14 +345,25 @@ void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians
 std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding,
                                              const RunOptions& run) {
   std::vector<StageReport> reports;
+  const auto check = [&](std::size_t s, ConstPointsView input) {
+    const DomainReport r = rig.stage(s).warp->check_domain(input);
+    if (r.invalid || r.folded) reports.push_back({s, r});
+    return r.invalid == 0;  // later stages would see undefined points
+  };
+  // One enabled stage (the usual rig) is checked on the rest points themselves: no copy of them
+  // and no pass through the stage. Its binding is left to deform(), which rebinds what is stale
+  // — except for a stored binding, whose staleness is an error best found here, before any work.
+  std::size_t enabled = 0, only = 0;
+  for (std::size_t s = 0; s < rig.size(); ++s)
+    if (rig.stage(s).enabled) ++enabled, only = s;
+  if (enabled == 1 && binding.reuse_only.empty()) {
+    run.check_cancel();
+    check(only, ConstPointsView(binding.rest.data(), binding.rest.rows(), 3));
+    return reports;
+  }
   PointMatrix out(binding.rest.rows(), 3);
   memory::advise_huge_pages(out.data(), sizeof(double) * out.size());
-  run_stages(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run,
-             [&](std::size_t s, ConstPointsView input) {
-               const DomainReport r = rig.stage(s).warp->check_domain(input);
-               if (r.invalid || r.folded) reports.push_back({s, r});
-               return r.invalid == 0;  // later stages would see undefined points
-             });
+  run_stages(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run, check);
   return reports;
 }
 

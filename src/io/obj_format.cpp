@@ -846,6 +846,10 @@ void write_obj_lossless(const Mesh& mesh, Output& out) {
   const auto pieces = [&](std::size_t f) { return refined ? first[f + 1] - first[f] : 1u; };
 
   std::vector<Edit> vertex_edits, normal_edits, face_edits;
+  // Room for every record (reserved, not touched: only the edits written take memory), so that
+  // the lists never grow by copying (a million 16-byte edits doubled was the command's peak).
+  vertex_edits.reserve(original_vertices);
+  normal_edits.reserve(original_normals);
   for (std::size_t i = 0; i < original_vertices; ++i)
     if (!same_point(&mesh.positions[3 * i], &s.positions[3 * i]))
       vertex_edits.push_back({s.vertex_record[i], Edit::vertex, static_cast<std::uint32_t>(i)});

@@ -120,15 +120,21 @@ void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptio
     throw Error("deform_mesh: the binding is for " + std::to_string(binding.point_count()) +
                 " points but the mesh has " + std::to_string(n) + " vertices");
   if (n == 0) return;
-  PointMatrix moved(static_cast<Eigen::Index>(n), 3);
   std::vector<Mat3> jacobians(has_normals(mesh) ? n : 0);
-  deform(rig, binding, PointsView(moved.data(), moved.rows(), 3),
-         jacobians.empty() ? nullptr : jacobians.data(), run);
+  // Straight into the mesh's positions (no second copy of them): the binding's rest points are
+  // those positions (the precondition), so a deform that fails or is cancelled half-way is
+  // undone from them and the mesh is left as it was.
+  try {
+    deform(rig, binding, points_view(mesh.positions.data(), n),
+           jacobians.empty() ? nullptr : jacobians.data(), run);
+  } catch (...) {
+    std::copy(binding.rest.data(), binding.rest.data() + 3 * n, mesh.positions.data());
+    throw;
+  }
   if (!jacobians.empty()) {
     if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
     transform_tangents(mesh, jacobians);
   }
-  std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
 }
 
 MeshInfo mesh_info(const Mesh& mesh) {

@@ -7,6 +7,7 @@
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/io/mesh_io.h"
+#include "warpkit/io/rig.h"
 
 namespace warpkit {
 namespace {
@@ -91,6 +92,28 @@ TEST(MeshTest, deform_leaves_unused_and_zero_normals_finite) {
   for (int a = 0; a < 3; ++a) EXPECT_EQ(m.normals[a], 0.0) << "axis " << a;
   EXPECT_EQ(m.normals[5], 1.0);
   EXPECT_EQ(m.normal_count(), 2u);
+}
+
+// deform_mesh(mesh, rig, binding) deforms the positions in place: a stage that fails after an
+// earlier one moved them leaves the mesh exactly as it was (undone from the binding's rest).
+TEST(MeshTest, a_deform_that_fails_half_way_leaves_the_mesh_unchanged) {
+  const Rig rig = parse_rig(
+      R"({"deformers": [{"type": "twist", "axis": "z", "rate": 0.7},
+                        {"type": "shear", "axis": "z", "direction": "x", "rate": 0.3,
+                         "weight": {"vertex_property": "w"}}]})", "rig.json");
+  Mesh mesh = parse_mesh(kTwoFaces, MeshFormat::obj, "two.obj");
+  const Mesh before = mesh;
+  VertexWeights weights{std::vector<std::vector<double>>(2)};
+  weights.stages[1].assign(mesh.vertex_count(), 0.5);
+  RigBinding binding = bind(
+      rig, points_view(static_cast<const double*>(mesh.positions.data()), mesh.vertex_count()),
+      weights);
+  binding.weights.stages[1].clear();  // stage 1 now fails, after the twist moved every point
+  EXPECT_THROW(deform_mesh(mesh, rig, binding), Error);
+  EXPECT_EQ(mesh.positions, before.positions);
+  binding.weights.stages[1].assign(mesh.vertex_count(), 0.5);
+  deform_mesh(mesh, rig, binding);
+  EXPECT_NE(mesh.positions, before.positions);  // the same call with the weights moves them
 }
 
 TEST(MeshTest, rig_of_warps_deforms_like_the_composition) {

@@ -163,7 +163,9 @@ void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians
 std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size_t stage,
                                   const RunOptions& run = {});
 
-/// As Rig::check_domain_stages, on the bound points, rebinding only what deform() would.
+/// As Rig::check_domain_stages, on the bound points, rebinding only what deform() would (a rig of
+/// one enabled stage is checked on binding.rest itself and leaves its rebinding, if any, to
+/// deform(); unless the binding is a stored one, RigBinding::reuse_only).
 std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding,
                                              const RunOptions& run = {});
 

@@ -120,8 +120,11 @@ void deform_mesh(Mesh& mesh, const Warp& warp);
 /// As deform_mesh, through a binding of `rig` to the mesh's current positions (core/rig.h):
 /// bind once, then deform the mesh (or copies of it) after each edit of the rig; only stages
 /// whose bind-time parameters or input changed are rebound.
+/// The positions are deformed in place (no second copy of them is made); a deform that fails
+/// or is cancelled half-way is undone from binding.rest, which the precondition makes equal to
+/// them, so the mesh is then unchanged.
 /// \pre binding = bind(rig, the mesh's positions). \throw Error when the binding is for
-/// another number of points; Cancelled through `run` (the mesh is then unchanged).
+/// another number of points, or from a stage; Cancelled through `run`.
 void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptions& run = {});
 
 /// Counts and bounding box of a mesh, for `warpkit info`.
