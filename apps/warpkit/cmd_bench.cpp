@@ -1,5 +1,6 @@
 // `warpkit bench RIG IN [--repeat N] [--threads N] [--float32] [--simd TARGET]`: times bind and
-// deform of the rig on the mesh's vertices (no file I/O timed) and prints one JSON object on stdout:
+// deform of the rig on the mesh's vertices (no file I/O timed; bind a fresh binding each repeat,
+// deform a re-deform through one binding: warps/timing.h) and prints one JSON object on stdout:
 //   {"vertices": V, "repeat": N, "bind_ms": median, "deform_ms": median, "median_ms": median of bind+deform}
 // --float32 times the rig's float32 apply on the vertices rounded to float (time_apply_float32)
 // and adds "precision": "float32" and "simd": the instruction set used, after "repeat".
