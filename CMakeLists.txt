@@ -115,7 +115,13 @@ if(WARPKIT_RENDER)
   add_library(warpkit_render ${WARPKIT_RENDER_SOURCES})
   add_library(warpkit::render ALIAS warpkit_render)
   target_include_directories(warpkit_render PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(warpkit_render PUBLIC warpkit PRIVATE PkgConfig::OSMESA PNG::PNG)
+  # OSMesa's headers only: the library is opened when the first picture is drawn
+  # (src/render/gl_api.h), so that programs linking the renderer do not load Mesa's llvmpipe
+  # (libLLVM, z3, ICU) at start-up.
+  target_include_directories(warpkit_render PRIVATE ${OSMESA_INCLUDE_DIRS})
+  # the GL 2 prototypes (glCreateShader, …) whose types gl_api.h takes, in every file alike
+  target_compile_definitions(warpkit_render PRIVATE GL_GLEXT_PROTOTYPES=1)
+  target_link_libraries(warpkit_render PUBLIC warpkit PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
   target_compile_options(warpkit_render PRIVATE -Wall -Wextra)
 endif()
 

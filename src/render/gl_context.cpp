@@ -1,4 +1,5 @@
 #include "render/gl_context.h"
+#include "render/gl_api.h"  // last: the GL names become the loaded pointers
 
 #include <GL/gl.h>
 

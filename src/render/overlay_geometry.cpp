@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "warpkit/mesh/primitives.h"
+#include "render/gl_api.h"  // last: the GL names become the loaded pointers
 
 namespace warpkit::render::detail {
 

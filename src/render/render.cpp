@@ -3,7 +3,6 @@
 // + box filter (composite.h); the camera is camera.cpp's.
 #include "warpkit/render/render.h"
 
-#define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
 #include <GL/glext.h>
 
@@ -16,6 +15,7 @@
 
 #include "render/composite.h"
 #include "render/gl_context.h"
+#include "render/gl_api.h"  // last: the GL names become the loaded pointers
 #include "render/overlay_geometry.h"
 #include "render/render_detail.h"
 #include "warpkit/core/errors.h"
