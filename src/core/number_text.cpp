@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -15,7 +16,7 @@ namespace warpkit {
 
 namespace {
 
-/// The shortest round-trip digits of a finite, nonzero `value` ({fmt}'s Dragonbox, the core of
+/// The shortest round-trip digits of a finite, nonzero `value` (Dragonbox takes no zero) ({fmt}'s Dragonbox, the core of
 /// its `{}`), laid out as std::to_chars does: fixed, unless scientific is strictly shorter. A
 /// whole number in fixed notation is written exactly (2^70 as "1180591620717411303424", not
 /// padded shortest digits). The text is built in a local buffer and appended once.
@@ -24,14 +25,12 @@ void append_shortest(std::string& out, Real value) {
   const auto decimal = fmt::detail::dragonbox::to_decimal(value);  // value = ±significand × 10^e
   std::uint64_t significand = decimal.significand;
   int power = decimal.exponent;
-  while (significand % 10 == 0) {  // "100" is "1" × 10^2
+  while (significand % 10 == 0) {  // "100" is "1" × 10^2 (its small-divisor path keeps zeros)
     significand /= 10;
     ++power;
   }
   char digits[24];
-  int n = 0;
-  for (std::uint64_t q = significand; q != 0; q /= 10) digits[n++] = static_cast<char>('0' + q % 10);
-  std::reverse(digits, digits + n);
+  const int n = static_cast<int>(std::to_chars(digits, digits + sizeof digits, significand).ptr - digits);
   const int point = n + power;  // value = ±0.d1d2…dn × 10^point
   // Fixed: "123.45", "0.00012", "1200"; scientific: "1.2345e+02".
   const int exponent = point - 1;
@@ -45,7 +44,9 @@ void append_shortest(std::string& out, Real value) {
     // A whole number. Below 2^digits every integer is a double (float), and no other integer
     // lies within half an ulp of it, so its shortest digits padded with zeros are exact; above,
     // the exact value's digits come from {fmt}'s fixed notation.
-    if (std::fabs(value) >= std::ldexp(Real(1), std::numeric_limits<Real>::digits)) {
+    constexpr Real kExactBelow =
+        static_cast<Real>(std::uint64_t{1} << std::numeric_limits<Real>::digits);  // 2^53, 2^24
+    if (std::fabs(value) >= kExactBelow) {
       fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:.0f}"), static_cast<double>(value));
       return;
     }

@@ -90,6 +90,15 @@ bool same_points(const PointMatrix& a, ConstPointsView b) {
                             what + ": " + why + "; bind again (warpkit bind)");
 }
 
+/// One past the last enabled stage that binds (0: the rig binds nothing).
+std::size_t end_of_bound_stages(const Rig& rig) {
+  std::size_t end = 0;
+  for (std::size_t s = 0; s < rig.size(); ++s)
+    if (rig.stage(s).enabled && dynamic_cast<const BoundDeformer*>(rig.stage(s).warp.get()))
+      end = s + 1;
+  return end;
+}
+
 /// Called with each enabled stage's index and input before it runs; returns false to stop.
 using BeforeStage = std::function<bool(std::size_t stage, ConstPointsView input)>;
 
@@ -109,10 +118,7 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
     for (Eigen::Index i = 0; i < n; ++i) jacobians[i].setIdentity();
     stage_jacobians.resize(static_cast<std::size_t>(n));
   }
-  std::size_t last_bound = 0;
-  for (std::size_t s = 0; s < rig.size(); ++s)
-    if (rig.stage(s).enabled && dynamic_cast<const BoundDeformer*>(rig.stage(s).warp.get()))
-      last_bound = s + 1;
+  const std::size_t last_bound = end_of_bound_stages(rig);
   if (bind_only && last_bound == 0) return;  // nothing binds: no pass over the points
   out = binding.rest;
   for (std::size_t s = 0; s < rig.size(); ++s) {
@@ -321,11 +327,7 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
   memory::advise_huge_pages(b.rest.data(), sizeof(double) * 3 * n);
   b.rest = rest;
   b.weights = std::move(weights);
-  bool binds = false;  // a rig of global warps binds nothing: no pass, no output buffer
-  for (std::size_t s = 0; s < rig.size(); ++s)
-    binds = binds || (rig.stage(s).enabled &&
-                      dynamic_cast<const BoundDeformer*>(rig.stage(s).warp.get()));
-  if (!binds) {
+  if (end_of_bound_stages(rig) == 0) {  // global warps only: no pass, no output buffer
     b.stages.resize(rig.size());
     return b;
   }

@@ -299,18 +299,18 @@ namespace {
 /// lossless OBJ and PLY writers stream their records (Output); the others hand on one string.
 void serialize(const Mesh& mesh, MeshFormat format, bool glb, const ByteSink& sink) {
   check_finite(mesh);
+  // OBJ and PLY, lossless or fresh, stream their records through one Output.
+  const auto stream = [&](void (*write)(const Mesh&, Output&)) {
+    Output out(sink);
+    write(mesh, out);
+    out.flush();
+  };
   if (lossless_path(mesh, format)) {
     switch (format) {
       case MeshFormat::obj:
-      case MeshFormat::ply: {
-        Output out(sink);
-        if (format == MeshFormat::obj)
-          write_obj_lossless(mesh, out);
-        else
-          write_ply_lossless(mesh, out);
-        out.flush();
-        return;
-      }
+        return stream(write_obj_lossless);
+      case MeshFormat::ply:
+        return stream(write_ply_lossless);
       case MeshFormat::stl:
         return sink(write_stl_lossless(mesh));
       case MeshFormat::off:
@@ -339,15 +339,9 @@ void serialize(const Mesh& mesh, MeshFormat format, bool glb, const ByteSink& si
   }
   switch (format) {
     case MeshFormat::obj:
-    case MeshFormat::ply: {
-      Output out(sink);
-      if (format == MeshFormat::obj)
-        write_obj_fresh(mesh, out);
-      else
-        write_ply_fresh(mesh, out);
-      out.flush();
-      return;
-    }
+      return stream(write_obj_fresh);
+    case MeshFormat::ply:
+      return stream(write_ply_fresh);
     case MeshFormat::stl:
       return sink(write_stl_fresh(mesh));
     case MeshFormat::off:

@@ -773,52 +773,24 @@ std::size_t rewrite_xyz(const std::string& bytes, std::size_t cursor, std::size_
 }
 
 /// The usual deform (positions changed; no normal, face or inserted line): the vertex records
-/// rewritten in rounds, each round cut into one piece per thread, formatted at once into
-/// buffers reused from round to round and handed on in file order. The bytes are those of the
-/// one-thread loop (each piece starts at its first record's line and ends at the next one's).
+/// rewritten on all threads (write_records), record i being its line with the moved numbers
+/// replaced and the bytes up to record i + 1; the bytes before the first record go with it and
+/// those after the last one are appended at the end. The bytes are those of one thread.
 void write_vertex_edits(const Mesh& mesh, const std::vector<Edit>& edits, Output& out) {
   const MeshSource& s = *mesh.source;
   const std::string& bytes = s.bytes;
-  int threads = 1;
-#ifdef _OPENMP
-  threads = std::max(1, omp_get_max_threads());
-#endif
-  constexpr std::size_t kPiece = 32768;  // records per thread and round (~2 MB of text)
-  const auto count = static_cast<std::size_t>(threads);
-  std::vector<Padded<std::string>> pieces(count);
-  std::vector<std::size_t> ends(count, 0);
-  std::size_t cursor = 0;
-  for (std::size_t first = 0; first < edits.size(); first += kPiece * count) {
-    const std::size_t last = std::min(edits.size(), first + kPiece * count);
-    const std::size_t per = (last - first + count - 1) / count;
-#pragma omp parallel for schedule(static, 1) if (threads > 1 && last - first > 2048)
-    for (int t = 0; t < threads; ++t) {
-      std::string& piece = pieces[static_cast<std::size_t>(t)].value;
-      piece.clear();
-      const std::size_t b = first + static_cast<std::size_t>(t) * per;
-      const std::size_t e = std::min(last, b + per);
-      if (b >= e) continue;
-      std::size_t c = b == 0 ? 0 : edits[b].offset;
-      std::string numbers[3];
-      for (std::size_t i = b; i < e; ++i) {
-        const std::uint32_t v = edits[i].index;
-        c = rewrite_xyz(bytes, c, edits[i].offset, &mesh.positions[3 * v], &s.positions[3 * v],
-                        numbers, piece);
-      }
-      if (e < edits.size()) {
-        piece.append(bytes, c, edits[e].offset - c);
-        c = edits[e].offset;
-      }
-      ends[static_cast<std::size_t>(t)] = c;
-    }
-    for (std::size_t t = 0; t < count; ++t)
-      if (!pieces[t].value.empty() || first + t * per < last) {
-        out.append(pieces[t].value.data(), pieces[t].value.size());
-        cursor = std::max(cursor, ends[t]);
-      }
-    out.flush_if_full();
-  }
-  out.append(bytes, cursor, std::string::npos);
+  std::size_t tail = 0;  // where the last record's rewrite ended (set by the one call that does it)
+  write_records(edits.size(), [&](std::size_t i, std::string& text) {
+    thread_local std::string numbers[3];  // rewrite_xyz's scratch, reused record to record
+    const std::uint32_t v = edits[i].index;
+    const std::size_t c = rewrite_xyz(bytes, i == 0 ? 0 : edits[i].offset, edits[i].offset,
+                                      &mesh.positions[3 * v], &s.positions[3 * v], numbers, text);
+    if (i + 1 < edits.size())
+      text.append(bytes, c, edits[i + 1].offset - c);
+    else
+      tail = c;
+  }, out);
+  out.append(bytes, tail, std::string::npos);
 }
 
 }  // namespace
@@ -1046,11 +1018,14 @@ void write_obj_fresh(const Mesh& m, Output& out) {
   for (const std::string& c : m.comments) out += "# " + c + "\n";
   // An empty file is not a mesh (it reads as an error); an empty mesh says so.
   if (m.comments.empty() && m.vertex_count() == 0) out += std::string("# empty mesh\n");
-  write_records(m.vertex_count(), [&m](std::size_t i, std::string& text) {
-    text += "v ";
-    append_xyz(text, &m.positions[3 * i]);
-    text += '\n';
-  }, out);
+  const auto xyz_records = [&out](const char* key, const std::vector<double>& xyz) {
+    write_records(xyz.size() / 3, [key, &xyz](std::size_t i, std::string& text) {
+      text += key;
+      append_xyz(text, &xyz[3 * i]);
+      text += '\n';
+    }, out);
+  };
+  xyz_records("v ", m.positions);
   write_records(m.uv_count(), [&m](std::size_t i, std::string& text) {
     text += "vt ";
     append_number(text, m.uvs[2 * i]);
@@ -1058,11 +1033,7 @@ void write_obj_fresh(const Mesh& m, Output& out) {
     append_number(text, m.uvs[2 * i + 1]);
     text += '\n';
   }, out);
-  write_records(m.normal_count(), [&m](std::size_t i, std::string& text) {
-    text += "vn ";
-    append_xyz(text, &m.normals[3 * i]);
-    text += '\n';
-  }, out);
+  xyz_records("vn ", m.normals);
   write_records(m.face_count(), [&m](std::size_t f, std::string& text) {
     text += 'f';
     for (std::uint32_t c = m.face_offsets[f]; c < m.face_offsets[f + 1]; ++c) {

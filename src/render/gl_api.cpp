@@ -24,9 +24,11 @@ GlFunctions load() {
   void* library = nullptr;
   for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
     if ((library = dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
-  if (!library)
+  if (!library) {
+    const char* why = dlerror();
     throw Error(std::string("render: cannot load OSMesa (libOSMesa.so.8, Debian package "
-                            "libosmesa6): ") + dlerror());
+                            "libosmesa6): ") + (why ? why : "not found"));
+  }
   using GetProcAddress = OSMESAproc (*)(const char*);
   const auto get_proc_address =
       reinterpret_cast<GetProcAddress>(dlsym(library, "OSMesaGetProcAddress"));

@@ -12,7 +12,9 @@
 #include <GL/glext.h>
 #include <GL/osmesa.h>
 
-// X(name) for every function the renderer uses.
+// X(name) for every function the renderer uses; each also needs its #define below (the
+// preprocessor cannot make one from the other). A name left out of the defines calls the real
+// symbol, which nothing links: the build fails, never the picture.
 #define WARPKIT_GL_FUNCTIONS(X)                                                                \
   X(OSMesaCreateContextAttribs) X(OSMesaDestroyContext) X(OSMesaMakeCurrent)                   \
   X(glAttachShader) X(glBindBuffer) X(glBlendFunc) X(glBufferData) X(glClear) X(glClearColor)  \

@@ -49,12 +49,12 @@ std::string written_on(int threads, const Mesh& m, MeshFormat format) {
   return bytes;
 }
 
-TEST(FreshWriterTest, obj_on_two_threads_is_the_one_thread_file_and_reads_back_exactly) {
-  const Mesh m = random_mesh(70001);
-  const std::string one = written_on(1, m, MeshFormat::obj);
-  ASSERT_EQ(written_on(2, m, MeshFormat::obj), one);
-  ASSERT_EQ(written_on(3, m, MeshFormat::obj), one);
-  const Mesh back = parse_mesh(one, MeshFormat::obj, "fresh.obj");
+/// `m` written as `format` on 1, 2 and 3 threads gives one file, which reads back as `m`.
+void expect_one_file_that_reads_back(const Mesh& m, MeshFormat format, const std::string& name) {
+  const std::string one = written_on(1, m, format);
+  ASSERT_EQ(written_on(2, m, format), one);
+  ASSERT_EQ(written_on(3, m, format), one);
+  const Mesh back = parse_mesh(one, format, name);
   EXPECT_EQ(back.positions, m.positions);
   EXPECT_EQ(back.normals, m.normals);
   EXPECT_EQ(back.uvs, m.uvs);
@@ -64,20 +64,17 @@ TEST(FreshWriterTest, obj_on_two_threads_is_the_one_thread_file_and_reads_back_e
   EXPECT_EQ(back.corner_uvs, m.corner_uvs);
 }
 
-TEST(FreshWriterTest, ascii_ply_on_two_threads_is_the_one_thread_file_and_reads_back_exactly) {
+TEST(FreshWriterTest, obj_on_any_thread_count_is_one_file_and_reads_back_exactly) {
+  expect_one_file_that_reads_back(random_mesh(70001), MeshFormat::obj, "fresh.obj");
+}
+
+TEST(FreshWriterTest, ascii_ply_on_any_thread_count_is_one_file_and_reads_back_exactly) {
   Mesh m = random_mesh(70001);
   // PLY holds per-vertex attributes: the same normals and uvs bound per vertex.
   m.normal_binding = m.uv_binding = AttributeBinding::per_vertex;
   m.corner_normals.clear();
   m.corner_uvs.clear();
-  const std::string one = written_on(1, m, MeshFormat::ply);
-  ASSERT_EQ(written_on(2, m, MeshFormat::ply), one);
-  const Mesh back = parse_mesh(one, MeshFormat::ply, "fresh.ply");
-  EXPECT_EQ(back.positions, m.positions);
-  EXPECT_EQ(back.normals, m.normals);
-  EXPECT_EQ(back.uvs, m.uvs);
-  EXPECT_EQ(back.face_offsets, m.face_offsets);
-  EXPECT_EQ(back.corner_positions, m.corner_positions);
+  expect_one_file_that_reads_back(m, MeshFormat::ply, "fresh.ply");
 }
 
 }  // namespace
