@@ -101,7 +101,7 @@ const state = {
   mesh: null,       // {name, format, rest, triangles}
   rigText: '{\n  "deformers": []\n}\n',
   rig: { deformers: [] },
-  positions: new Float64Array(0),
+  vertices: 0,     // the mesh's vertex count (the positions live in the worker and the GPU buffer)
   controls: [],
   influence: null,
   diagonal: 1,
@@ -122,12 +122,12 @@ function showMessage(text, isError = false) {
 function showStatus() {
   const m = state.mesh;
   document.getElementById('status').textContent = m
-    ? `${m.name}: ${state.positions.length / 3} vertices, ${m.triangles.length / 3} triangles, ${state.rig.deformers.length} stages`
+    ? `${m.name}: ${state.vertices} vertices, ${m.triangles.length / 3} triangles, ${state.rig.deformers.length} stages`
     : '';
 }
 
-function uploadPositions() {
-  const p = state.positions;
+// The deformed positions (Float64, from the core) into the GPU buffer, converted to float32.
+function uploadPositions(p) {
   let attr = geometry.getAttribute('position');
   if (!attr || attr.count * 3 !== p.length) {
     attr = new THREE.BufferAttribute(new Float32Array(p.length), 3);
@@ -178,20 +178,24 @@ function frameView() {
   orbit.update();
 }
 
-// Takes a result of the core (rig text, positions, controls, influence) into the view; the
-// stack and properties panels too unless `panels` is false or a drag is under way.
-function takeState(r, panels = true) {
-  if (r.mesh) setMesh(r.mesh);
+// The rig of a result of the core: its canonical text, parsed, and what each stage draws.
+function takeRig(r) {
   if (r.rig !== undefined) {
     state.rigText = r.rig;
     state.rig = JSON.parse(r.rig);
   }
   if (r.controls) state.controls = r.controls;
+}
+// Takes a result of the core (rig text, positions, controls, influence) into the view; the
+// stack and properties panels too unless `panels` is false or a drag is under way.
+function takeState(r, panels = true) {
+  if (r.mesh) setMesh(r.mesh);
+  takeRig(r);
   if (r.influence) state.influence = r.influence;
   if (selected.stage >= state.rig.deformers.length) selected.stage = state.rig.deformers.length - 1;
   if (r.positions) {
-    state.positions = r.positions;
-    uploadPositions();
+    state.vertices = r.positions.length / 3;
+    uploadPositions(r.positions);
   }
   applyHeat();
   drawOverlay();
@@ -375,16 +379,14 @@ function dragFrame(stage, path, value) {
 }
 // Shows one drag frame's result: the upload (float32 positions copied into the GPU buffer,
 // overlay, one frame drawn) is timed here, the deform (set_parameter + deform through the
-// binding + the float32 positions) in the worker. The page's Float64 positions and the mesh's
-// bounds are not kept up to date frame by frame: positions() asks the worker, and the bounds are
-// recomputed after the timing when the move is over. A move outside a drag (moveControlPoint)
+// binding + the float32 positions) in the worker. The page keeps no Float64 positions
+// (positions() asks the worker), and the mesh's bounds are recomputed after the timing, when the
+// move is over. A move outside a drag (moveControlPoint)
 // then refreshes the panels, after the timing too: a drag frame does not rebuild them (endDrag
 // does, once).
 function frame(r) {
   const t0 = performance.now();
-  state.rigText = r.rig;
-  state.rig = JSON.parse(r.rig);
-  state.controls = r.controls;
+  takeRig(r);
   const attr = geometry.getAttribute('position');
   attr.array.set(r.positions32);
   attr.needsUpdate = true;
@@ -613,7 +615,7 @@ async function loadMesh(name, bytes) {
   try {
     const copy = bytes instanceof Uint8Array ? bytes.slice() : new Uint8Array(bytes);
     takeState(await call('loadMesh', name, copy.buffer));
-    showMessage(`${name}: ${state.positions.length / 3} vertices`);
+    showMessage(`${name}: ${state.vertices} vertices`);
   } catch (e) {
     showMessage(e.message, true);
     throw e;
@@ -621,7 +623,7 @@ async function loadMesh(name, bytes) {
 }
 async function loadDemo(name) {
   takeState(await call('demo', name));
-  showMessage(`${name}: ${state.positions.length / 3} vertices`);
+  showMessage(`${name}: ${state.vertices} vertices`);
 }
 function download(name, data, type) {
   const url = URL.createObjectURL(new Blob([data], { type }));
