@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "warps/global_simd.cpp"
@@ -39,14 +40,17 @@ namespace warpkit::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using D = hn::ScalableTag<double>;
-using V = hn::Vec<D>;
+// Every function below takes its vector tag D: the full width of the target, or 256 bits in the
+// AVX-512 target's memory-bound loops (`LoopTag`).
+template <class D>
+using VecOf = hn::Vec<D>;
 
 // SLEEF's u10 functions are 1-ulp accurate for |t| ≤ 1e299; beyond (and for inf, NaN) each
 // lane takes libm's sin and cos, as the scalar path does.
 constexpr double kSleefRange = 1e299;
 
 /// (sin t, cos t) of every lane, within 1 ulp.
+template <class D, class V = VecOf<D>>
 HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
   const auto valid = hn::Abs(t) <= hn::Set(d, kSleefRange);
   const bool all_valid = hn::AllTrue(d, valid);
@@ -60,7 +64,12 @@ HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
 #if HWY_TARGET == HWY_AVX2
   sincos_avx2(t_lanes, s_lanes, c_lanes);
 #else
-  sincos_avx512(t_lanes, s_lanes, c_lanes);
+  if constexpr (hn::MaxLanes(D()) == 8) {
+    sincos_avx512(t_lanes, s_lanes, c_lanes);
+  } else {
+    static_assert(hn::MaxLanes(D()) == 4, "the AVX-512 target runs 512- or 256-bit loops");
+    sincos_avx2(t_lanes, s_lanes, c_lanes);  // every AVX-512 CPU has AVX2 and FMA
+  }
 #endif
   sn = hn::Load(d, s_lanes);
   cs = hn::Load(d, c_lanes);
@@ -110,14 +119,17 @@ HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
 
 /// clamp(a, lo, hi) as AxisRange::clamp computes it: std::min(std::max(a, lo), hi), whose
 /// NaN handling differs from the instructions' min/max.
+template <class V>
 HWY_INLINE V clamp(V a, V lo, V hi) {
   const V m = hn::IfThenElse(a < lo, lo, a);
   return hn::IfThenElse(hi < m, hi, m);
 }
 /// AxisRange::contains: lo ≤ a ≤ hi.
+template <class V>
 HWY_INLINE auto contains(V a, V lo, V hi) { return hn::And(a >= lo, a <= hi); }
 
 /// sin t / t, with the two-term series below |t| = 1e-4 (Bend::sinc).
+template <class D, class V = VecOf<D>>
 HWY_INLINE V sinc(D d, V t, V sin_t) {
   const auto small = hn::Abs(t) < hn::Set(d, 1e-4);
   const V series = hn::NegMulAdd(hn::Mul(t, t), hn::Set(d, 1.0 / 6.0), hn::Set(d, 1.0));
@@ -126,154 +138,183 @@ HWY_INLINE V sinc(D d, V t, V sin_t) {
   return hn::IfThenElse(small, series, quotient);
 }
 
-/// One vector of points p (xyz[0..2], by coordinate) through the warp, in place.
-HWY_INLINE void apply_vector(D d, const GlobalParams& g, V* p) {
-  const V lo = hn::Set(d, g.lo), hi = hn::Set(d, g.hi), k = hn::Set(d, g.rate);
-  switch (g.kind) {
-    case Kind::twist: {
-      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      const V qb = hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]));
-      const V qc = hn::Sub(p[g.c], hn::Set(d, g.origin[g.c]));
-      const V theta = hn::Mul(k, clamp(qa, lo, hi));
-      V s2, c2;
-      sincos(d, hn::Mul(hn::Set(d, 0.5), theta), s2, c2);
-      // cos θ − 1 = −2 sin²(θ/2) as the scalar path; sin θ = 2 sin(θ/2) cos(θ/2) from the same
-      // sincos (within 2 ulp of libm's sin θ).
-      const V cm1 = hn::Mul(hn::Set(d, -2.0), hn::Mul(s2, s2));
-      const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
-      const V db = hn::Sub(hn::Mul(qb, cm1), hn::Mul(qc, sn));
-      const V dc = hn::Add(hn::Mul(qb, sn), hn::Mul(qc, cm1));
-      p[g.b] = hn::Add(p[g.b], db);
-      p[g.c] = hn::Add(p[g.c], dc);
-      return;
-    }
-    case Kind::taper: {
-      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      const V ds = hn::Mul(k, clamp(qa, lo, hi));
-      p[g.b] = hn::Add(p[g.b], hn::Mul(ds, hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]))));
-      p[g.c] = hn::Add(p[g.c], hn::Mul(ds, hn::Sub(p[g.c], hn::Set(d, g.origin[g.c]))));
-      return;
-    }
-    case Kind::bend: {
-      // Barr's bend without 1/k (Bend::apply): y along the axis, z toward the centre.
-      const V oy = hn::Set(d, g.origin[g.a]), oz = hn::Set(d, g.origin[g.b]), ox = hn::Set(d, g.origin[g.c]);
-      const V y = hn::Sub(p[g.a], oy), z = hn::Sub(p[g.b], oz);
-      const V yh = clamp(y, lo, hi);
-      const V theta = hn::Mul(k, yh);
-      const V half = hn::Mul(hn::Set(d, 0.5), theta);
-      V s2, c2;
-      sincos(d, half, s2, c2);
-      const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
-      const V cs = hn::NegMulAdd(hn::Set(d, 2.0), hn::Mul(s2, s2), hn::Set(d, 1.0));
-      const V dy = hn::Sub(y, yh);
-      const V ry = hn::Add(hn::Add(hn::Mul(hn::Neg(sn), z), hn::Mul(yh, sinc(d, theta, sn))), hn::Mul(cs, dy));
-      const V rz = hn::Add(hn::Add(hn::Mul(cs, z), hn::Mul(yh, hn::Mul(s2, sinc(d, half, s2)))), hn::Mul(sn, dy));
-      p[g.a] = hn::Add(ry, oy);
-      p[g.b] = hn::Add(rz, oz);
-      p[g.c] = hn::Add(hn::Sub(p[g.c], ox), ox);  // (p − o) + o, as the scalar r = q … + origin
-      return;
-    }
-    case Kind::shear: {
-      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      p[g.b] = hn::Add(p[g.b], hn::Mul(k, clamp(qa, lo, hi)));  // as the scalar p + k·clamp(a)
-      return;
-    }
+/// A warp's constants, broadcast once per block. It is a local of each loop, so the opaque
+/// sincos call cannot have changed it and nothing is reloaded per vector.
+template <class D>
+struct Params {
+  using V = VecOf<D>;
+  V lo, hi, k, oa, ob, oc;
+  Params(D d, const GlobalParams& g)
+      : lo(hn::Set(d, g.lo)), hi(hn::Set(d, g.hi)), k(hn::Set(d, g.rate)), oa(hn::Set(d, g.origin[g.a])),
+        ob(hn::Set(d, g.origin[g.b])), oc(hn::Set(d, g.origin[g.c])) {}
+};
+
+/// Coordinate I (0, 1, 2) of the point vector (x, y, z). The axes are template arguments, so the
+/// points stay in registers: an array of the three indexed by g.a at run time lived in memory
+/// and was stored and reloaded around every sincos call, and run-time blends cost the shear a
+/// third of its time on the shuffle port (`perf annotate`, 2026-12-24).
+template <int I, class V>
+HWY_INLINE V& coordinate(V& x, V& y, V& z) {
+  static_assert(I >= 0 && I < 3, "an axis is 0, 1 or 2");
+  if constexpr (I == 0) return x;
+  else if constexpr (I == 1) return y;
+  else return z;
+}
+
+/// One vector of points (x, y, z) through the warp K with axes (A, B, C), in place.
+template <Kind K, int A, int B, int C, class D, class V = VecOf<D>>
+HWY_INLINE void apply_vector(D d, const Params<D>& g, V& x, V& y, V& z) {
+  V& pa = coordinate<A>(x, y, z);
+  V& pb = coordinate<B>(x, y, z);
+  V& pc = coordinate<C>(x, y, z);
+  if constexpr (K == Kind::twist) {
+    const V qa = hn::Sub(pa, g.oa), qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
+    const V theta = hn::Mul(g.k, clamp(qa, g.lo, g.hi));
+    V s2, c2;
+    sincos(d, hn::Mul(hn::Set(d, 0.5), theta), s2, c2);
+    // cos θ − 1 = −2 sin²(θ/2) as the scalar path; sin θ = 2 sin(θ/2) cos(θ/2) from the same
+    // sincos (within 2 ulp of libm's sin θ).
+    const V cm1 = hn::Mul(hn::Set(d, -2.0), hn::Mul(s2, s2));
+    const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
+    const V db = hn::Sub(hn::Mul(qb, cm1), hn::Mul(qc, sn));
+    const V dc = hn::Add(hn::Mul(qb, sn), hn::Mul(qc, cm1));
+    pb = hn::Add(pb, db);
+    pc = hn::Add(pc, dc);
+  } else if constexpr (K == Kind::taper) {
+    const V qa = hn::Sub(pa, g.oa);
+    const V ds = hn::Mul(g.k, clamp(qa, g.lo, g.hi));
+    pb = hn::Add(pb, hn::Mul(ds, hn::Sub(pb, g.ob)));
+    pc = hn::Add(pc, hn::Mul(ds, hn::Sub(pc, g.oc)));
+  } else if constexpr (K == Kind::bend) {
+    // Barr's bend without 1/k (Bend::apply): y along the axis, z toward the centre.
+    const V yv = hn::Sub(pa, g.oa), zv = hn::Sub(pb, g.ob);
+    const V yh = clamp(yv, g.lo, g.hi);
+    const V theta = hn::Mul(g.k, yh);
+    const V half = hn::Mul(hn::Set(d, 0.5), theta);
+    V s2, c2;
+    sincos(d, half, s2, c2);
+    const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
+    const V cs = hn::NegMulAdd(hn::Set(d, 2.0), hn::Mul(s2, s2), hn::Set(d, 1.0));
+    const V dy = hn::Sub(yv, yh);
+    const V ry = hn::Add(hn::Add(hn::Mul(hn::Neg(sn), zv), hn::Mul(yh, sinc(d, theta, sn))), hn::Mul(cs, dy));
+    const V rz = hn::Add(hn::Add(hn::Mul(cs, zv), hn::Mul(yh, hn::Mul(s2, sinc(d, half, s2)))), hn::Mul(sn, dy));
+    pa = hn::Add(ry, g.oa);
+    pb = hn::Add(rz, g.ob);
+    pc = hn::Add(hn::Sub(pc, g.oc), g.oc);  // (p − o) + o, as the scalar r = q … + origin
+  } else {
+    const V qa = hn::Sub(pa, g.oa);
+    pb = hn::Add(pb, hn::Mul(g.k, clamp(qa, g.lo, g.hi)));  // as the scalar p + k·clamp(a)
   }
 }
 
-/// The Jacobians of one vector of points, written as 9 vectors j[col·3 + row].
-HWY_INLINE void jacobian_vector(D d, const GlobalParams& g, const V* p, V* j) {
-  const V lo = hn::Set(d, g.lo), hi = hn::Set(d, g.hi), k = hn::Set(d, g.rate);
+/// The Jacobians of one vector of points (x, y, z) under the warp K with axes (A, B, C), as 9
+/// vectors j[col·3 + row].
+template <Kind K, int A, int B, int C, class D, class V = VecOf<D>>
+HWY_INLINE void jacobian_vector(D d, const Params<D>& g, V x, V y, V z, V* j) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
   for (int e = 0; e < 9; ++e) j[e] = zero;
   auto at = [&](int row, int col) -> V& { return j[col * 3 + row]; };
-  switch (g.kind) {
-    case Kind::twist: {
-      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      const V qb = hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]));
-      const V qc = hn::Sub(p[g.c], hn::Set(d, g.origin[g.c]));
-      V sn, cs;
-      sincos(d, hn::Mul(k, clamp(qa, lo, hi)), sn, cs);
-      const V dtheta = hn::IfThenElseZero(contains(qa, lo, hi), k);
-      at(g.a, g.a) = one;
-      at(g.b, g.b) = cs;
-      at(g.b, g.c) = hn::Neg(sn);
-      at(g.c, g.b) = sn;
-      at(g.c, g.c) = cs;
-      at(g.b, g.a) = hn::Neg(hn::Mul(dtheta, hn::Add(hn::Mul(qb, sn), hn::Mul(qc, cs))));
-      at(g.c, g.a) = hn::Mul(dtheta, hn::Sub(hn::Mul(qb, cs), hn::Mul(qc, sn)));
-      return;
-    }
-    case Kind::taper: {
-      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      const V s = hn::Add(one, hn::Mul(k, clamp(qa, lo, hi)));
-      const V ds = hn::IfThenElseZero(contains(qa, lo, hi), k);
-      at(g.a, g.a) = one;
-      at(g.b, g.b) = s;
-      at(g.c, g.c) = s;
-      at(g.b, g.a) = hn::Mul(ds, hn::Sub(p[g.b], hn::Set(d, g.origin[g.b])));
-      at(g.c, g.a) = hn::Mul(ds, hn::Sub(p[g.c], hn::Set(d, g.origin[g.c])));
-      return;
-    }
-    case Kind::bend: {
-      const V y = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      const V z = hn::Sub(p[g.b], hn::Set(d, g.origin[g.b]));
-      V sn, cs;
-      sincos(d, hn::Mul(k, clamp(y, lo, hi)), sn, cs);
-      const V stretch = hn::IfThenElse(contains(y, lo, hi), hn::NegMulAdd(k, z, one), one);
-      at(g.c, g.c) = one;
-      at(g.a, g.a) = hn::Mul(cs, stretch);
-      at(g.b, g.a) = hn::Mul(sn, stretch);
-      at(g.a, g.b) = hn::Neg(sn);
-      at(g.b, g.b) = cs;
-      return;
-    }
-    case Kind::shear: {
-      const V qa = hn::Sub(p[g.a], hn::Set(d, g.origin[g.a]));
-      at(0, 0) = one;
-      at(1, 1) = one;
-      at(2, 2) = one;
-      at(g.b, g.a) = hn::IfThenElseZero(contains(qa, lo, hi), k);
-      return;
-    }
+  const V pa = coordinate<A>(x, y, z), pb = coordinate<B>(x, y, z), pc = coordinate<C>(x, y, z);
+  if constexpr (K == Kind::twist) {
+    const V qa = hn::Sub(pa, g.oa), qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
+    V sn, cs;
+    sincos(d, hn::Mul(g.k, clamp(qa, g.lo, g.hi)), sn, cs);
+    const V dtheta = hn::IfThenElseZero(contains(qa, g.lo, g.hi), g.k);
+    at(A, A) = one;
+    at(B, B) = cs;
+    at(B, C) = hn::Neg(sn);
+    at(C, B) = sn;
+    at(C, C) = cs;
+    at(B, A) = hn::Neg(hn::Mul(dtheta, hn::Add(hn::Mul(qb, sn), hn::Mul(qc, cs))));
+    at(C, A) = hn::Mul(dtheta, hn::Sub(hn::Mul(qb, cs), hn::Mul(qc, sn)));
+  } else if constexpr (K == Kind::taper) {
+    const V qa = hn::Sub(pa, g.oa);
+    const V s = hn::Add(one, hn::Mul(g.k, clamp(qa, g.lo, g.hi)));
+    const V ds = hn::IfThenElseZero(contains(qa, g.lo, g.hi), g.k);
+    at(A, A) = one;
+    at(B, B) = s;
+    at(C, C) = s;
+    at(B, A) = hn::Mul(ds, hn::Sub(pb, g.ob));
+    at(C, A) = hn::Mul(ds, hn::Sub(pc, g.oc));
+  } else if constexpr (K == Kind::bend) {
+    const V yv = hn::Sub(pa, g.oa), zv = hn::Sub(pb, g.ob);
+    V sn, cs;
+    sincos(d, hn::Mul(g.k, clamp(yv, g.lo, g.hi)), sn, cs);
+    const V stretch = hn::IfThenElse(contains(yv, g.lo, g.hi), hn::NegMulAdd(g.k, zv, one), one);
+    at(C, C) = one;
+    at(A, A) = hn::Mul(cs, stretch);
+    at(B, A) = hn::Mul(sn, stretch);
+    at(A, B) = hn::Neg(sn);
+    at(B, B) = cs;
+  } else {
+    const V qa = hn::Sub(pa, g.oa);
+    at(0, 0) = one;
+    at(1, 1) = one;
+    at(2, 2) = one;
+    at(B, A) = hn::IfThenElseZero(contains(qa, g.lo, g.hi), g.k);
   }
 }
 
 // Each loop runs whole vectors, then the last n mod Lanes points through the same vector code
 // on a zero-padded copy: every point is computed by the same instructions in the same lane
-// grouping whatever the block split, so the bits do not depend on the thread count.
+// grouping whatever the block split, so the bits do not depend on the thread count. Each is
+// compiled once per kind and axis order (the choice is outside the loop: `with_kind_and_axes`).
 
-void ApplyDouble(const GlobalParams& g, const double* in, double* out, size_t n) {
+struct JacobianLoop;  // LoopTag's T for the Jacobian loops
+
+/// The vector tag of the loop of warp K over points of type T (double, float) or of the
+/// Jacobians (JacobianLoop). Full width, except in the AVX-512 target where a loop streams float64
+/// through memory without a sincos to hide it behind — the shear's and taper's apply and every
+/// Jacobian loop (72 bytes out a point): there 512-bit interleaved loads and stores of doubles
+/// ran at half the speed of 256-bit ones (1M points, one thread: shear 1.82 against 0.77 ms;
+/// taper Jacobian 1.59 against 1.11 ms on two), while the twist's and bend's 512-bit SLEEF
+/// sincos is the faster (3.1 against 5.0 ms). Measured 2026-12-24, docs/performance.md.
+template <Kind K, class T>
+using LoopTag = std::conditional_t<
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    !std::is_same_v<T, float> && (std::is_same_v<T, JacobianLoop> || K == Kind::shear || K == Kind::taper),
+#else
+    false,
+#endif
+    hn::CappedTag<double, 4>, hn::ScalableTag<double>>;
+
+template <Kind K, int A, int B, int C>
+void apply_double(const GlobalParams& params, const double* in, double* out, size_t n) {
+  using D = LoopTag<K, double>;
+  using V = VecOf<D>;
   const D d;
+  const Params<D> g(d, params);
   const size_t lanes = hn::Lanes(d);
-  V p[3];
+  V x, y, z;
   size_t i = 0;
   for (; i + lanes <= n; i += lanes) {
-    hn::LoadInterleaved3(d, in + 3 * i, p[0], p[1], p[2]);
-    apply_vector(d, g, p);
-    hn::StoreInterleaved3(p[0], p[1], p[2], d, out + 3 * i);
+    hn::LoadInterleaved3(d, in + 3 * i, x, y, z);
+    apply_vector<K, A, B, C>(d, g, x, y, z);
+    hn::StoreInterleaved3(x, y, z, d, out + 3 * i);
   }
   if (i == n) return;
   HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
   std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(double));
-  hn::LoadInterleaved3(d, tail, p[0], p[1], p[2]);
-  apply_vector(d, g, p);
-  hn::StoreInterleaved3(p[0], p[1], p[2], d, tail);
+  hn::LoadInterleaved3(d, tail, x, y, z);
+  apply_vector<K, A, B, C>(d, g, x, y, z);
+  hn::StoreInterleaved3(x, y, z, d, tail);
   std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(double));
 }
 
-void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
+template <Kind K, int A, int B, int C>
+void apply_float(const GlobalParams& params, const float* in, float* out, size_t n) {
+  using D = LoopTag<K, float>;
+  using V = VecOf<D>;
   const D d;
+  const Params<D> g(d, params);
   const hn::Rebind<float, D> df;  // as many float lanes as double lanes
   const size_t lanes = hn::Lanes(d);
-  hn::Vec<decltype(df)> f[3];
-  V p[3];
   auto run = [&](const float* src, float* dst) {
-    hn::LoadInterleaved3(df, src, f[0], f[1], f[2]);
-    for (int e = 0; e < 3; ++e) p[e] = hn::PromoteTo(d, f[e]);
-    apply_vector(d, g, p);
-    for (int e = 0; e < 3; ++e) f[e] = hn::DemoteTo(df, p[e]);
-    hn::StoreInterleaved3(f[0], f[1], f[2], df, dst);
+    hn::Vec<decltype(df)> fx, fy, fz;
+    hn::LoadInterleaved3(df, src, fx, fy, fz);
+    V x = hn::PromoteTo(d, fx), y = hn::PromoteTo(d, fy), z = hn::PromoteTo(d, fz);
+    apply_vector<K, A, B, C>(d, g, x, y, z);
+    hn::StoreInterleaved3(hn::DemoteTo(df, x), hn::DemoteTo(df, y), hn::DemoteTo(df, z), df, dst);
   };
   size_t i = 0;
   for (; i + lanes <= n; i += lanes) run(in + 3 * i, out + 3 * i);
@@ -284,26 +325,71 @@ void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
   std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(float));
 }
 
-void Jacobian(const GlobalParams& g, const double* in, double* jacobians, size_t n) {
+template <Kind K, int A, int B, int C>
+void jacobian(const GlobalParams& params, const double* in, double* jacobians, size_t n) {
+  using D = LoopTag<K, JacobianLoop>;
+  using V = VecOf<D>;
   const D d;
+  const Params<D> g(d, params);
   const size_t lanes = hn::Lanes(d);
-  V p[3], j[9];
+  V x, y, z, j[9];
   HWY_ALIGN double lane_values[9][hn::MaxLanes(d)];
   HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
   for (size_t i = 0; i < n; i += lanes) {
     const size_t count = std::min(lanes, n - i);
     if (count == lanes) {
-      hn::LoadInterleaved3(d, in + 3 * i, p[0], p[1], p[2]);
+      hn::LoadInterleaved3(d, in + 3 * i, x, y, z);
     } else {
       std::memcpy(tail, in + 3 * i, 3 * count * sizeof(double));
-      hn::LoadInterleaved3(d, tail, p[0], p[1], p[2]);
+      hn::LoadInterleaved3(d, tail, x, y, z);
     }
-    jacobian_vector(d, g, p, j);
+    jacobian_vector<K, A, B, C>(d, g, x, y, z, j);
     // Mat3 is column-major: lane l's 9 entries are contiguous, j[e] holds entry e of each lane.
     for (int e = 0; e < 9; ++e) hn::Store(j[e], d, lane_values[e]);
     for (size_t l = 0; l < count; ++l)
       for (int e = 0; e < 9; ++e) jacobians[9 * (i + l) + e] = lane_values[e][l];
   }
+}
+
+template <int I>
+using Index = std::integral_constant<int, I>;
+
+/// f(kind, A, B, C) with g's kind and axes as std::integral_constant arguments.
+template <class F>
+HWY_INLINE void with_kind_and_axes(const GlobalParams& g, F&& f) {
+  auto axes = [&](auto kind) {
+    switch (g.a * 3 + g.b) {  // (a, b) names the permutation; c is the third axis
+      case 0 * 3 + 1: return f(kind, Index<0>{}, Index<1>{}, Index<2>{});
+      case 0 * 3 + 2: return f(kind, Index<0>{}, Index<2>{}, Index<1>{});
+      case 1 * 3 + 0: return f(kind, Index<1>{}, Index<0>{}, Index<2>{});
+      case 1 * 3 + 2: return f(kind, Index<1>{}, Index<2>{}, Index<0>{});
+      case 2 * 3 + 0: return f(kind, Index<2>{}, Index<0>{}, Index<1>{});
+      case 2 * 3 + 1: return f(kind, Index<2>{}, Index<1>{}, Index<0>{});
+      default: HWY_ABORT("global warp axes %d %d %d are not a permutation of 0 1 2", g.a, g.b, g.c);
+    }
+  };
+  switch (g.kind) {
+    case Kind::twist: return axes(std::integral_constant<Kind, Kind::twist>{});
+    case Kind::taper: return axes(std::integral_constant<Kind, Kind::taper>{});
+    case Kind::bend: return axes(std::integral_constant<Kind, Kind::bend>{});
+    case Kind::shear: return axes(std::integral_constant<Kind, Kind::shear>{});
+  }
+}
+
+void ApplyDouble(const GlobalParams& g, const double* in, double* out, size_t n) {
+  with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
+    apply_double<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(g, in, out, n);
+  });
+}
+void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
+  with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
+    apply_float<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(g, in, out, n);
+  });
+}
+void Jacobian(const GlobalParams& g, const double* in, double* jacobians, size_t n) {
+  with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
+    jacobian<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(g, in, jacobians, n);
+  });
 }
 
 // Highway's own name for the instruction set this copy was compiled for.

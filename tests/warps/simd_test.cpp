@@ -233,6 +233,36 @@ TEST(SimdTest, vector_matches_scalar_on_a_million_points) {
   }
 }
 
+TEST(SimdTest, vector_matches_scalar_for_every_axis_order) {
+  // The loops are compiled once per kind and axis order (global_simd.cpp): each of the 18 on
+  // the targets users get, every lane grouping including a partial last vector.
+  const TargetGuard guard;
+  set_simd_target("");
+  const Vec3 origin(0.3, -0.2, 0.1);
+  const AxisRange range{-1.0, 1.25};
+  const std::size_t n = 4099;
+  std::vector<Case> orders;
+  const Axis axes[] = {Axis::x, Axis::y, Axis::z};
+  for (Axis a : axes) {
+    const std::string name(1, "xyz"[static_cast<int>(a)]);
+    orders.push_back(make_case("twist " + name, Twist({a, origin, 0.8, range}), 0.8, range));
+    orders.push_back(make_case("taper " + name, Taper({a, origin, 0.4, range}), 0.4, range));
+    for (Axis b : axes) {
+      if (b == a) continue;
+      const std::string pair = name + "->" + std::string(1, "xyz"[static_cast<int>(b)]);
+      orders.push_back(make_case("bend " + pair, Bend({a, b, origin, 0.5, range}), 0.5, range));
+      orders.push_back(make_case("shear " + pair, Shear({a, b, origin, 0.7, range}), 0.7, range));
+    }
+  }
+  ASSERT_EQ(orders.size(), 18u);
+  unsigned seed = 100;
+  for (const Case& c : orders) {
+    const std::vector<double> in = special_points(n, c.rate, c.range, seed++);
+    expect_apply_matches_scalar(c, in, c.name);
+    expect_jacobian_matches_scalar(c, in, c.name);
+  }
+}
+
 TEST(SimdTest, vector_matches_scalar_on_coordinates_of_every_magnitude) {
   const TargetGuard guard;
   for (const std::string& target : simd_targets()) {
