@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/padded.h"
 #include "core/memory_advice.h"
+#include "core/padded.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/geometry.h"
 #include "warpkit/implicit/warp_bounds.h"
@@ -612,6 +612,7 @@ void March::emit_triangles() {
   }
   std::vector<std::size_t> first(layers.size() + 1, 0);
   for (std::size_t k = 0; k < layers.size(); ++k) first[k + 1] = first[k] + layers[k].value.size();
+  memory::reserve_huge(mesh.triangles, first.back());
   mesh.triangles.resize(first.back());
 #pragma omp parallel for schedule(static)
   for (long long k = 0; k < nz; ++k)

@@ -4,11 +4,13 @@
 /// text helpers the four format readers and writers share.
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -282,9 +284,13 @@ inline void append_unsigned(std::string& out, std::uint64_t v) {
 }
 
 /// Records 0 … count − 1 written to `out` in order, record i being what `format(i, text)` appends
-/// to a text, on all threads: rounds of 32768 records per thread, each thread's run formatted
-/// into a buffer reused from round to round, the buffers handed on in record order. The bytes
-/// are those of the one-thread loop. `format` must not throw.
+/// to a text, on all threads. Rounds of kChunks chunks of kChunk records are formatted into one
+/// of two sets of buffers (reused), chunks taken dynamically, while the first thread free hands
+/// the previous round's buffers on in record order: the writing (the sink's system calls, the
+/// kernel's copy into the page cache) overlaps the formatting instead of leaving the other
+/// threads idle. The bytes are those of the one-thread loop, whatever the thread count or
+/// schedule. `format` must not throw; an exception of the sink is rethrown here, after the
+/// threads have stopped (nothing after the failed write is handed on).
 template <class Format>
 void write_records(std::size_t count, const Format& format, Output& out) {
   int threads = 1;
@@ -298,23 +304,43 @@ void write_records(std::size_t count, const Format& format, Output& out) {
     }
     return;
   }
-  constexpr std::size_t kPiece = 32768;
-  const auto n = static_cast<std::size_t>(threads);
-  std::vector<Padded<std::string>> pieces(n);
-  for (std::size_t first = 0; first < count; first += kPiece * n) {
-    const std::size_t last = std::min(count, first + kPiece * n);
-    const std::size_t per = (last - first + n - 1) / n;
-#pragma omp parallel for schedule(static, 1)
-    for (int t = 0; t < threads; ++t) {
-      std::string& piece = pieces[static_cast<std::size_t>(t)].value;
-      piece.clear();
-      const std::size_t b = first + static_cast<std::size_t>(t) * per;
-      const std::size_t e = std::min(last, b + per);
-      for (std::size_t i = b; i < e; ++i) format(i, piece);
+  constexpr std::size_t kChunk = 8192, kChunks = 8, kRound = kChunk * kChunks;
+  const std::size_t rounds = (count + kRound - 1) / kRound;
+  std::vector<Padded<std::string>> buffers(2 * kChunks);  // round r uses set r mod 2
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  auto hand_on = [&](std::size_t r) {
+    try {
+      for (std::size_t c = 0; c < kChunks; ++c) {
+        const std::string& text = buffers[(r % 2) * kChunks + c].value;
+        out.append(text.data(), text.size());
+      }
+      out.flush_if_full();
+    } catch (...) {
+      error = std::current_exception();
+      failed = true;
     }
-    for (const Padded<std::string>& piece : pieces) out.append(piece.value.data(), piece.value.size());
-    out.flush_if_full();
+  };
+#pragma omp parallel num_threads(threads)
+  for (std::size_t r = 0; r <= rounds; ++r) {
+    // Round r − 1 is complete (the barrier ending the loop below); set (r − 1) mod 2 is reused
+    // only in round r + 1, after the next barrier, which the writing thread reaches when done.
+    if (r > 0) {
+#pragma omp single nowait
+      if (!failed) hand_on(r - 1);
+    }
+    if (r == rounds) break;
+#pragma omp for schedule(dynamic, 1)
+    for (long long c = 0; c < static_cast<long long>(kChunks); ++c) {
+      std::string& text = buffers[(r % 2) * kChunks + static_cast<std::size_t>(c)].value;
+      text.clear();
+      if (failed) continue;
+      const std::size_t b = r * kRound + static_cast<std::size_t>(c) * kChunk;
+      const std::size_t e = std::min(count, b + kChunk);
+      for (std::size_t i = b; i < e; ++i) format(i, text);
+    }
   }
+  if (error) std::rethrow_exception(error);
 }
 
 /// Replaces whitespace-separated tokens of one record: `replacements[k]` (if non-empty) for

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "core/memory_advice.h"
 #include "core/number_text.h"
 #include "core/printable_text.h"
 #include "warpkit/core/errors.h"
@@ -328,19 +329,22 @@ Mesh mesh_from_triangles(const TriangleMesh& triangles) {
     mesh.uvs.assign(triangles.uvs.data(), triangles.uvs.data() + 2 * n);
     mesh.uv_binding = AttributeBinding::per_corner;
   }
-  if (!triangles.triangles.empty()) mesh.face_offsets.push_back(0);
-  for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
-    for (std::uint32_t v : triangles.triangles[t]) {
+  const std::size_t f = triangles.triangles.size();
+  for (std::size_t t = 0; t < f; ++t)
+    for (std::uint32_t v : triangles.triangles[t])
       if (v >= n)
         throw InputError::in_file("triangle mesh", "triangle " + std::to_string(t) + " index " +
                                                        std::to_string(v) + " out of range (" +
                                                        std::to_string(n) + " vertices)");
-      mesh.corner_positions.push_back(v);
-      if (normals) mesh.corner_normals.push_back(v);
-      if (uvs) mesh.corner_uvs.push_back(v);
-    }
-    mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.corner_positions.size()));
-  }
+  if (f == 0) return mesh;
+  // Sized once and advised as huge pages: growing by push_back touched twice the final memory
+  // in 4-KiB faults (µs each on the machines measured; docs/performance.md "Sparse polygoniser").
+  memory::reserve_huge(mesh.face_offsets, f + 1);
+  memory::reserve_huge(mesh.corner_positions, 3 * f);
+  for (std::size_t t = 0; t <= f; ++t) mesh.face_offsets.push_back(static_cast<std::uint32_t>(3 * t));
+  for (const auto& tri : triangles.triangles) mesh.corner_positions.insert(mesh.corner_positions.end(), tri.begin(), tri.end());
+  if (normals) mesh.corner_normals = mesh.corner_positions;
+  if (uvs) mesh.corner_uvs = mesh.corner_positions;
   return mesh;
 }
 

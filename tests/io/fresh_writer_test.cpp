@@ -5,8 +5,10 @@
 #include <omp.h>
 
 #include <random>
+#include <stdexcept>
 #include <string>
 
+#include "io/mesh_source.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/mesh/mesh.h"
 
@@ -75,6 +77,50 @@ TEST(FreshWriterTest, ascii_ply_on_any_thread_count_is_one_file_and_reads_back_e
   m.corner_normals.clear();
   m.corner_uvs.clear();
   expect_one_file_that_reads_back(m, MeshFormat::ply, "fresh.ply");
+}
+
+TEST(FreshWriterTest, records_on_two_threads_are_the_one_thread_bytes_and_a_failing_sink_stops_them) {
+  // write_records hands one round on while the threads format the next: the bytes must be
+  // those of one thread, and a sink that fails mid-file must surface its exception with only
+  // a prefix of those bytes handed on.
+  const std::size_t count = 500'001;  // several rounds and a partial last chunk
+  const auto format = [](std::size_t i, std::string& text) {
+    text += "r ";
+    mesh_io_detail::append_unsigned(text, i * 2654435761u % 1000003);
+    text += '\n';
+  };
+  const auto write = [&](int threads, std::size_t fail_after) {
+    std::string bytes;
+    const ByteSink sink = [&](std::string_view piece) {
+      if (bytes.size() + piece.size() > fail_after) throw std::runtime_error("disk full");
+      bytes.append(piece);
+    };
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    try {
+      mesh_io_detail::Output out(sink);
+      mesh_io_detail::write_records(count, format, out);
+      out.flush();
+    } catch (const std::runtime_error& e) {
+      omp_set_num_threads(before);
+      EXPECT_STREQ(e.what(), "disk full");
+      return std::make_pair(bytes, true);
+    }
+    omp_set_num_threads(before);
+    return std::make_pair(bytes, false);
+  };
+  const auto [one, one_failed] = write(1, std::string::npos);
+  ASSERT_FALSE(one_failed);
+  ASSERT_GT(one.size(), 3 * mesh_io_detail::Output::kFlush);
+  for (int threads : {2, 3}) {
+    const auto [all, failed] = write(threads, std::string::npos);
+    EXPECT_FALSE(failed);
+    EXPECT_EQ(all, one) << threads << " threads";
+    const auto [part, stopped] = write(threads, one.size() / 2);
+    EXPECT_TRUE(stopped) << threads << " threads";
+    EXPECT_LE(part.size(), one.size() / 2);
+    EXPECT_EQ(part, one.substr(0, part.size())) << threads << " threads";
+  }
 }
 
 }  // namespace
