@@ -41,7 +41,7 @@ namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // Every function below takes its vector tag D: the full width of the target, or 256 bits in the
-// AVX-512 target's memory-bound loops (`LoopTag`).
+// AVX-512 target's Jacobian loops (`JacobianTag`).
 template <class D>
 using VecOf = hn::Vec<D>;
 
@@ -161,17 +161,69 @@ HWY_INLINE V& coordinate(V& x, V& y, V& z) {
   else return z;
 }
 
+/// The angle whose sine and cosine the twist or bend (K) needs at a point with coordinate pa
+/// along its axis: θ = k·clamp(pa − origin) for a Jacobian, θ/2 for apply (the half-angle forms).
+template <Kind K, bool kJacobian, class D, class V = VecOf<D>>
+HWY_INLINE V sincos_argument(D d, const Params<D>& g, V pa) {
+  const V theta = hn::Mul(g.k, clamp(hn::Sub(pa, g.oa), g.lo, g.hi));
+  if constexpr (kJacobian) return theta;
+  else return hn::Mul(hn::Set(d, 0.5), theta);
+}
+
+/// sincos(t) computed here (the partial last vector).
+template <class D>
+struct DirectSinCos {
+  D d;
+  HWY_INLINE void operator()(VecOf<D> t, VecOf<D>& sn, VecOf<D>& cs) const { sincos(d, t, sn, cs); }
+};
+/// The sincos of this vector's angle, computed beforehand by `with_sincos_run`.
+template <class D>
+struct StoredSinCos {
+  D d;
+  const double* s;
+  const double* c;
+  HWY_INLINE void operator()(VecOf<D>, VecOf<D>& sn, VecOf<D>& cs) const {
+    sn = hn::Load(d, s);
+    cs = hn::Load(d, c);
+  }
+};
+
+/// Points per run of `with_sincos_run`: a multiple of every lane count, its two arrays in L1.
+constexpr size_t kRun = 512;
+
+/// For the vectors j = 0, lanes, … < m of a run (m ≤ kRun, a multiple of D's lanes): the angles
+/// angle_at(j) first, then their sincos in one loop at the target's full width, then
+/// body(j, StoredSinCos) for each. The SLEEF call is opaque, so in the loop of the whole warp
+/// every live vector was stored and reloaded around it; alone in its loop it has nothing to save
+/// (twist, 1M points, two threads: 1.58 → 1.23 ms). Each lane's sincos is that of its own angle
+/// whatever vector it is grouped in, so the bits do not change.
+template <class D, class AngleAt, class Body>
+HWY_INLINE void with_sincos_run(D d, size_t m, const AngleAt& angle_at, const Body& body) {
+  const size_t lanes = hn::Lanes(d);
+  HWY_ALIGN double s[kRun], c[kRun];
+  for (size_t j = 0; j < m; j += lanes) hn::Store(angle_at(j), d, s + j);
+  const hn::ScalableTag<double> full;  // the sincos at the target's full width, whatever D is
+  const size_t padded = (m + hn::Lanes(full) - 1) / hn::Lanes(full) * hn::Lanes(full);
+  std::fill(s + m, s + padded, 0.0);  // lanes past the run (D narrower than full): unused
+  for (size_t j = 0; j < padded; j += hn::Lanes(full)) {
+    VecOf<decltype(full)> sn, cs;
+    sincos(full, hn::Load(full, s + j), sn, cs);
+    hn::Store(sn, full, s + j);
+    hn::Store(cs, full, c + j);
+  }
+  for (size_t j = 0; j < m; j += lanes) body(j, StoredSinCos<D>{d, s + j, c + j});
+}
+
 /// One vector of points (x, y, z) through the warp K with axes (A, B, C), in place.
-template <Kind K, int A, int B, int C, class D, class V = VecOf<D>>
-HWY_INLINE void apply_vector(D d, const Params<D>& g, V& x, V& y, V& z) {
+template <Kind K, int A, int B, int C, class D, class SinCos, class V = VecOf<D>>
+HWY_INLINE void apply_vector(D d, const Params<D>& g, const SinCos& sc, V& x, V& y, V& z) {
   V& pa = coordinate<A>(x, y, z);
   V& pb = coordinate<B>(x, y, z);
   V& pc = coordinate<C>(x, y, z);
   if constexpr (K == Kind::twist) {
-    const V qa = hn::Sub(pa, g.oa), qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
-    const V theta = hn::Mul(g.k, clamp(qa, g.lo, g.hi));
+    const V qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
     V s2, c2;
-    sincos(d, hn::Mul(hn::Set(d, 0.5), theta), s2, c2);
+    sc(sincos_argument<K, false>(d, g, pa), s2, c2);
     // cos θ − 1 = −2 sin²(θ/2) as the scalar path; sin θ = 2 sin(θ/2) cos(θ/2) from the same
     // sincos (within 2 ulp of libm's sin θ).
     const V cm1 = hn::Mul(hn::Set(d, -2.0), hn::Mul(s2, s2));
@@ -192,7 +244,7 @@ HWY_INLINE void apply_vector(D d, const Params<D>& g, V& x, V& y, V& z) {
     const V theta = hn::Mul(g.k, yh);
     const V half = hn::Mul(hn::Set(d, 0.5), theta);
     V s2, c2;
-    sincos(d, half, s2, c2);
+    sc(sincos_argument<K, false>(d, g, pa), s2, c2);
     const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
     const V cs = hn::NegMulAdd(hn::Set(d, 2.0), hn::Mul(s2, s2), hn::Set(d, 1.0));
     const V dy = hn::Sub(yv, yh);
@@ -209,8 +261,8 @@ HWY_INLINE void apply_vector(D d, const Params<D>& g, V& x, V& y, V& z) {
 
 /// The Jacobians of one vector of points (x, y, z) under the warp K with axes (A, B, C), as 9
 /// vectors j[col·3 + row].
-template <Kind K, int A, int B, int C, class D, class V = VecOf<D>>
-HWY_INLINE void jacobian_vector(D d, const Params<D>& g, V x, V y, V z, V* j) {
+template <Kind K, int A, int B, int C, class D, class SinCos, class V = VecOf<D>>
+HWY_INLINE void jacobian_vector(D d, const Params<D>& g, const SinCos& sc, V x, V y, V z, V* j) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
   for (int e = 0; e < 9; ++e) j[e] = zero;
   auto at = [&](int row, int col) -> V& { return j[col * 3 + row]; };
@@ -218,7 +270,7 @@ HWY_INLINE void jacobian_vector(D d, const Params<D>& g, V x, V y, V z, V* j) {
   if constexpr (K == Kind::twist) {
     const V qa = hn::Sub(pa, g.oa), qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
     V sn, cs;
-    sincos(d, hn::Mul(g.k, clamp(qa, g.lo, g.hi)), sn, cs);
+    sc(sincos_argument<K, true>(d, g, pa), sn, cs);
     const V dtheta = hn::IfThenElseZero(contains(qa, g.lo, g.hi), g.k);
     at(A, A) = one;
     at(B, B) = cs;
@@ -239,7 +291,7 @@ HWY_INLINE void jacobian_vector(D d, const Params<D>& g, V x, V y, V z, V* j) {
   } else if constexpr (K == Kind::bend) {
     const V yv = hn::Sub(pa, g.oa), zv = hn::Sub(pb, g.ob);
     V sn, cs;
-    sincos(d, hn::Mul(g.k, clamp(yv, g.lo, g.hi)), sn, cs);
+    sc(sincos_argument<K, true>(d, g, pa), sn, cs);
     const V stretch = hn::IfThenElse(contains(yv, g.lo, g.hi), hn::NegMulAdd(g.k, zv, one), one);
     at(C, C) = one;
     at(A, A) = hn::Mul(cs, stretch);
@@ -258,97 +310,162 @@ HWY_INLINE void jacobian_vector(D d, const Params<D>& g, V x, V y, V z, V* j) {
 // Each loop runs whole vectors, then the last n mod Lanes points through the same vector code
 // on a zero-padded copy: every point is computed by the same instructions in the same lane
 // grouping whatever the block split, so the bits do not depend on the thread count. Each is
-// compiled once per kind and axis order (the choice is outside the loop: `with_kind_and_axes`).
+// compiled once per kind and axis order (the choice is outside the loop: `with_kind_and_axes`);
+// the twist's and bend's whole vectors go in runs of kRun points (`with_sincos_run`).
 
-struct JacobianLoop;  // LoopTag's T for the Jacobian loops
-
-/// The vector tag of the loop of warp K over points of type T (double, float) or of the
-/// Jacobians (JacobianLoop). Full width, except in the AVX-512 target where a loop streams float64
-/// through memory without a sincos to hide it behind — the shear's and taper's apply and every
-/// Jacobian loop (72 bytes out a point): there 512-bit interleaved loads and stores of doubles
-/// ran at half the speed of 256-bit ones (1M points, one thread: shear 1.82 against 0.77 ms;
-/// taper Jacobian 1.59 against 1.11 ms on two), while the twist's and bend's 512-bit SLEEF
-/// sincos is the faster (3.1 against 5.0 ms). Measured 2026-12-24, docs/performance.md.
-template <Kind K, class T>
-using LoopTag = std::conditional_t<
+/// The vector tag of the Jacobian loops: full width, except 256 bits in the AVX-512 target,
+/// where the 512-bit loop's per-lane writes of 72 bytes a point ran slower (1M points, two
+/// threads: shear Jacobian 1.26–1.32 against 1.01 ms, 2026-12-24).
+using JacobianTag = std::conditional_t<
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-    !std::is_same_v<T, float> && (std::is_same_v<T, JacobianLoop> || K == Kind::shear || K == Kind::taper),
+    true,
 #else
     false,
 #endif
     hn::CappedTag<double, 4>, hn::ScalableTag<double>>;
 
+/// LoadInterleaved3 of float64 points; a 512-bit vector as two 256-bit halves (points 0–3 in
+/// the lower half). On the AVX-512 CPU measured, 512-bit interleaved loads and stores of
+/// doubles ran at half the speed of 256-bit ones (1M points, one thread: shear 1.82 ms with
+/// 512-bit vectors, 0.77 with AVX2's 256-bit ones; 2026-12-24, docs/performance.md), while
+/// the arithmetic, the bend's divisions and SLEEF's sincos gain from the full width.
+template <class D, class V>
+HWY_INLINE void load3(D d, const double* p, V& x, V& y, V& z) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  if constexpr (hn::MaxLanes(D()) == 8) {
+    const hn::Half<D> dh;
+    VecOf<decltype(dh)> x0, y0, z0, x1, y1, z1;
+    hn::LoadInterleaved3(dh, p, x0, y0, z0);
+    hn::LoadInterleaved3(dh, p + 12, x1, y1, z1);
+    x = hn::Combine(d, x1, x0);
+    y = hn::Combine(d, y1, y0);
+    z = hn::Combine(d, z1, z0);
+    return;
+  }
+#endif
+  hn::LoadInterleaved3(d, p, x, y, z);
+}
+/// StoreInterleaved3 of float64 points, as load3.
+template <class D, class V>
+HWY_INLINE void store3(D d, V x, V y, V z, double* p) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  if constexpr (hn::MaxLanes(D()) == 8) {
+    const hn::Half<D> dh;
+    hn::StoreInterleaved3(hn::LowerHalf(dh, x), hn::LowerHalf(dh, y), hn::LowerHalf(dh, z), dh, p);
+    hn::StoreInterleaved3(hn::UpperHalf(dh, x), hn::UpperHalf(dh, y), hn::UpperHalf(dh, z), dh, p + 12);
+    return;
+  }
+#endif
+  hn::StoreInterleaved3(x, y, z, d, p);
+}
+
+template <Kind K>
+constexpr bool kHasSinCos = K == Kind::twist || K == Kind::bend;
+
+/// body(i, sc) for the whole vectors i = 0, lanes, … of n points, sc giving each its sincos.
+template <Kind K, bool kJacobian, int A, class D, class LoadAt, class Body>
+HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt& load_at, const Body& body) {
+  const size_t lanes = hn::Lanes(d);
+  const size_t whole = n / lanes * lanes;
+  if constexpr (kHasSinCos<K>) {
+    for (size_t i = 0; i < whole; i += kRun) {
+      const size_t m = std::min(kRun, whole - i);
+      with_sincos_run(
+          d, m,
+          [&](size_t j) {
+            VecOf<D> x, y, z;
+            load_at(i + j, x, y, z);
+            return sincos_argument<K, kJacobian>(d, g, coordinate<A>(x, y, z));
+          },
+          [&](size_t j, const auto& sc) { body(i + j, sc); });
+    }
+  } else {
+    for (size_t i = 0; i < whole; i += lanes) body(i, DirectSinCos<D>{d});
+  }
+  return whole;
+}
+
 template <Kind K, int A, int B, int C>
 void apply_double(const GlobalParams& params, const double* in, double* out, size_t n) {
-  using D = LoopTag<K, double>;
+  using D = hn::ScalableTag<double>;
   using V = VecOf<D>;
   const D d;
   const Params<D> g(d, params);
-  const size_t lanes = hn::Lanes(d);
-  V x, y, z;
-  size_t i = 0;
-  for (; i + lanes <= n; i += lanes) {
-    hn::LoadInterleaved3(d, in + 3 * i, x, y, z);
-    apply_vector<K, A, B, C>(d, g, x, y, z);
-    hn::StoreInterleaved3(x, y, z, d, out + 3 * i);
-  }
+  const auto load_at = [&](size_t i, V& x, V& y, V& z) { load3(d, in + 3 * i, x, y, z); };
+  const size_t i = whole_vectors<K, false, A>(d, g, n, load_at, [&](size_t at, const auto& sc) {
+    V x, y, z;
+    load_at(at, x, y, z);
+    apply_vector<K, A, B, C>(d, g, sc, x, y, z);
+    store3(d, x, y, z, out + 3 * at);
+  });
   if (i == n) return;
+  V x, y, z;
   HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
   std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(double));
-  hn::LoadInterleaved3(d, tail, x, y, z);
-  apply_vector<K, A, B, C>(d, g, x, y, z);
-  hn::StoreInterleaved3(x, y, z, d, tail);
+  load3(d, tail, x, y, z);
+  apply_vector<K, A, B, C>(d, g, DirectSinCos<D>{d}, x, y, z);
+  store3(d, x, y, z, tail);
   std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(double));
 }
 
 template <Kind K, int A, int B, int C>
 void apply_float(const GlobalParams& params, const float* in, float* out, size_t n) {
-  using D = LoopTag<K, float>;
+  using D = hn::ScalableTag<double>;
   using V = VecOf<D>;
   const D d;
   const Params<D> g(d, params);
   const hn::Rebind<float, D> df;  // as many float lanes as double lanes
-  const size_t lanes = hn::Lanes(d);
-  auto run = [&](const float* src, float* dst) {
+  const auto load = [&](const float* src, V& x, V& y, V& z) {
     hn::Vec<decltype(df)> fx, fy, fz;
     hn::LoadInterleaved3(df, src, fx, fy, fz);
-    V x = hn::PromoteTo(d, fx), y = hn::PromoteTo(d, fy), z = hn::PromoteTo(d, fz);
-    apply_vector<K, A, B, C>(d, g, x, y, z);
+    x = hn::PromoteTo(d, fx);
+    y = hn::PromoteTo(d, fy);
+    z = hn::PromoteTo(d, fz);
+  };
+  const auto run = [&](const float* src, float* dst, const auto& sc) {
+    V x, y, z;
+    load(src, x, y, z);
+    apply_vector<K, A, B, C>(d, g, sc, x, y, z);
     hn::StoreInterleaved3(hn::DemoteTo(df, x), hn::DemoteTo(df, y), hn::DemoteTo(df, z), df, dst);
   };
-  size_t i = 0;
-  for (; i + lanes <= n; i += lanes) run(in + 3 * i, out + 3 * i);
+  const size_t i = whole_vectors<K, false, A>(
+      d, g, n, [&](size_t at, V& x, V& y, V& z) { load(in + 3 * at, x, y, z); },
+      [&](size_t at, const auto& sc) { run(in + 3 * at, out + 3 * at, sc); });
   if (i == n) return;
   HWY_ALIGN float tail[3 * hn::MaxLanes(d)] = {};
   std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(float));
-  run(tail, tail);
+  run(tail, tail, DirectSinCos<D>{d});
   std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(float));
 }
 
 template <Kind K, int A, int B, int C>
 void jacobian(const GlobalParams& params, const double* in, double* jacobians, size_t n) {
-  using D = LoopTag<K, JacobianLoop>;
+  using D = JacobianTag;
   using V = VecOf<D>;
   const D d;
   const Params<D> g(d, params);
   const size_t lanes = hn::Lanes(d);
-  V x, y, z, j[9];
-  HWY_ALIGN double lane_values[9][hn::MaxLanes(d)];
-  HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
-  for (size_t i = 0; i < n; i += lanes) {
-    const size_t count = std::min(lanes, n - i);
-    if (count == lanes) {
-      hn::LoadInterleaved3(d, in + 3 * i, x, y, z);
-    } else {
-      std::memcpy(tail, in + 3 * i, 3 * count * sizeof(double));
-      hn::LoadInterleaved3(d, tail, x, y, z);
-    }
-    jacobian_vector<K, A, B, C>(d, g, x, y, z, j);
-    // Mat3 is column-major: lane l's 9 entries are contiguous, j[e] holds entry e of each lane.
+  // Mat3 is column-major: lane l's 9 entries are contiguous, j[e] holds entry e of each lane.
+  const auto write = [&](size_t at, size_t count, const V* j) {
+    HWY_ALIGN double lane_values[9][hn::MaxLanes(d)];
     for (int e = 0; e < 9; ++e) hn::Store(j[e], d, lane_values[e]);
     for (size_t l = 0; l < count; ++l)
-      for (int e = 0; e < 9; ++e) jacobians[9 * (i + l) + e] = lane_values[e][l];
-  }
+      for (int e = 0; e < 9; ++e) jacobians[9 * (at + l) + e] = lane_values[e][l];
+  };
+  const auto load_at = [&](size_t i, V& x, V& y, V& z) { hn::LoadInterleaved3(d, in + 3 * i, x, y, z); };
+  const size_t i = whole_vectors<K, true, A>(d, g, n, load_at, [&](size_t at, const auto& sc) {
+    V x, y, z, j[9];
+    load_at(at, x, y, z);
+    jacobian_vector<K, A, B, C>(d, g, sc, x, y, z, j);
+    write(at, lanes, j);
+  });
+  if (i == n) return;
+  V x, y, z, j[9];
+  HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
+  std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(double));
+  hn::LoadInterleaved3(d, tail, x, y, z);
+  jacobian_vector<K, A, B, C>(d, g, DirectSinCos<D>{d}, x, y, z, j);
+  write(i, n - i, j);
 }
 
 template <int I>

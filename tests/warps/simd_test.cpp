@@ -235,12 +235,13 @@ TEST(SimdTest, vector_matches_scalar_on_a_million_points) {
 
 TEST(SimdTest, vector_matches_scalar_for_every_axis_order) {
   // The loops are compiled once per kind and axis order (global_simd.cpp): each of the 18 on
-  // the targets users get, every lane grouping including a partial last vector.
+  // the target users get. 4103 points: a partial last vector of every width, and whole 256-bit
+  // vectors ending half-way through a 512-bit one (the padded end of a sincos run).
   const TargetGuard guard;
   set_simd_target("");
   const Vec3 origin(0.3, -0.2, 0.1);
   const AxisRange range{-1.0, 1.25};
-  const std::size_t n = 4099;
+  const std::size_t n = 4103;
   std::vector<Case> orders;
   const Axis axes[] = {Axis::x, Axis::y, Axis::z};
   for (Axis a : axes) {
