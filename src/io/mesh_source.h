@@ -20,6 +20,7 @@
 #include <omp.h>
 #endif
 
+#include "core/branch_hint.h"
 #include "core/number_text.h"
 #include "core/padded.h"
 #include "core/printable_text.h"
@@ -209,7 +210,7 @@ int read_numbers(const char* p, const char* e, double* out, int max, const char*
 inline float checked_float(double v, const Mesh& mesh, const char* where,
                            const std::string* name = nullptr) {
   const float f = static_cast<float>(v);
-  if (std::isinf(f) && !std::isinf(v)) [[unlikely]] {
+  if WARPKIT_UNLIKELY(std::isinf(f) && !std::isinf(v)) {
     std::string text;
     append_number(text, v);
     throw LossError(std::string(where) + (name ? *name : std::string()) + " of " +
