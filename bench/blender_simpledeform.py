@@ -6,9 +6,13 @@ Run headless (Debian's `blender`):
 
 Blender builds a UV sphere of about a million vertices and writes it as an OBJ, so both sides
 warp the same points. Each round times, in this order: Blender's depsgraph evaluation of the
-object with a twist modifier, then with a bend modifier, then with the modifier disabled, each
-after a parameter change so the modifier really runs, timing the depsgraph update
-(with minus without the modifier: Blender 3.4 exposes no per-modifier time); then `warpkit bench` of the matching twist and bend rigs in float64 and float32 (one
+object with a twist modifier, then with a bend modifier, then with the twist limited to an empty
+vertex group ("idle": the modifier runs, Blender copies the mesh and loops over the vertices, but
+warps none), then with the modifier disabled, each after a parameter change so the modifier
+really runs, timing the depsgraph update. Blender 3.4 exposes no per-modifier time: the
+modifier's warping is the update with it minus the idle update (the update minus the disabled
+one is also reported: an upper bound, with the mesh copy in it); then `warpkit bench` of the
+matching twist and bend rigs in float64 and float32 (one
 process per figure, its own median of --repeat). Interleaving the rounds spreads a busy
 machine's noise over both sides. Prints and writes medians over the rounds and the ratios
 Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
@@ -49,7 +53,7 @@ def write_obj(obj, path):
         f.writelines("v %.9g %.9g %.9g\n" % tuple(v.co) for v in obj.data.vertices)
 
 
-def evaluation_ms(obj, modifier, angle):
+def evaluation_ms(obj, modifier, angle, expect_moved):
     # evaluated_depsgraph_get() evaluates whatever is pending (a new method, the modifier
     # switched on or off) outside the timing; the angle change then tags the object, so the
     # timed update() re-runs the modifier stack (or, with the modifier disabled, only the fixed
@@ -61,11 +65,11 @@ def evaluation_ms(obj, modifier, angle):
     evaluated = obj.evaluated_get(depsgraph)
     probe = evaluated.data.vertices[len(evaluated.data.vertices) // 3].co.copy()
     ms = 1000.0 * (time.perf_counter() - start)
-    # The modifier really ran: a vertex off the axis moved (or, disabled, stayed).
+    # The modifier really ran: a vertex off the axis moved (or, disabled or idle, stayed).
     moved = (probe - obj.data.vertices[len(obj.data.vertices) // 3].co).length > 1e-6
-    if moved != modifier.show_viewport:
+    if moved != expect_moved:
         raise RuntimeError("SimpleDeform %s: the evaluated mesh %s" % (
-            modifier.deform_method, "did not move" if modifier.show_viewport else "moved while disabled"))
+            modifier.deform_method, "did not move" if expect_moved else "moved"))
     return ms
 
 
@@ -96,16 +100,24 @@ def main():
 
     modifier = obj.modifiers.new("deform", "SIMPLE_DEFORM")
     modifier.deform_axis = "Z"
-    samples = {k: [] for k in ("blender_twist", "blender_bend", "blender_none",
+    # The idle case's group: one vertex at weight 0, so that the mesh has its deform-weight
+    # layer (without one, Blender ignores the group and warps every vertex) and every weight is 0.
+    idle_group = obj.vertex_groups.new(name="idle")
+    idle_group.add([0], 0.0, "REPLACE")
+    samples = {k: [] for k in ("blender_twist", "blender_bend", "blender_idle", "blender_none",
                                "warpkit_twist_f64", "warpkit_twist_f32", "warpkit_bend_f64", "warpkit_bend_f32")}
     for r in range(args.rounds):
         jitter = 1e-4 * (r + 1)
         modifier.show_viewport = True
         for kind, method, value in (("twist", "TWIST", angle + jitter), ("bend", "BEND", angle - jitter)):
             modifier.deform_method = method
-            samples["blender_" + kind].append(evaluation_ms(obj, modifier, value))
+            samples["blender_" + kind].append(evaluation_ms(obj, modifier, value, True))
+        modifier.deform_method = "TWIST"
+        modifier.vertex_group = "idle"
+        samples["blender_idle"].append(evaluation_ms(obj, modifier, angle + 3 * jitter, False))
+        modifier.vertex_group = ""
         modifier.show_viewport = False
-        samples["blender_none"].append(evaluation_ms(obj, modifier, angle + 2 * jitter))
+        samples["blender_none"].append(evaluation_ms(obj, modifier, angle + 2 * jitter, False))
         for kind in ("twist", "bend"):
             samples["warpkit_%s_f64" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, False))
             samples["warpkit_%s_f32" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, True))
@@ -115,15 +127,24 @@ def main():
     result = {"vertices": vertices, "rounds": args.rounds, "blender": bpy.app.version_string,
               "median_ms": med, "samples_ms": samples}
     # Blender 3.4 has no per-modifier timing in Python (Modifier.execution_time came later): the
-    # modifier's cost is the depsgraph update with it minus the update without it.
+    # modifier's warping is the depsgraph update with it minus the idle update of the same round
+    # (the same modifier, mesh copy and vertex loop, warping no vertex); the update minus the
+    # disabled one is an upper bound (the mesh copy is in it). Where the paired differences'
+    # median is not above twice the idle updates' median absolute deviation, the warping is below
+    # what this timing resolves: it is reported, and no ratio is claimed from it.
+    idle = samples["blender_idle"]
+    resolution = 2 * statistics.median(abs(x - med["blender_idle"]) for x in idle)
+    result["resolution_ms"] = resolution
     ratios = {}
     for kind in ("twist", "bend"):
-        modifier_ms = med["blender_" + kind] - med["blender_none"]
-        if modifier_ms <= 0:
-            raise RuntimeError("SimpleDeform %s: the update with the modifier (%.3f ms) is not slower than "
-                               "without it (%.3f ms): the timing did not run the modifier" % (
-                                   kind, med["blender_" + kind], med["blender_none"]))
+        paired = [w - i for w, i in zip(samples["blender_" + kind], idle)]
+        modifier_ms = statistics.median(paired)
         result["blender_%s_modifier_ms" % kind] = modifier_ms
+        result["blender_%s_upper_bound_ms" % kind] = med["blender_" + kind] - med["blender_none"]
+        if modifier_ms <= resolution:
+            print("SimpleDeform %s: with the warp minus idle %.2f ms (paired rounds), within the timing's "
+                  "resolution %.2f ms: no ratio claimed" % (kind, modifier_ms, resolution))
+            continue
         for precision in ("f64", "f32"):
             ratios["blender_%s_over_warpkit_%s" % (kind, precision)] = modifier_ms / med["warpkit_%s_%s" % (kind, precision)]
     result["ratios"] = ratios
@@ -131,7 +152,10 @@ def main():
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(result, f, indent=2)
-    print(json.dumps({"vertices": vertices, "median_ms": med, "ratios": ratios}, indent=2))
+    print(json.dumps({"vertices": vertices, "median_ms": med, "resolution_ms": resolution, "ratios": ratios,
+                      "modifier_ms": {k: result["blender_%s_modifier_ms" % k] for k in ("twist", "bend")},
+                      "upper_bound_ms": {k: result["blender_%s_upper_bound_ms" % k] for k in ("twist", "bend")}},
+                     indent=2))
 
 
 main()

@@ -93,6 +93,13 @@ def main():
     print("targets (issue 11):")
     for name, t in section["targets"].items():
         print(f"  {name:40s} {t['value']:7.2f}  target {t['target']:7s} {'holds' if t['holds'] else 'NOT MET'}")
+    if "blender_simpledeform" in section:
+        b = section["blender_simpledeform"]
+        for kind in ("twist", "bend"):
+            print(f"  Blender SimpleDeform {kind}: warp {b.get('blender_%s_modifier_ms' % kind, float('nan')):.2f} ms "
+                  f"(update minus idle, paired rounds), resolution {b.get('resolution_ms', float('nan')):.2f} ms, "
+                  f"upper bound {b.get('blender_%s_upper_bound_ms' % kind, float('nan')):.1f} ms"
+                  + ("" if any(k.startswith("blender_" + kind) for k in b["ratios"]) else ": below the resolution, no ratio claimed"))
     print(f"written to {args.out} (global_warps)")
 
 
