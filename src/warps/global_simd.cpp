@@ -151,8 +151,8 @@ struct Params {
 
 /// Coordinate I (0, 1, 2) of the point vector (x, y, z). The axes are template arguments, so the
 /// points stay in registers: an array of the three indexed by g.a at run time lived in memory
-/// and was stored and reloaded around every sincos call, and run-time blends cost the shear a
-/// third of its time on the shuffle port (`perf annotate`, 2026-12-24).
+/// and was stored and reloaded around every sincos call (`perf annotate`, 2026-12-24), and
+/// picking them with run-time blends made the shear slower still.
 template <int I, class V>
 HWY_INLINE V& coordinate(V& x, V& y, V& z) {
   static_assert(I >= 0 && I < 3, "an axis is 0, 1 or 2");
@@ -161,9 +161,9 @@ HWY_INLINE V& coordinate(V& x, V& y, V& z) {
   else return z;
 }
 
-/// The angle whose sine and cosine the twist or bend (K) needs at a point with coordinate pa
+/// The angle whose sine and cosine the twist or the bend needs at a point with coordinate pa
 /// along its axis: θ = k·clamp(pa − origin) for a Jacobian, θ/2 for apply (the half-angle forms).
-template <Kind K, bool kJacobian, class D, class V = VecOf<D>>
+template <bool kJacobian, class D, class V = VecOf<D>>
 HWY_INLINE V sincos_argument(D d, const Params<D>& g, V pa) {
   const V theta = hn::Mul(g.k, clamp(hn::Sub(pa, g.oa), g.lo, g.hi));
   if constexpr (kJacobian) return theta;
@@ -223,7 +223,7 @@ HWY_INLINE void apply_vector(D d, const Params<D>& g, const SinCos& sc, V& x, V&
   if constexpr (K == Kind::twist) {
     const V qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
     V s2, c2;
-    sc(sincos_argument<K, false>(d, g, pa), s2, c2);
+    sc(sincos_argument<false>(d, g, pa), s2, c2);
     // cos θ − 1 = −2 sin²(θ/2) as the scalar path; sin θ = 2 sin(θ/2) cos(θ/2) from the same
     // sincos (within 2 ulp of libm's sin θ).
     const V cm1 = hn::Mul(hn::Set(d, -2.0), hn::Mul(s2, s2));
@@ -244,7 +244,7 @@ HWY_INLINE void apply_vector(D d, const Params<D>& g, const SinCos& sc, V& x, V&
     const V theta = hn::Mul(g.k, yh);
     const V half = hn::Mul(hn::Set(d, 0.5), theta);
     V s2, c2;
-    sc(sincos_argument<K, false>(d, g, pa), s2, c2);
+    sc(sincos_argument<false>(d, g, pa), s2, c2);
     const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
     const V cs = hn::NegMulAdd(hn::Set(d, 2.0), hn::Mul(s2, s2), hn::Set(d, 1.0));
     const V dy = hn::Sub(yv, yh);
@@ -270,7 +270,7 @@ HWY_INLINE void jacobian_vector(D d, const Params<D>& g, const SinCos& sc, V x, 
   if constexpr (K == Kind::twist) {
     const V qa = hn::Sub(pa, g.oa), qb = hn::Sub(pb, g.ob), qc = hn::Sub(pc, g.oc);
     V sn, cs;
-    sc(sincos_argument<K, true>(d, g, pa), sn, cs);
+    sc(sincos_argument<true>(d, g, pa), sn, cs);
     const V dtheta = hn::IfThenElseZero(contains(qa, g.lo, g.hi), g.k);
     at(A, A) = one;
     at(B, B) = cs;
@@ -291,7 +291,7 @@ HWY_INLINE void jacobian_vector(D d, const Params<D>& g, const SinCos& sc, V x, 
   } else if constexpr (K == Kind::bend) {
     const V yv = hn::Sub(pa, g.oa), zv = hn::Sub(pb, g.ob);
     V sn, cs;
-    sc(sincos_argument<K, true>(d, g, pa), sn, cs);
+    sc(sincos_argument<true>(d, g, pa), sn, cs);
     const V stretch = hn::IfThenElse(contains(yv, g.lo, g.hi), hn::NegMulAdd(g.k, zv, one), one);
     at(C, C) = one;
     at(A, A) = hn::Mul(cs, stretch);
@@ -362,7 +362,8 @@ HWY_INLINE void store3(D d, V x, V y, V z, double* p) {
 template <Kind K>
 constexpr bool kHasSinCos = K == Kind::twist || K == Kind::bend;
 
-/// body(i, sc) for the whole vectors i = 0, lanes, … of n points, sc giving each its sincos.
+/// body(i, sc) for the whole vectors i = 0, lanes, … of n points, sc giving each its sincos;
+/// returns how many points they hold (the rest is the caller's partial last vector).
 template <Kind K, bool kJacobian, int A, class D, class LoadAt, class Body>
 HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt& load_at, const Body& body) {
   const size_t lanes = hn::Lanes(d);
@@ -375,7 +376,7 @@ HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt&
           [&](size_t j) {
             VecOf<D> x, y, z;
             load_at(i + j, x, y, z);
-            return sincos_argument<K, kJacobian>(d, g, coordinate<A>(x, y, z));
+            return sincos_argument<kJacobian>(d, g, coordinate<A>(x, y, z));
           },
           [&](size_t j, const auto& sc) { body(i + j, sc); });
     }
