@@ -210,7 +210,7 @@ int read_numbers(const char* p, const char* e, double* out, int max, const char*
 inline float checked_float(double v, const Mesh& mesh, const char* where,
                            const std::string* name = nullptr) {
   const float f = static_cast<float>(v);
-  if WARPKIT_UNLIKELY(std::isinf(f) && !std::isinf(v)) {
+  if (WARPKIT_UNLIKELY(std::isinf(f) && !std::isinf(v))) {
     std::string text;
     append_number(text, v);
     throw LossError(std::string(where) + (name ? *name : std::string()) + " of " +

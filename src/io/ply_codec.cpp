@@ -188,14 +188,15 @@ void encode_loop(const Mesh& mesh, const PlyProperty& prop, const double* in,
     T t;
     if constexpr (std::is_same_v<T, float>) {
       t = static_cast<float>(v);
-      if WARPKIT_UNLIKELY(std::isinf(t) && !std::isinf(v))
+      if (WARPKIT_UNLIKELY(std::isinf(t) && !std::isinf(v)))
         checked_float(v, mesh, "PLY float property vertex.", &prop.name);  // throws
     } else if constexpr (std::is_same_v<T, double>) {
       t = v;
     } else {
       // In range and integral (NaN fails both): else check_integer's LossError.
-      if WARPKIT_UNLIKELY(!(v >= static_cast<double>(std::numeric_limits<T>::min()) &&
-                            v <= static_cast<double>(std::numeric_limits<T>::max()) && v == std::floor(v)))
+      if (WARPKIT_UNLIKELY(!(v >= static_cast<double>(std::numeric_limits<T>::min()) &&
+                             v <= static_cast<double>(std::numeric_limits<T>::max()) &&
+                             v == std::floor(v))))
         check_integer(mesh, prop, v);  // throws
       t = static_cast<T>(v);
     }

@@ -261,7 +261,7 @@ class PlyParser {
   }
   template <class Fail>
   void face_index(long long index, const Fail& fail) {
-    if WARPKIT_UNLIKELY(index < 0 || static_cast<unsigned long long>(index) >= vertex_count_)
+    if (WARPKIT_UNLIKELY(index < 0 || static_cast<unsigned long long>(index) >= vertex_count_))
       fail("face vertex index " + std::to_string(index) + " out of range (" +
            std::to_string(vertex_count_) + " vertices)");
     mesh_.corner_positions.push_back(static_cast<std::uint32_t>(index));
@@ -431,7 +431,7 @@ class PlyParser {
         finite &= decode_column(records, stride, offset[u], n, type, big, out,
                                 slot <= kNz ? 3 : 2);
       }
-      if WARPKIT_UNLIKELY(!finite) {  // (throws: a value of this block is not finite)
+      if (WARPKIT_UNLIKELY(!finite)) {  // (throws: a value of this block is not finite)
         mesh_.positions.resize(3 * el.count);
         if (source_.slot_property[kNx] >= 0) mesh_.normals.resize(3 * el.count);
         if (source_.slot_property[kU] >= 0) mesh_.uvs.resize(2 * el.count);
@@ -502,7 +502,7 @@ class PlyParser {
         out_of_range |= index >= vertex_count_;
         corners[corner_used + q] = bits;
       }
-      if WARPKIT_UNLIKELY(out_of_range) {
+      if (WARPKIT_UNLIKELY(out_of_range)) {
         flush();
         for (unsigned q = 0; q < n; ++q) {
           const std::size_t where = at + 4 * q;

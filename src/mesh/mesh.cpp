@@ -341,8 +341,10 @@ Mesh mesh_from_triangles(const TriangleMesh& triangles) {
   // in 4-KiB faults (µs each on the machines measured; docs/performance.md "Sparse polygoniser").
   memory::reserve_huge(mesh.face_offsets, f + 1);
   memory::reserve_huge(mesh.corner_positions, 3 * f);
-  for (std::size_t t = 0; t <= f; ++t) mesh.face_offsets.push_back(static_cast<std::uint32_t>(3 * t));
-  for (const auto& tri : triangles.triangles) mesh.corner_positions.insert(mesh.corner_positions.end(), tri.begin(), tri.end());
+  for (std::size_t t = 0; t <= f; ++t)
+    mesh.face_offsets.push_back(static_cast<std::uint32_t>(3 * t));
+  for (const auto& tri : triangles.triangles)
+    mesh.corner_positions.insert(mesh.corner_positions.end(), tri.begin(), tri.end());
   if (normals) mesh.corner_normals = mesh.corner_positions;
   if (uvs) mesh.corner_uvs = mesh.corner_positions;
   return mesh;

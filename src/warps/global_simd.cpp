@@ -126,7 +126,9 @@ HWY_INLINE V clamp(V a, V lo, V hi) {
 }
 /// AxisRange::contains: lo ≤ a ≤ hi.
 template <class V>
-HWY_INLINE auto contains(V a, V lo, V hi) { return hn::And(a >= lo, a <= hi); }
+HWY_INLINE auto contains(V a, V lo, V hi) {
+  return hn::And(a >= lo, a <= hi);
+}
 
 /// sin t / t, with the two-term series below |t| = 1e-4 (Bend::sinc).
 template <class D, class V = VecOf<D>>
@@ -145,8 +147,12 @@ struct Params {
   using V = VecOf<D>;
   V lo, hi, k, oa, ob, oc;
   Params(D d, const GlobalParams& g)
-      : lo(hn::Set(d, g.lo)), hi(hn::Set(d, g.hi)), k(hn::Set(d, g.rate)), oa(hn::Set(d, g.origin[g.a])),
-        ob(hn::Set(d, g.origin[g.b])), oc(hn::Set(d, g.origin[g.c])) {}
+      : lo(hn::Set(d, g.lo)),
+        hi(hn::Set(d, g.hi)),
+        k(hn::Set(d, g.rate)),
+        oa(hn::Set(d, g.origin[g.a])),
+        ob(hn::Set(d, g.origin[g.b])),
+        oc(hn::Set(d, g.origin[g.c])) {}
 };
 
 /// Coordinate I (0, 1, 2) of the point vector (x, y, z). The axes are template arguments, so the
@@ -156,9 +162,12 @@ struct Params {
 template <int I, class V>
 HWY_INLINE V& coordinate(V& x, V& y, V& z) {
   static_assert(I >= 0 && I < 3, "an axis is 0, 1 or 2");
-  if constexpr (I == 0) return x;
-  else if constexpr (I == 1) return y;
-  else return z;
+  if constexpr (I == 0)
+    return x;
+  else if constexpr (I == 1)
+    return y;
+  else
+    return z;
 }
 
 /// The angle whose sine and cosine the twist or the bend needs at a point with coordinate pa
@@ -166,8 +175,10 @@ HWY_INLINE V& coordinate(V& x, V& y, V& z) {
 template <bool kJacobian, class D, class V = VecOf<D>>
 HWY_INLINE V sincos_argument(D d, const Params<D>& g, V pa) {
   const V theta = hn::Mul(g.k, clamp(hn::Sub(pa, g.oa), g.lo, g.hi));
-  if constexpr (kJacobian) return theta;
-  else return hn::Mul(hn::Set(d, 0.5), theta);
+  if constexpr (kJacobian)
+    return theta;
+  else
+    return hn::Mul(hn::Set(d, 0.5), theta);
 }
 
 /// sincos(t) computed here (the partial last vector).
@@ -248,8 +259,10 @@ HWY_INLINE void apply_vector(D d, const Params<D>& g, const SinCos& sc, V& x, V&
     const V sn = hn::Mul(hn::Set(d, 2.0), hn::Mul(s2, c2));
     const V cs = hn::NegMulAdd(hn::Set(d, 2.0), hn::Mul(s2, s2), hn::Set(d, 1.0));
     const V dy = hn::Sub(yv, yh);
-    const V ry = hn::Add(hn::Add(hn::Mul(hn::Neg(sn), zv), hn::Mul(yh, sinc(d, theta, sn))), hn::Mul(cs, dy));
-    const V rz = hn::Add(hn::Add(hn::Mul(cs, zv), hn::Mul(yh, hn::Mul(s2, sinc(d, half, s2)))), hn::Mul(sn, dy));
+    const V ry = hn::Add(hn::Add(hn::Mul(hn::Neg(sn), zv), hn::Mul(yh, sinc(d, theta, sn))),
+                         hn::Mul(cs, dy));
+    const V rz = hn::Add(hn::Add(hn::Mul(cs, zv), hn::Mul(yh, hn::Mul(s2, sinc(d, half, s2)))),
+                         hn::Mul(sn, dy));
     pa = hn::Add(ry, g.oa);
     pb = hn::Add(rz, g.ob);
     pc = hn::Add(hn::Sub(pc, g.oc), g.oc);  // (p − o) + o, as the scalar r = q … + origin
@@ -352,7 +365,8 @@ HWY_INLINE void store3(D d, V x, V y, V z, double* p) {
   if constexpr (hn::MaxLanes(D()) == 8) {
     const hn::Half<D> dh;
     hn::StoreInterleaved3(hn::LowerHalf(dh, x), hn::LowerHalf(dh, y), hn::LowerHalf(dh, z), dh, p);
-    hn::StoreInterleaved3(hn::UpperHalf(dh, x), hn::UpperHalf(dh, y), hn::UpperHalf(dh, z), dh, p + 12);
+    hn::StoreInterleaved3(hn::UpperHalf(dh, x), hn::UpperHalf(dh, y), hn::UpperHalf(dh, z), dh,
+                          p + 12);
     return;
   }
 #endif
@@ -365,7 +379,8 @@ constexpr bool kHasSinCos = K == Kind::twist || K == Kind::bend;
 /// body(i, sc) for the whole vectors i = 0, lanes, … of n points, sc giving each its sincos;
 /// returns how many points they hold (the rest is the caller's partial last vector).
 template <Kind K, bool kJacobian, int A, class D, class LoadAt, class Body>
-HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt& load_at, const Body& body) {
+HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt& load_at,
+                                const Body& body) {
   const size_t lanes = hn::Lanes(d);
   const size_t whole = n / lanes * lanes;
   if constexpr (kHasSinCos<K>) {
@@ -453,7 +468,9 @@ void jacobian(const GlobalParams& params, const double* in, double* jacobians, s
     for (size_t l = 0; l < count; ++l)
       for (int e = 0; e < 9; ++e) jacobians[9 * (at + l) + e] = lane_values[e][l];
   };
-  const auto load_at = [&](size_t i, V& x, V& y, V& z) { hn::LoadInterleaved3(d, in + 3 * i, x, y, z); };
+  const auto load_at = [&](size_t i, V& x, V& y, V& z) {
+    hn::LoadInterleaved3(d, in + 3 * i, x, y, z);
+  };
   const size_t i = whole_vectors<K, true, A>(d, g, n, load_at, [&](size_t at, const auto& sc) {
     V x, y, z, j[9];
     load_at(at, x, y, z);
@@ -477,36 +494,50 @@ template <class F>
 HWY_INLINE void with_kind_and_axes(const GlobalParams& g, F&& f) {
   auto axes = [&](auto kind) {
     switch (g.a * 3 + g.b) {  // (a, b) names the permutation; c is the third axis
-      case 0 * 3 + 1: return f(kind, Index<0>{}, Index<1>{}, Index<2>{});
-      case 0 * 3 + 2: return f(kind, Index<0>{}, Index<2>{}, Index<1>{});
-      case 1 * 3 + 0: return f(kind, Index<1>{}, Index<0>{}, Index<2>{});
-      case 1 * 3 + 2: return f(kind, Index<1>{}, Index<2>{}, Index<0>{});
-      case 2 * 3 + 0: return f(kind, Index<2>{}, Index<0>{}, Index<1>{});
-      case 2 * 3 + 1: return f(kind, Index<2>{}, Index<1>{}, Index<0>{});
-      default: HWY_ABORT("global warp axes %d %d %d are not a permutation of 0 1 2", g.a, g.b, g.c);
+      case 0 * 3 + 1:
+        return f(kind, Index<0>{}, Index<1>{}, Index<2>{});
+      case 0 * 3 + 2:
+        return f(kind, Index<0>{}, Index<2>{}, Index<1>{});
+      case 1 * 3 + 0:
+        return f(kind, Index<1>{}, Index<0>{}, Index<2>{});
+      case 1 * 3 + 2:
+        return f(kind, Index<1>{}, Index<2>{}, Index<0>{});
+      case 2 * 3 + 0:
+        return f(kind, Index<2>{}, Index<0>{}, Index<1>{});
+      case 2 * 3 + 1:
+        return f(kind, Index<2>{}, Index<1>{}, Index<0>{});
+      default:
+        HWY_ABORT("global warp axes %d %d %d are not a permutation of 0 1 2", g.a, g.b, g.c);
     }
   };
   switch (g.kind) {
-    case Kind::twist: return axes(std::integral_constant<Kind, Kind::twist>{});
-    case Kind::taper: return axes(std::integral_constant<Kind, Kind::taper>{});
-    case Kind::bend: return axes(std::integral_constant<Kind, Kind::bend>{});
-    case Kind::shear: return axes(std::integral_constant<Kind, Kind::shear>{});
+    case Kind::twist:
+      return axes(std::integral_constant<Kind, Kind::twist>{});
+    case Kind::taper:
+      return axes(std::integral_constant<Kind, Kind::taper>{});
+    case Kind::bend:
+      return axes(std::integral_constant<Kind, Kind::bend>{});
+    case Kind::shear:
+      return axes(std::integral_constant<Kind, Kind::shear>{});
   }
 }
 
 void ApplyDouble(const GlobalParams& g, const double* in, double* out, size_t n) {
   with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
-    apply_double<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(g, in, out, n);
+    apply_double<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
+        g, in, out, n);
   });
 }
 void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
   with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
-    apply_float<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(g, in, out, n);
+    apply_float<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
+        g, in, out, n);
   });
 }
 void Jacobian(const GlobalParams& g, const double* in, double* jacobians, size_t n) {
   with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
-    jacobian<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(g, in, jacobians, n);
+    jacobian<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
+        g, in, jacobians, n);
   });
 }
 

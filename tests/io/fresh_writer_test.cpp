@@ -79,7 +79,8 @@ TEST(FreshWriterTest, ascii_ply_on_any_thread_count_is_one_file_and_reads_back_e
   expect_one_file_that_reads_back(m, MeshFormat::ply, "fresh.ply");
 }
 
-TEST(FreshWriterTest, records_on_two_threads_are_the_one_thread_bytes_and_a_failing_sink_stops_them) {
+TEST(FreshWriterTest,
+     records_on_two_threads_are_the_one_thread_bytes_and_a_failing_sink_stops_them) {
   // write_records hands one round on while the threads format the next: the bytes must be
   // those of one thread, and a sink that fails mid-file must surface its exception with only
   // a prefix of those bytes handed on.
