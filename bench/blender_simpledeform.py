@@ -6,16 +6,16 @@ Run headless (Debian's `blender`):
 
 Blender builds a UV sphere of about a million vertices and writes it as an OBJ, so both sides
 warp the same points. Each round times, in this order: Blender's depsgraph evaluation of the
-object with a twist modifier, then with a bend modifier, then with the twist limited to an empty
-vertex group ("idle": the modifier runs, Blender copies the mesh and loops over the vertices, but
-warps none), then with the modifier disabled, each after a parameter change so the modifier
+object with a twist modifier, then with a bend modifier, then with the twist limited to a vertex
+group whose every weight is 0 ("idle": the modifier runs, Blender copies the mesh and loops over
+the vertices, but warps none), then with the modifier disabled, each after a parameter change so the modifier
 really runs, timing the depsgraph update. Blender 3.4 exposes no per-modifier time: the
 modifier's warping is the update with it minus the idle update (the update minus the disabled
 one is also reported: an upper bound, with the mesh copy in it); then `warpkit bench` of the
-matching twist and bend rigs in float64 and float32 (one
-process per figure, its own median of --repeat). Interleaving the rounds spreads a busy
-machine's noise over both sides. Prints and writes medians over the rounds and the ratios
-Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
+matching twist and bend rigs in float64 and float32 (one process per figure, its own median of
+--repeat). Interleaving the rounds spreads a busy machine's noise over both sides. Prints and
+writes medians over the rounds, the resolution of the timing and, where the warp is above it,
+the ratios Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
 """
 import argparse
 import json
