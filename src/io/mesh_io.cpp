@@ -1,6 +1,5 @@
 // Mesh file dispatch: format by extension, reading, and writing: the lossless rewrite of the
 // source format, or a fresh file (with loss checks) for conversions. See docs/mesh-formats.md.
-#include "core/memory_advice.h"
 #include "warpkit/io/mesh_io.h"
 
 #include <Eigen/Geometry>
@@ -8,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "core/memory_advice.h"
 #include "io/mesh_source.h"
 #include "warpkit/io/atomic_file.h"
 #include "warpkit/io/gltf.h"
@@ -295,10 +295,10 @@ void check_finite(const Mesh& mesh) {
 
 namespace {
 
-/// serialize_mesh into `sink`; `glb`: a glTF is written binary (.glb), else as .gltf text. The
-/// lossless OBJ and PLY writers stream their records (Output); the others hand on one string.
+/// serialize_mesh into `sink` (check_finite done by the caller); `glb`: a glTF is written
+/// binary (.glb), else as .gltf text. OBJ and PLY, lossless or fresh, stream their records
+/// (Output); the others hand on one string.
 void serialize(const Mesh& mesh, MeshFormat format, bool glb, const ByteSink& sink) {
-  check_finite(mesh);
   // OBJ and PLY, lossless or fresh, stream their records through one Output.
   const auto stream = [&](void (*write)(const Mesh&, Output&)) {
     Output out(sink);
@@ -357,6 +357,7 @@ void serialize_mesh(const Mesh& mesh, MeshFormat format, const ByteSink& sink) {
   // A glTF goes back into the container it came from; a fresh one is a .glb.
   const bool glb =
       !(mesh.source && mesh.source->format == MeshFormat::gltf) || mesh.source->binary;
+  check_finite(mesh);
   serialize(mesh, format, glb, sink);
 }
 
@@ -375,12 +376,12 @@ void write_mesh(const Mesh& mesh, const std::string& path, const RunOptions& run
   const MeshFormat format = format_from_path(path);
   const bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
                                         path.compare(path.size() - 4, 4, ".GLB") == 0);
+  check_finite(mesh);  // before the file is made
   try {
     if (format == MeshFormat::obj || format == MeshFormat::ply) {
       // Streamed, lossless or fresh: the records go to the file as they are written (nothing is
-      // renamed onto `path` unless all of them were), so no whole-file string is built. What can
-      // be checked first is, before the file is made; a LossError comes before the first byte.
-      check_finite(mesh);
+      // renamed onto `path` unless all of them were), so no whole-file string is built; a
+      // LossError comes before the first byte.
       write_file_atomically(
           path, [&](const ByteSink& sink) { serialize(mesh, format, glb, sink); }, run);
       return;
