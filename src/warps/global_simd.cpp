@@ -401,57 +401,52 @@ HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt&
   return whole;
 }
 
-template <Kind K, int A, int B, int C>
-void apply_double(const GlobalParams& params, const double* in, double* out, size_t n) {
-  using D = hn::ScalableTag<double>;
-  using V = VecOf<D>;
-  const D d;
-  const Params<D> g(d, params);
-  const auto load_at = [&](size_t i, V& x, V& y, V& z) { load3(d, in + 3 * i, x, y, z); };
-  const size_t i = whole_vectors<K, false, A>(d, g, n, load_at, [&](size_t at, const auto& sc) {
-    V x, y, z;
-    load_at(at, x, y, z);
-    apply_vector<K, A, B, C>(d, g, sc, x, y, z);
-    store3(d, x, y, z, out + 3 * at);
-  });
-  if (i == n) return;
-  V x, y, z;
-  HWY_ALIGN double tail[3 * hn::MaxLanes(d)] = {};
-  std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(double));
-  load3(d, tail, x, y, z);
-  apply_vector<K, A, B, C>(d, g, DirectSinCos<D>{d}, x, y, z);
-  store3(d, x, y, z, tail);
-  std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(double));
+/// Float64 points at p into float64 lanes (load3), or float32 ones widened: the warp's
+/// arithmetic is float64 either way, and a float32 result is rounded once, in store_points.
+template <class D, class V>
+HWY_INLINE void load_points(D d, const double* p, V& x, V& y, V& z) {
+  load3(d, p, x, y, z);
+}
+template <class D, class V>
+HWY_INLINE void load_points(D d, const float* p, V& x, V& y, V& z) {
+  const hn::Rebind<float, D> df;  // as many float lanes as double lanes
+  hn::Vec<decltype(df)> fx, fy, fz;
+  hn::LoadInterleaved3(df, p, fx, fy, fz);
+  x = hn::PromoteTo(d, fx);
+  y = hn::PromoteTo(d, fy);
+  z = hn::PromoteTo(d, fz);
+}
+template <class D, class V>
+HWY_INLINE void store_points(D d, V x, V y, V z, double* p) {
+  store3(d, x, y, z, p);
+}
+template <class D, class V>
+HWY_INLINE void store_points(D, V x, V y, V z, float* p) {
+  const hn::Rebind<float, D> df;
+  hn::StoreInterleaved3(hn::DemoteTo(df, x), hn::DemoteTo(df, y), hn::DemoteTo(df, z), df, p);
 }
 
-template <Kind K, int A, int B, int C>
-void apply_float(const GlobalParams& params, const float* in, float* out, size_t n) {
+/// out = D(in) for n points of type T (double or float).
+template <Kind K, int A, int B, int C, class T>
+void apply_points(const GlobalParams& params, const T* in, T* out, size_t n) {
   using D = hn::ScalableTag<double>;
   using V = VecOf<D>;
   const D d;
   const Params<D> g(d, params);
-  const hn::Rebind<float, D> df;  // as many float lanes as double lanes
-  const auto load = [&](const float* src, V& x, V& y, V& z) {
-    hn::Vec<decltype(df)> fx, fy, fz;
-    hn::LoadInterleaved3(df, src, fx, fy, fz);
-    x = hn::PromoteTo(d, fx);
-    y = hn::PromoteTo(d, fy);
-    z = hn::PromoteTo(d, fz);
-  };
-  const auto run = [&](const float* src, float* dst, const auto& sc) {
+  const auto run = [&](const T* src, T* dst, const auto& sc) {
     V x, y, z;
-    load(src, x, y, z);
+    load_points(d, src, x, y, z);
     apply_vector<K, A, B, C>(d, g, sc, x, y, z);
-    hn::StoreInterleaved3(hn::DemoteTo(df, x), hn::DemoteTo(df, y), hn::DemoteTo(df, z), df, dst);
+    store_points(d, x, y, z, dst);
   };
   const size_t i = whole_vectors<K, false, A>(
-      d, g, n, [&](size_t at, V& x, V& y, V& z) { load(in + 3 * at, x, y, z); },
+      d, g, n, [&](size_t at, V& x, V& y, V& z) { load_points(d, in + 3 * at, x, y, z); },
       [&](size_t at, const auto& sc) { run(in + 3 * at, out + 3 * at, sc); });
   if (i == n) return;
-  HWY_ALIGN float tail[3 * hn::MaxLanes(d)] = {};
-  std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(float));
+  HWY_ALIGN T tail[3 * hn::MaxLanes(d)] = {};
+  std::memcpy(tail, in + 3 * i, 3 * (n - i) * sizeof(T));
   run(tail, tail, DirectSinCos<D>{d});
-  std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(float));
+  std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(T));
 }
 
 template <Kind K, int A, int B, int C>
@@ -524,13 +519,13 @@ HWY_INLINE void with_kind_and_axes(const GlobalParams& g, F&& f) {
 
 void ApplyDouble(const GlobalParams& g, const double* in, double* out, size_t n) {
   with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
-    apply_double<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
+    apply_points<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
         g, in, out, n);
   });
 }
 void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
   with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
-    apply_float<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
+    apply_points<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
         g, in, out, n);
   });
 }
