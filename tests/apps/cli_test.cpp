@@ -154,37 +154,39 @@ TEST(CliDeformTest, refuses_to_overwrite_its_input) {
   EXPECT_EQ(read_text(dir / "cube.obj"), kCube);
 }
 
-TEST(CliDeformTest, refused_conversion_keeps_previous_output) {
-  TempDir dir;
-  write_text(dir / "cube.obj", kCube);
+/// `deform` of `input` (text in `dir`) to an existing `output` that cannot hold it: exit 1 with
+/// `message`, the previous output kept, and no temporary file left beside it (the OBJ and PLY
+/// writers stream to one).
+void expect_refused_conversion(const TempDir& dir, const std::string& input, const std::string& text,
+                               const std::string& output, const std::string& message) {
+  write_text(dir / input, text);
   write_text(dir / "rig.json", R"({"deformers": []})");
-  write_text(dir / "out.stl", "previous");
-  // OBJ groups, materials and UVs cannot go to STL: a clear error, and the old out.stl stays.
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "cube.obj") + " " +
-                         q(dir / "out.stl"));
+  write_text(dir / output, "previous");
+  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / input) + " " +
+                         q(dir / output));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("STL cannot hold"), std::string::npos) << r.err;
-  EXPECT_EQ(read_text(dir / "out.stl"), "previous");
-}
-
-// The OBJ and PLY writers stream to a temporary file beside the output: a refused conversion to
-// them (found before the first byte) keeps the previous output and leaves no temporary file.
-TEST(CliDeformTest, refused_streamed_conversion_keeps_previous_output_and_no_temporary) {
-  TempDir dir;
-  write_text(dir / "q.ply",
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-             "property float z\nproperty float quality\nelement face 1\n"
-             "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
-  write_text(dir / "rig.json", R"({"deformers": []})");
-  write_text(dir / "out.obj", "previous");
-  const auto r = run_cli("deform " + q(dir / "rig.json") + " " + q(dir / "q.ply") + " " +
-                         q(dir / "out.obj"));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("OBJ cannot hold PLY property vertex.quality"), std::string::npos) << r.err;
-  EXPECT_EQ(read_text(dir / "out.obj"), "previous");
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(dir / output), "previous");
   for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(entry.path().filename().string().find(".warpkit-"), std::string::npos)
         << entry.path();
+}
+
+TEST(CliDeformTest, refused_conversion_keeps_previous_output) {
+  // OBJ groups, materials and UVs cannot go to STL.
+  TempDir dir;
+  expect_refused_conversion(dir, "cube.obj", kCube, "out.stl", "STL cannot hold");
+}
+
+TEST(CliDeformTest, refused_streamed_conversion_keeps_previous_output_and_no_temporary) {
+  // A refused conversion to a streamed format is found before the first byte.
+  TempDir dir;
+  expect_refused_conversion(
+      dir, "q.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float quality\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n",
+      "out.obj", "OBJ cannot hold PLY property vertex.quality");
 }
 
 TEST(CliInfoTest, counts_and_bounding_box) {

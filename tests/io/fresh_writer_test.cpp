@@ -9,6 +9,7 @@
 #include <string>
 
 #include "io/mesh_source.h"
+#include "support/mesh_checks.h"
 #include "warpkit/io/mesh_io.h"
 #include "warpkit/mesh/mesh.h"
 
@@ -56,14 +57,7 @@ void expect_one_file_that_reads_back(const Mesh& m, MeshFormat format, const std
   const std::string one = written_on(1, m, format);
   ASSERT_EQ(written_on(2, m, format), one);
   ASSERT_EQ(written_on(3, m, format), one);
-  const Mesh back = parse_mesh(one, format, name);
-  EXPECT_EQ(back.positions, m.positions);
-  EXPECT_EQ(back.normals, m.normals);
-  EXPECT_EQ(back.uvs, m.uvs);
-  EXPECT_EQ(back.face_offsets, m.face_offsets);
-  EXPECT_EQ(back.corner_positions, m.corner_positions);
-  EXPECT_EQ(back.corner_normals, m.corner_normals);
-  EXPECT_EQ(back.corner_uvs, m.corner_uvs);
+  expect_same_geometry(parse_mesh(one, format, name), m);
 }
 
 TEST(FreshWriterTest, obj_on_any_thread_count_is_one_file_and_reads_back_exactly) {

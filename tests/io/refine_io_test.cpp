@@ -5,6 +5,7 @@
 
 #include <sstream>
 
+#include "support/mesh_checks.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/rig.h"
 #include "warpkit/io/mesh_io.h"
@@ -72,14 +73,7 @@ TEST(RefineIoTest, obj_keeps_statements_in_place_and_pieces_where_the_face_was) 
   EXPECT_NE(out.find("\nvt 1 1\nvt "), std::string::npos) << out;
   EXPECT_NE(out.find("\ns off\n"), std::string::npos) << out;
   // It reads back as the refined, deformed mesh.
-  const Mesh back = parse_mesh(out, MeshFormat::obj, "back.obj");
-  EXPECT_EQ(back.positions, mesh.positions);
-  EXPECT_EQ(back.uvs, mesh.uvs);
-  EXPECT_EQ(back.normals, mesh.normals);
-  EXPECT_EQ(back.face_offsets, mesh.face_offsets);
-  EXPECT_EQ(back.corner_positions, mesh.corner_positions);
-  EXPECT_EQ(back.corner_uvs, mesh.corner_uvs);
-  EXPECT_EQ(back.corner_normals, mesh.corner_normals);
+  expect_same_geometry(parse_mesh(out, MeshFormat::obj, "back.obj"), mesh);
 }
 
 TEST(RefineIoTest, obj_refined_twice_still_writes_in_place) {
