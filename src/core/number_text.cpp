@@ -16,8 +16,8 @@ namespace warpkit {
 
 namespace {
 
-/// The shortest round-trip digits of a finite, nonzero `value` (Dragonbox takes no zero) ({fmt}'s Dragonbox, the core of
-/// its `{}`), laid out as std::to_chars does: fixed, unless scientific is strictly shorter. A
+/// The shortest round-trip digits of a finite, nonzero `value` (from {fmt}'s Dragonbox, the core
+/// of its `{}`; it takes no zero), laid out as std::to_chars does: fixed, unless scientific is strictly shorter. A
 /// whole number in fixed notation is written exactly (2^70 as "1180591620717411303424", not
 /// padded shortest digits). The text is built in a local buffer and appended once.
 template <class Real>
@@ -30,7 +30,8 @@ void append_shortest(std::string& out, Real value) {
     ++power;
   }
   char digits[24];
-  const int n = static_cast<int>(std::to_chars(digits, digits + sizeof digits, significand).ptr - digits);
+  const int n =
+      static_cast<int>(std::to_chars(digits, digits + sizeof digits, significand).ptr - digits);
   const int point = n + power;  // value = ±0.d1d2…dn × 10^point
   // Fixed: "123.45", "0.00012", "1200"; scientific: "1.2345e+02".
   const int exponent = point - 1;

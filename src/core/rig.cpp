@@ -90,6 +90,14 @@ bool same_points(const PointMatrix& a, ConstPointsView b) {
                             what + ": " + why + "; bind again (warpkit bind)");
 }
 
+/// How many stages of the rig are enabled; `last` receives the index of the last of them.
+std::size_t enabled_stages(const Rig& rig, std::size_t& last) {
+  std::size_t count = 0;
+  for (std::size_t s = 0; s < rig.size(); ++s)
+    if (rig.stage(s).enabled) ++count, last = s;
+  return count;
+}
+
 /// One past the last enabled stage that binds (0: the rig binds nothing).
 std::size_t end_of_bound_stages(const Rig& rig) {
   std::size_t end = 0;
@@ -237,17 +245,12 @@ void Rig::apply(ConstPointsView in, PointsView out) const {
 }
 
 void Rig::apply(ConstPointsViewF in, PointsViewF out) const {
-  const Stage* only = nullptr;
-  std::size_t enabled = 0;
-  for (const Stage& s : stages_) {
-    if (!s.enabled) continue;
-    only = &s;
-    ++enabled;
-  }
+  std::size_t only = 0;
+  const std::size_t enabled = enabled_stages(*this, only);
   if (enabled == 0) {
     if (out.data() != in.data()) out = in;
   } else if (enabled == 1) {
-    only->warp->apply(in, out);
+    stages_[only].warp->apply(in, out);
   } else {
     Warp::apply(in, out);
   }
@@ -355,10 +358,8 @@ std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding
   // One enabled stage (the usual rig) is checked on the rest points themselves: no copy of them
   // and no pass through the stage. Its binding is left to deform(), which rebinds what is stale
   // — except for a stored binding, whose staleness is an error best found here, before any work.
-  std::size_t enabled = 0, only = 0;
-  for (std::size_t s = 0; s < rig.size(); ++s)
-    if (rig.stage(s).enabled) ++enabled, only = s;
-  if (enabled == 1 && binding.reuse_only.empty()) {
+  std::size_t only = 0;
+  if (enabled_stages(rig, only) == 1 && binding.reuse_only.empty()) {
     run.check_cancel();
     check(only, ConstPointsView(binding.rest.data(), binding.rest.rows(), 3));
     return reports;

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/padded.h"
 #include "core/memory_advice.h"
+#include "core/padded.h"
 #include "warpkit/core/binding.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/core/run_options.h"
