@@ -17,7 +17,8 @@ namespace warpkit {
 namespace {
 
 /// A mesh of `n` vertices with random coordinates of every magnitude, per-corner uvs and
-/// normals, and n − 2 faces of 3 to 5 corners: more records than one round of 2 × 32768.
+/// normals, and n − 2 faces of 3 to 5 corners: more records than one round of write_records
+/// (8 chunks of 8192).
 Mesh random_mesh(std::size_t n) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> mantissa(-1, 1);
