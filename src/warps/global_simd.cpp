@@ -62,13 +62,13 @@ HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
   HWY_ALIGN double t_lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
   hn::Store(t_safe, d, t_lanes);
 #if HWY_TARGET == HWY_AVX2
-  sincos_avx2(t_lanes, s_lanes, c_lanes);
+  sincos_avx2(t_lanes, s_lanes, c_lanes, 4);
 #else
   if constexpr (hn::MaxLanes(D()) == 8) {
-    sincos_avx512(t_lanes, s_lanes, c_lanes);
+    sincos_avx512(t_lanes, s_lanes, c_lanes, 8);
   } else {
     static_assert(hn::MaxLanes(D()) == 4, "the AVX-512 target runs 512- or 256-bit loops");
-    sincos_avx2(t_lanes, s_lanes, c_lanes);  // every AVX-512 CPU has AVX2 and FMA
+    sincos_avx2(t_lanes, s_lanes, c_lanes, 4);  // every AVX-512 CPU has AVX2 and FMA
   }
 #endif
   sn = hn::Load(d, s_lanes);
@@ -114,6 +114,87 @@ HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
     }
     sn = hn::Load(d, s_lanes);
     cs = hn::Load(d, c_lanes);
+  }
+}
+
+/// (sin t, cos t) of float32 lanes with |t| ≤ π/2 (the float32 loops reduce their angles
+/// first: `reduced_half_angle`), within 1 ulp: SLEEF's u10 functions of the same width.
+template <class DF, class V = VecOf<DF>>
+HWY_INLINE void sincos_reduced(DF df, V t, V& sn, V& cs) {
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
+  HWY_ALIGN float t_lanes[hn::MaxLanes(df)], s_lanes[hn::MaxLanes(df)], c_lanes[hn::MaxLanes(df)];
+  hn::Store(t, df, t_lanes);
+#if HWY_TARGET == HWY_AVX2
+  sincosf_avx2(t_lanes, s_lanes, c_lanes, 8);
+#else
+  static_assert(hn::MaxLanes(DF()) == 16, "the AVX-512 target's float32 loops run 512 bits");
+  sincosf_avx512(t_lanes, s_lanes, c_lanes, 16);
+#endif
+  sn = hn::Load(df, s_lanes);
+  cs = hn::Load(df, c_lanes);
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSE4
+  const Sleef___m128_2 r = Sleef_sincosf4_u10sse4(t.raw);
+  sn = V{r.x};
+  cs = V{r.y};
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSSE3
+  const Sleef___m128_2 r = Sleef_sincosf4_u10sse2(t.raw);
+  sn = V{r.x};
+  cs = V{r.y};
+#else
+  // EMU128 (whose vectors are arrays, not __m128) and any other target: SLEEF's scalar
+  // function lane by lane.
+  HWY_ALIGN float lanes[hn::MaxLanes(df)], s_lanes[hn::MaxLanes(df)], c_lanes[hn::MaxLanes(df)];
+  hn::Store(t, df, lanes);
+  for (size_t i = 0; i < hn::Lanes(df); ++i) {
+    const Sleef_float2 r = Sleef_sincosf_u10(lanes[i]);
+    s_lanes[i] = r.x;
+    c_lanes[i] = r.y;
+  }
+  sn = hn::Load(df, s_lanes);
+  cs = hn::Load(df, c_lanes);
+#endif
+}
+
+/// s[j], c[j] = sin t, cos t of the angles t = s[j] (overwritten) for j < m, a multiple of the
+/// full width's lanes: sincos of each vector, or on AVX2 and AVX-512 one call of SLEEF's loop
+/// for the whole run when every angle is within its range (a call per vector stored and
+/// reloaded every live register around it: `perf annotate`, 2026-12-24).
+template <class T>
+HWY_INLINE void sincos_of_run(T* s, T* c, size_t m) {
+  const hn::ScalableTag<T> full;
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
+  bool all_valid = true;  // float32 runs are reduced already (|t| ≤ π/2)
+  if constexpr (std::is_same_v<T, double>) {
+    auto valid = hn::FirstN(full, hn::Lanes(full));
+    for (size_t j = 0; j < m; j += hn::Lanes(full))
+      valid = hn::And(valid, hn::Abs(hn::Load(full, s + j)) <= hn::Set(full, kSleefRange));
+    all_valid = hn::AllTrue(full, valid);
+  }
+  if (all_valid) {
+    if constexpr (std::is_same_v<T, double>) {
+#if HWY_TARGET == HWY_AVX2
+      sincos_avx2(s, s, c, m);
+#else
+      sincos_avx512(s, s, c, m);
+#endif
+    } else {
+#if HWY_TARGET == HWY_AVX2
+      sincosf_avx2(s, s, c, m);
+#else
+      sincosf_avx512(s, s, c, m);
+#endif
+    }
+    return;
+  }
+#endif
+  for (size_t j = 0; j < m; j += hn::Lanes(full)) {
+    VecOf<decltype(full)> sn, cs;
+    if constexpr (std::is_same_v<T, double>)
+      sincos(full, hn::Load(full, s + j), sn, cs);
+    else
+      sincos_reduced(full, hn::Load(full, s + j), sn, cs);
+    hn::Store(sn, full, s + j);
+    hn::Store(cs, full, c + j);
   }
 }
 
@@ -191,8 +272,8 @@ struct DirectSinCos {
 template <class D>
 struct StoredSinCos {
   D d;
-  const double* s;
-  const double* c;
+  const hn::TFromD<D>* s;
+  const hn::TFromD<D>* c;
   HWY_INLINE void operator()(VecOf<D>, VecOf<D>& sn, VecOf<D>& cs) const {
     sn = hn::Load(d, s);
     cs = hn::Load(d, c);
@@ -216,12 +297,7 @@ HWY_INLINE void with_sincos_run(D d, size_t m, const AngleAt& angle_at, const Bo
   const hn::ScalableTag<double> full;  // the sincos at the target's full width, whatever D is
   const size_t padded = (m + hn::Lanes(full) - 1) / hn::Lanes(full) * hn::Lanes(full);
   std::fill(s + m, s + padded, 0.0);  // lanes past the run (D narrower than full): unused
-  for (size_t j = 0; j < padded; j += hn::Lanes(full)) {
-    VecOf<decltype(full)> sn, cs;
-    sincos(full, hn::Load(full, s + j), sn, cs);
-    hn::Store(sn, full, s + j);
-    hn::Store(cs, full, c + j);
-  }
+  sincos_of_run(s, c, padded);
   for (size_t j = 0; j < m; j += lanes) body(j, StoredSinCos<D>{d, s + j, c + j});
 }
 
@@ -401,8 +477,9 @@ HWY_INLINE size_t whole_vectors(D d, const Params<D>& g, size_t n, const LoadAt&
   return whole;
 }
 
-/// Float64 points at p into float64 lanes (load3), or float32 ones widened: the warp's
-/// arithmetic is float64 either way, and a float32 result is rounded once, in store_points.
+/// Float64 points at p into float64 lanes (load3), or float32 ones widened: the arithmetic of
+/// apply_points is float64 either way, and a float32 result is rounded once, in store_points
+/// (float32 points take it where apply_float_arithmetic does not hold).
 template <class D, class V>
 HWY_INLINE void load_points(D d, const double* p, V& x, V& y, V& z) {
   load3(d, p, x, y, z);
@@ -448,6 +525,97 @@ void apply_points(const GlobalParams& params, const T* in, T* out, size_t n) {
   run(tail, tail, DirectSinCos<D>{d});
   std::memcpy(out + 3 * i, tail, 3 * (n - i) * sizeof(T));
 }
+
+// The float32 loops: float32 points in float32 lanes, twice as many a vector as float64 ones.
+// The angle of the twist and the bend is the float64 one (a float32 product k·a would be off by
+// |θ|·2⁻²⁴, too much once θ is a few radians), brought into [−π/2, π/2] in float64 and then
+// rounded; every other operation is the float64 loop's, in float32. A vector with an angle
+// beyond kFloatAngleRange (or not finite), the last n mod lanes points, and a warp whose
+// constants float32 cannot hold run the float64-arithmetic loop of the same float32 points
+// (apply_points<float>). Which loop a point takes depends on its own vector of points, so the
+// bits are the same for any block split.
+
+/// |θ/2| up to which the float32 loops reduce the angle themselves: n = round(t/π) ≤ 2²⁰/π, so
+/// t − n·π in float64 (π in two parts) is off by under 1e-10 even without fused multiply-adds,
+/// against the float32 rounding of the result (6e-8).
+constexpr double kFloatAngleRange = 1 << 20;
+
+/// t − n·π for n = round(t/π), in [−π/2, π/2]: the sine and cosine of t − nπ are (−1)ⁿ those
+/// of t, and the twist and the bend use only sin²(θ/2) and sin(θ/2)·cos(θ/2), where the sign
+/// cancels (the bend's series branch takes |θ/2| < 1e-4, where n = 0).
+template <class DD, class V = VecOf<DD>>
+HWY_INLINE V reduced_half_angle(DD dd, V t) {
+  constexpr double kPi = 3.141592653589793116;            // π rounded to float64
+  constexpr double kPiTail = 1.2246467991473532072e-16;  // π − kPi
+  const V n = hn::Round(hn::Mul(t, hn::Set(dd, 1.0 / kPi)));
+  return hn::Sub(hn::Sub(t, hn::Mul(n, hn::Set(dd, kPi))), hn::Mul(n, hn::Set(dd, kPiTail)));
+}
+
+/// Whether a warp's constants keep their meaning in float32: finite rate and origin within
+/// float32's range (the range ends may be infinite; finite ones past it clamp nothing a
+/// float32 point can reach).
+inline bool float_arithmetic_holds(const GlobalParams& g) {
+  constexpr double kMax = 3.4e38;
+  bool ok = std::fabs(g.rate) <= kMax;
+  for (double o : g.origin) ok = ok && std::fabs(o) <= kMax;
+  return ok;
+}
+
+#if HWY_TARGET != HWY_SCALAR  // Highway's one-lane target has no halves; it runs apply_points
+/// out = D(in) for n float32 points, in float32 arithmetic where it holds (above).
+template <Kind K, int A, int B, int C>
+void apply_float_arithmetic(const GlobalParams& params, const float* in, float* out, size_t n) {
+  using DF = hn::ScalableTag<float>;
+  using VF = VecOf<DF>;
+  using DH = hn::Half<DF>;
+  using DD = hn::Rebind<double, DH>;  // float64 lanes for a half of the float32 ones
+  const DF df;
+  const DH dfh;
+  const DD dd;
+  const Params<DF> gf(df, params);
+  const Params<DD> gd(dd, params);
+  const size_t lanes = hn::Lanes(df);
+  const size_t whole = n / lanes * lanes;
+  const auto warp_vector = [&](size_t at, const auto& sc) {
+    VF x, y, z;
+    hn::LoadInterleaved3(df, in + 3 * at, x, y, z);
+    apply_vector<K, A, B, C>(df, gf, sc, x, y, z);
+    hn::StoreInterleaved3(x, y, z, df, out + 3 * at);
+  };
+  if constexpr (kHasSinCos<K>) {
+    const auto half_angle = [&](auto half) {
+      return sincos_argument<false>(dd, gd, hn::PromoteTo(dd, half));
+    };
+    const auto in_range = [&](auto t) { return hn::AllTrue(dd, hn::Abs(t) <= hn::Set(dd, kFloatAngleRange)); };
+    for (size_t i = 0; i < whole; i += kRun) {
+      const size_t m = std::min(kRun, whole - i);
+      HWY_ALIGN float s[kRun], c[kRun];
+      bool near[kRun];  // per vector: its angles reduced here
+      for (size_t j = 0; j < m; j += lanes) {
+        VF x, y, z;
+        hn::LoadInterleaved3(df, in + 3 * (i + j), x, y, z);
+        const VF pa = coordinate<A>(x, y, z);
+        const auto t_lo = half_angle(hn::LowerHalf(dfh, pa)), t_hi = half_angle(hn::UpperHalf(dfh, pa));
+        near[j / lanes] = in_range(t_lo) && in_range(t_hi);
+        const VF t = near[j / lanes] ? hn::Combine(df, hn::DemoteTo(dfh, reduced_half_angle(dd, t_hi)),
+                                                   hn::DemoteTo(dfh, reduced_half_angle(dd, t_lo)))
+                                     : hn::Zero(df);  // not used; 0 raises no exception
+        hn::Store(t, df, s + j);
+      }
+      sincos_of_run(s, c, m);
+      for (size_t j = 0; j < m; j += lanes) {
+        if (near[j / lanes])
+          warp_vector(i + j, StoredSinCos<DF>{df, s + j, c + j});
+        else
+          apply_points<K, A, B, C>(params, in + 3 * (i + j), out + 3 * (i + j), lanes);
+      }
+    }
+  } else {
+    for (size_t i = 0; i < whole; i += lanes) warp_vector(i, DirectSinCos<DF>{df});
+  }
+  if (whole < n) apply_points<K, A, B, C>(params, in + 3 * whole, out + 3 * whole, n - whole);
+}
+#endif
 
 template <Kind K, int A, int B, int C>
 void jacobian(const GlobalParams& params, const double* in, double* jacobians, size_t n) {
@@ -524,9 +692,16 @@ void ApplyDouble(const GlobalParams& g, const double* in, double* out, size_t n)
   });
 }
 void ApplyFloat(const GlobalParams& g, const float* in, float* out, size_t n) {
+#if HWY_TARGET != HWY_SCALAR
+  const bool float_arithmetic = float_arithmetic_holds(g);
+#endif
   with_kind_and_axes(g, [&](auto k, auto a, auto b, auto c) {
-    apply_points<decltype(k)::value, decltype(a)::value, decltype(b)::value, decltype(c)::value>(
-        g, in, out, n);
+    constexpr Kind kK = decltype(k)::value;
+    constexpr int kA = decltype(a)::value, kB = decltype(b)::value, kC = decltype(c)::value;
+#if HWY_TARGET != HWY_SCALAR
+    if (float_arithmetic) return apply_float_arithmetic<kK, kA, kB, kC>(g, in, out, n);
+#endif
+    apply_points<kK, kA, kB, kC>(g, in, out, n);
   });
 }
 void Jacobian(const GlobalParams& g, const double* in, double* jacobians, size_t n) {

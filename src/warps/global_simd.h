@@ -26,7 +26,8 @@ bool vector_path();
 
 /// out = D(in) for n points (x y z contiguous); in and out may be the same buffer.
 void apply(const GlobalParams& params, const double* in, double* out, std::size_t n);
-/// As apply, float32 points in and out; the arithmetic is float64 in registers.
+/// As apply, float32 points in and out, in float32 arithmetic with the twist's and bend's
+/// angles in float64 (global_simd.cpp says where it keeps float64 arithmetic instead).
 void apply(const GlobalParams& params, const float* in, float* out, std::size_t n);
 /// jacobians: n column-major 3×3 matrices (Mat3's layout), 9 doubles each.
 void jacobian(const GlobalParams& params, const double* in, double* jacobians, std::size_t n);

@@ -7,10 +7,19 @@
 #include <sleef.h>
 
 namespace warpkit::simd {
-void sincos_avx2(const double* t, double* s, double* c) {
-  const Sleef___m256d_2 r = Sleef_sincosd4_u10avx2(_mm256_load_pd(t));
-  _mm256_store_pd(s, r.x);
-  _mm256_store_pd(c, r.y);
+void sincos_avx2(const double* t, double* s, double* c, std::size_t n) {
+  for (std::size_t i = 0; i < n; i += 4) {
+    const Sleef___m256d_2 r = Sleef_sincosd4_u10avx2(_mm256_load_pd(t + i));
+    _mm256_store_pd(s + i, r.x);
+    _mm256_store_pd(c + i, r.y);
+  }
+}
+void sincosf_avx2(const float* t, float* s, float* c, std::size_t n) {
+  for (std::size_t i = 0; i < n; i += 8) {
+    const Sleef___m256_2 r = Sleef_sincosf8_u10avx2(_mm256_load_ps(t + i));
+    _mm256_store_ps(s + i, r.x);
+    _mm256_store_ps(c + i, r.y);
+  }
 }
 }  // namespace warpkit::simd
 #endif

@@ -264,6 +264,32 @@ TEST(SimdTest, vector_matches_scalar_for_every_axis_order) {
   }
 }
 
+TEST(SimdTest, float32_twist_and_bend_of_many_turns) {
+  // The float32 loops take the angle in float64 and reduce it by multiples of π before rounding
+  // it (global_simd.cpp): at 40 rad a unit the float32 rounding of the unreduced angle is off by
+  // 4e-6 of the box (this test fails so). 6e5: reductions by n up to 2e5, every vector in the
+  // loops' range; 1.5e6: vectors past it (the float64-arithmetic loop) among ones within; 1e20:
+  // every vector past it, where a float64 reduction would have no digit left (this test fails
+  // when the loops reduce every vector).
+  const TargetGuard guard;
+  for (const std::string& target : simd_targets()) {
+    set_simd_target(target);
+    const Vec3 origin(0.3, -0.2, 0.1);
+    unsigned seed = 40;
+    for (double rate : {40.0, 6e5, 1.5e6, 1e20}) {
+      for (const AxisRange& range : {AxisRange{}, AxisRange{-1.0, 1.25}}) {
+        for (const Case& c : {make_case("twist", Twist({Axis::z, origin, rate, range}), rate, range),
+                              make_case("bend", Bend({Axis::y, Axis::z, origin, rate, range}), rate, range)}) {
+          const std::vector<double> in = special_points(4099, c.rate, c.range, seed++);
+          std::ostringstream where;
+          where << target << " float32 " << c.name << " rate " << rate;
+          expect_apply_matches_scalar(c, in, where.str());
+        }
+      }
+    }
+  }
+}
+
 TEST(SimdTest, vector_matches_scalar_on_coordinates_of_every_magnitude) {
   const TargetGuard guard;
   for (const std::string& target : simd_targets()) {

@@ -43,12 +43,13 @@ class Warp {
   /// out.row(i) = D(in.row(i)). \pre in.rows() == out.rows(); in and out may be the same buffer.
   virtual void apply(ConstPointsView in, PointsView out) const = 0;
 
-  /// float32 points in and out (Blender's, three.js's and glTF's positions), computed in float64
-  /// and rounded once: every coordinate within 2⁻²² of the result's bounding-box diagonal of the
-  /// float64 apply (half an ulp of float32 where that box holds the origin). The global warps
-  /// (MapWarp) read and write the floats in place; this default runs blocks of 65536 points
-  /// through one float64 buffer (no copy of the whole array). The entry point for the
-  /// float32 buffers of the Python and browser bindings.
+  /// float32 points in and out (Blender's, three.js's and glTF's positions), computed in at
+  /// least float32 precision: every coordinate within 2⁻²² of the result's bounding-box
+  /// diagonal of the float64 apply (about 2 float32 ulps where that box holds the origin). The
+  /// global warps (MapWarp) read and write the floats in place, in float32 arithmetic on the
+  /// vector path (their angles in float64; warps/simd.h); this default runs blocks of 65536
+  /// points through one float64 buffer (no copy of the whole array) and rounds once. The entry
+  /// point for the float32 buffers of the Python and browser bindings.
   /// \pre in.rows() == out.rows(); in and out may be the same buffer.
   virtual void apply(ConstPointsViewF in, PointsViewF out) const;
 
@@ -137,7 +138,8 @@ class MapWarp final : public Warp {
       for (Eigen::Index i = 0; i < n; ++i) out.row(i) = map_.apply(in.row(i).transpose()).transpose();
     }
   }
-  /// float32 in place: each point widened to float64 in registers, warped, rounded back.
+  /// float32 in place: the map's own float32 batch loop where it has one (the global warps), else
+  /// each point widened to float64 in registers, warped, rounded back.
   void apply(ConstPointsViewF in, PointsViewF out) const override {
     if constexpr (detail::has_batch_apply_f32<T>::value) {
       map_.apply(in, out);
