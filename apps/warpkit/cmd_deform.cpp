@@ -107,19 +107,31 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     ProgressPrinter printer(global);
     const RunOptions run = run_options(&printer);
     VertexWeights weights = read_vertex_weights(rig, mesh, args->rig);
-    RigBinding binding =
-        args->binding.empty()
-            ? bind(rig, vertices(), weights, run)
-            : reuse_binding(read_binding(args->binding), rig, vertices(), weights);
-    check_rig_domain(rig, mesh, args->rig, global, &binding);
+    // A rig that binds nothing (global warps, lattices, weights) is deformed once in place: no
+    // binding, so no copy of the positions (docs/performance.md, "End to end").
+    const bool once = args->binding.empty() && binds_nothing(rig);
+    RigBinding binding;
+    if (once)
+      check_rig_domain(check_domain(rig, vertices(), weights),
+                       {"vertices", "vertex", mesh.source_name}, args->rig, global);
+    else {
+      binding = args->binding.empty()
+                    ? bind(rig, vertices(), weights, run)
+                    : reuse_binding(read_binding(args->binding), rig, vertices(), weights);
+      check_rig_domain(rig, mesh, args->rig, global, &binding);
+    }
     const std::size_t before = mesh.vertex_count();
     // Refinement keeps the vertices and appends new ones, their weights interpolated linearly;
     // it measures the rig with per-vertex weights at full strength (w ≡ 1 there: a point
     // between vertices has no weight of its own), which refines at least where the stage bends.
     refine_for_deform(mesh, full_strength(rig), *refine, global, &weights.stages);
-    if (mesh.vertex_count() != before) binding = bind(rig, vertices(), weights, run);
-    deform_mesh(mesh, rig, binding, run);
-    binding = RigBinding{};  // its memory (the rest points, a copy) serves the writer instead
+    if (once) {
+      deform_mesh_once(mesh, rig, std::move(weights), run);
+    } else {
+      if (mesh.vertex_count() != before) binding = bind(rig, vertices(), weights, run);
+      deform_mesh(mesh, rig, binding, run);
+      binding = RigBinding{};  // its memory (the rest points, a copy) serves the writer instead
+    }
     printer.clear();
     write_mesh(mesh, args->output, run);
   });

@@ -110,12 +110,19 @@ std::size_t end_of_bound_stages(const Rig& rig) {
 /// Called with each enabled stage's index and input before it runs; returns false to stop.
 using BeforeStage = std::function<bool(std::size_t stage, ConstPointsView input)>;
 
-/// The one walk over a rig: out = rest, then every enabled stage in place on out, bound stages
-/// through binding.stages (rebound where stale), Jacobians chained when asked for.
-/// With bind_only, stops right after binding the last bound stage (its output is not needed).
-void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians,
-                const RunOptions& run, const BeforeStage& before = {}, bool bind_only = false) {
-  const Eigen::Index n = binding.rest.rows();
+/// binding.rest as a view.
+ConstPointsView rest_of(const RigBinding& binding) {
+  return ConstPointsView(binding.rest.data(), binding.rest.rows(), 3);
+}
+
+/// The one walk over a rig: out = rest (binding.rest, or the points themselves when out is
+/// them: deform_in_place), then every enabled stage in place on out, bound stages through
+/// binding.stages (rebound where stale), Jacobians chained when asked for. With bind_only,
+/// stops right after binding the last bound stage (its output is not needed).
+void run_stages(const Rig& rig, RigBinding& binding, ConstPointsView rest, PointsView out,
+                Mat3* jacobians, const RunOptions& run, const BeforeStage& before = {},
+                bool bind_only = false) {
+  const Eigen::Index n = rest.rows();
   if (out.rows() != n)
     throw Error("deform: output has " + std::to_string(out.rows()) +
                 " points but the rig is bound to " + std::to_string(n));
@@ -128,7 +135,7 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
   }
   const std::size_t last_bound = end_of_bound_stages(rig);
   if (bind_only && last_bound == 0) return;  // nothing binds: no pass over the points
-  out = binding.rest;
+  if (out.data() != rest.data()) out = rest;
   for (std::size_t s = 0; s < rig.size(); ++s) {
     const Stage& stage = rig.stage(s);
     if (!stage.enabled) continue;
@@ -170,6 +177,50 @@ void run_stages(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacob
       for (Eigen::Index i = 0; i < n; ++i)
         jacobians[i] = stage_jacobians[static_cast<std::size_t>(i)] * jacobians[i];
   }
+}
+
+/// check_domain_stages on `rest`: binding.rest, or points of the caller with no copy in the binding.
+std::vector<StageReport> check_domain_stages_of(const Rig& rig, RigBinding& binding, ConstPointsView rest,
+                                                const RunOptions& run) {
+  std::vector<StageReport> reports;
+  const auto check = [&](std::size_t s, ConstPointsView input) {
+    const DomainReport r = rig.stage(s).warp->check_domain(input);
+    if (r.invalid || r.folded) reports.push_back({s, r});
+    return r.invalid == 0;  // later stages would see undefined points
+  };
+  // One enabled stage (the usual rig) is checked on the rest points themselves: no copy of them
+  // and no pass through the stage. Its binding is left to deform(), which rebinds what is stale
+  // — except for a stored binding, whose staleness is an error best found here, before any work.
+  std::size_t only = 0;
+  if (enabled_stages(rig, only) == 1 && binding.reuse_only.empty()) {
+    run.check_cancel();
+    check(only, rest);
+    return reports;
+  }
+  PointMatrix out(rest.rows(), 3);
+  memory::advise_huge_pages(out.data(), sizeof(double) * out.size());
+  run_stages(rig, binding, rest, PointsView(out.data(), out.rows(), 3), nullptr, run, check);
+  return reports;
+}
+
+/// `weights` with one (possibly empty) entry per stage, checked against the rig and the n points
+/// (bind's and deform_in_place's \throw).
+VertexWeights checked_weights(const Rig& rig, std::size_t n, VertexWeights weights) {
+  weights.stages.resize(rig.size());
+  for (std::size_t s = 0; s < rig.size(); ++s) {
+    const Stage& stage = rig.stage(s);
+    if (!stage.enabled || !stage.weight || !stage.weight->per_vertex()) continue;
+    const std::vector<double>& w = weights.stages[s];
+    if (w.empty()) throw_no_vertex_weights(s, *stage.weight);
+    if (w.size() != n)
+      throw Error(weight_path(s) + ": " + std::to_string(w.size()) + " weights for " +
+                  std::to_string(n) + " points");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(w[i] >= 0 && w[i] <= 1))
+        throw Error(weight_path(s) + ": the weight of point " + std::to_string(i) +
+                    " must be in [0, 1], got " + number_text(w[i]));
+  }
+  return weights;
 }
 
 }  // namespace
@@ -257,10 +308,9 @@ void Rig::apply(ConstPointsViewF in, PointsViewF out) const {
 }
 
 void Rig::jacobian(ConstPointsView in, Mat3* jacobians) const {
-  RigBinding b;
-  b.rest = in;
+  RigBinding b;  // no copy of `in`: run_stages reads it as the rest points
   PointMatrix out(in.rows(), 3);
-  run_stages(*this, b, PointsView(out.data(), out.rows(), 3), jacobians, {});
+  run_stages(*this, b, in, PointsView(out.data(), out.rows(), 3), jacobians, {});
 }
 
 void Rig::inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage) const {
@@ -286,9 +336,8 @@ void Rig::inverse(ConstPointsView in, PointsView out, std::uint8_t* has_preimage
 }
 
 std::vector<StageReport> Rig::check_domain_stages(ConstPointsView in) const {
-  RigBinding b;
-  b.rest = in;
-  return warpkit::check_domain_stages(*this, b);
+  RigBinding b;  // no copy of `in`
+  return check_domain_stages_of(*this, b, in, {});
 }
 
 DomainReport Rig::check_domain(ConstPointsView in) const {
@@ -311,32 +360,19 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, const RunOptions& run) {
 RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
                 const RunOptions& run) {
   const std::size_t n = static_cast<std::size_t>(rest.rows());
-  weights.stages.resize(rig.size());
-  for (std::size_t s = 0; s < rig.size(); ++s) {
-    const Stage& stage = rig.stage(s);
-    if (!stage.enabled || !stage.weight || !stage.weight->per_vertex()) continue;
-    const std::vector<double>& w = weights.stages[s];
-    if (w.empty()) throw_no_vertex_weights(s, *stage.weight);
-    if (w.size() != n)
-      throw Error(weight_path(s) + ": " + std::to_string(w.size()) + " weights for " +
-                  std::to_string(n) + " points");
-    for (std::size_t i = 0; i < n; ++i)
-      if (!(w[i] >= 0 && w[i] <= 1))
-        throw Error(weight_path(s) + ": the weight of point " + std::to_string(i) +
-                    " must be in [0, 1], got " + number_text(w[i]));
-  }
+  weights = checked_weights(rig, n, std::move(weights));
   RigBinding b;
   b.rest.resize(rest.rows(), 3);
   memory::advise_huge_pages(b.rest.data(), sizeof(double) * 3 * n);
   b.rest = rest;
   b.weights = std::move(weights);
-  if (end_of_bound_stages(rig) == 0) {  // global warps only: no pass, no output buffer
+  if (binds_nothing(rig)) {  // global warps only: no pass, no output buffer
     b.stages.resize(rig.size());
     return b;
   }
   PointMatrix out(rest.rows(), 3);
   memory::advise_huge_pages(out.data(), sizeof(double) * 3 * n);
-  run_stages(rig, b, PointsView(out.data(), out.rows(), 3), nullptr, run, {}, true);
+  run_stages(rig, b, rest_of(b), PointsView(out.data(), out.rows(), 3), nullptr, run, {}, true);
   return b;
 }
 
@@ -344,30 +380,35 @@ void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians
             const RunOptions& run) {
   if (out.rows() > 0 && out.data() == binding.rest.data())
     throw Error("deform: out must not alias the binding's rest points");
-  run_stages(rig, binding, out, jacobians, run);
+  run_stages(rig, binding, rest_of(binding), out, jacobians, run);
+}
+
+bool binds_nothing(const Rig& rig) { return end_of_bound_stages(rig) == 0; }
+
+void deform_in_place(const Rig& rig, PointsView points, VertexWeights weights, Mat3* jacobians,
+                     const RunOptions& run) {
+  if (!binds_nothing(rig)) {
+    RigBinding b = bind(rig, as_const(points), std::move(weights), run);
+    run_stages(rig, b, rest_of(b), points, jacobians, run);
+    return;
+  }
+  // Nothing binds: the stages read the points themselves (no copy of them).
+  RigBinding b;
+  b.weights = checked_weights(rig, static_cast<std::size_t>(points.rows()), std::move(weights));
+  b.stages.resize(rig.size());
+  run_stages(rig, b, as_const(points), points, jacobians, run);
 }
 
 std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding,
                                              const RunOptions& run) {
-  std::vector<StageReport> reports;
-  const auto check = [&](std::size_t s, ConstPointsView input) {
-    const DomainReport r = rig.stage(s).warp->check_domain(input);
-    if (r.invalid || r.folded) reports.push_back({s, r});
-    return r.invalid == 0;  // later stages would see undefined points
-  };
-  // One enabled stage (the usual rig) is checked on the rest points themselves: no copy of them
-  // and no pass through the stage. Its binding is left to deform(), which rebinds what is stale
-  // — except for a stored binding, whose staleness is an error best found here, before any work.
-  std::size_t only = 0;
-  if (enabled_stages(rig, only) == 1 && binding.reuse_only.empty()) {
-    run.check_cancel();
-    check(only, ConstPointsView(binding.rest.data(), binding.rest.rows(), 3));
-    return reports;
-  }
-  PointMatrix out(binding.rest.rows(), 3);
-  memory::advise_huge_pages(out.data(), sizeof(double) * out.size());
-  run_stages(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run, check);
-  return reports;
+  return check_domain_stages_of(rig, binding, rest_of(binding), run);
+}
+
+std::vector<StageReport> check_domain_stages(const Rig& rig, ConstPointsView points,
+                                             VertexWeights weights, const RunOptions& run) {
+  RigBinding b;  // no copy of the points
+  b.weights = checked_weights(rig, static_cast<std::size_t>(points.rows()), std::move(weights));
+  return check_domain_stages_of(rig, b, points, run);
 }
 
 }  // namespace warpkit
@@ -382,7 +423,7 @@ std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size
   if (!target.weight) return w;
   PointMatrix out(binding.rest.rows(), 3);
   bool reached = false;
-  run_stages(rig, binding, PointsView(out.data(), out.rows(), 3), nullptr, run,
+  run_stages(rig, binding, rest_of(binding), PointsView(out.data(), out.rows(), 3), nullptr, run,
              [&](std::size_t s, ConstPointsView input) {
                if (s < stage) return true;
                const std::vector<double>* vertex =

@@ -819,9 +819,10 @@ void write_obj_lossless(const Mesh& mesh, Output& out) {
 
   std::vector<Edit> vertex_edits, normal_edits, face_edits;
   // Room for every record (reserved, not touched: only the edits written take memory), so that
-  // the lists never grow by copying (a million 16-byte edits doubled was the command's peak).
-  vertex_edits.reserve(original_vertices);
-  normal_edits.reserve(original_normals);
+  // the lists never grow by copying (a million 16-byte edits doubled was the command's peak),
+  // in huge pages (16 MB of 4-KiB page faults cost the one-shot deform 30 ms, 2026-12-24).
+  memory::reserve_huge(vertex_edits, original_vertices);
+  memory::reserve_huge(normal_edits, original_normals);
   for (std::size_t i = 0; i < original_vertices; ++i)
     if (!same_point(&mesh.positions[3 * i], &s.positions[3 * i]))
       vertex_edits.push_back({s.vertex_record[i], Edit::vertex, static_cast<std::uint32_t>(i)});

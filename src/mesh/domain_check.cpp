@@ -36,6 +36,11 @@ std::vector<DomainFinding> check_domain(const Rig& rig, RigBinding& binding) {
   return findings_of(check_domain_stages(rig, binding), binding.point_count());
 }
 
+std::vector<DomainFinding> check_domain(const Rig& rig, ConstPointsView points, VertexWeights weights) {
+  return findings_of(check_domain_stages(rig, points, std::move(weights)),
+                     static_cast<std::size_t>(points.rows()));
+}
+
 std::vector<DomainFinding> check_domain(const Rig& rig, const Mesh& mesh) {
   return check_domain(rig, points_view(mesh.positions.data(), mesh.vertex_count()));
 }

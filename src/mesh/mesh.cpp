@@ -138,6 +138,18 @@ void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptio
   }
 }
 
+void deform_mesh_once(Mesh& mesh, const Rig& rig, VertexWeights weights, const RunOptions& run) {
+  const std::size_t n = mesh.vertex_count();
+  if (n == 0) return;
+  std::vector<Mat3> jacobians(has_normals(mesh) ? n : 0);
+  deform_in_place(rig, points_view(mesh.positions.data(), n), std::move(weights),
+                  jacobians.empty() ? nullptr : jacobians.data(), run);
+  if (!jacobians.empty()) {
+    if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
+    transform_tangents(mesh, jacobians);
+  }
+}
+
 MeshInfo mesh_info(const Mesh& mesh) {
   MeshInfo info;
   info.format = mesh.format;

@@ -286,6 +286,47 @@ TEST(WeightTest, stage_weights_are_the_mask_on_the_stages_input) {
   EXPECT_EQ(stage_weights(rig, b, 0), std::vector<double>(50, 1.0));  // no weight: 1
 }
 
+TEST(WeightTest, deform_in_place_is_bind_then_deform_bit_for_bit) {
+  // deform_in_place (the one-shot `warpkit deform`) runs the stages on the points themselves
+  // when nothing binds, and binds as usual otherwise: the same bits as bind + deform either way,
+  // Jacobians too; and the domain check without a binding finds what the one through it does.
+  const PointMatrix p = random_points(300, 1.0, 12);
+  const Eigen::Index n = p.rows();
+  VertexWeights weights{std::vector<std::vector<double>>(3)};
+  for (Eigen::Index i = 0; i < n; ++i) weights.stages[0].push_back(static_cast<double>(i % 7) / 6.0);
+  const std::string bend = R"({"type": "bend", "axis": "x", "toward": "y", "rate": 2.5)";  // folds at y ≥ 0.4
+  const std::string weighted = with(kTwist, R"({"vertex_property": "w"})");
+  for (const auto& [text, binds] : {std::pair{weighted + ", " + with(bend, "") + ", " + with(kTwist, ""), false},
+                                    std::pair{weighted + ", " + with(kWires, "") + ", " + with(bend, ""), true}}) {
+    const Rig rig = rig_of(text);
+    EXPECT_EQ(binds_nothing(rig), !binds) << text;
+    const Deformed expected = run(rig, p, weights);
+    PointMatrix q = p;
+    std::vector<Mat3> j(static_cast<std::size_t>(n));
+    deform_in_place(rig, PointsView(q.data(), n, 3), weights, j.data());
+    EXPECT_TRUE(same_bits(q.data(), expected.points.data(), static_cast<std::size_t>(3 * n))) << text;
+    EXPECT_TRUE(same_bits(j.data()->data(), expected.jacobians.data()->data(), static_cast<std::size_t>(9 * n)))
+        << text;
+
+    RigBinding b = bind(rig, view_of(p), weights);
+    const std::vector<StageReport> through_binding = check_domain_stages(rig, b);
+    const std::vector<StageReport> direct = check_domain_stages(rig, view_of(p), weights);
+    ASSERT_FALSE(direct.empty()) << text;  // the bend folds some points
+    ASSERT_EQ(direct.size(), through_binding.size()) << text;
+    for (std::size_t k = 0; k < direct.size(); ++k) {
+      EXPECT_EQ(direct[k].stage, through_binding[k].stage);
+      EXPECT_EQ(direct[k].report.folded, through_binding[k].report.folded);
+      EXPECT_EQ(direct[k].report.invalid, through_binding[k].report.invalid);
+      EXPECT_EQ(direct[k].report.first, through_binding[k].report.first);
+    }
+  }
+  // Weights are checked as bind checks them.
+  const Rig rig = rig_of(weighted);
+  PointMatrix q = p;
+  EXPECT_THROW(deform_in_place(rig, PointsView(q.data(), n, 3), VertexWeights{{{0.5, 0.5}}}), Error);
+  EXPECT_TRUE(same_bits(q.data(), p.data(), static_cast<std::size_t>(3 * n)));  // before any work
+}
+
 TEST(WeightTest, per_vertex_weights_need_one_weight_per_point) {
   const Rig rig = rig_of(with(kTwist, R"({"vertex_property": "w"})"));
   const PointMatrix p = random_points(5, 1, 8);

@@ -156,6 +156,19 @@ RigBinding bind(const Rig& rig, ConstPointsView rest, VertexWeights weights,
 void deform(const Rig& rig, RigBinding& binding, PointsView out, Mat3* jacobians = nullptr,
             const RunOptions& run = {});
 
+/// True when no enabled stage of `rig` binds (BoundDeformer): global warps, lattices, masks
+/// and weights only. deform_in_place then makes no copy of the points.
+bool binds_nothing(const Rig& rig);
+
+/// One deform of `points`, which are their own rest points, in place: the bits of
+/// bind(rig, points, weights) and then deform() into them, jacobians as deform(). For a rig that
+/// binds nothing no binding is made, so nothing of the size of the points is copied (the
+/// one-shot `warpkit deform`; docs/performance.md); a rig that binds is bound (a copy) and
+/// deformed as usual. Unlike deform_mesh, a failure or cancellation half-way leaves the points
+/// partly deformed. 	hrow as bind and deform.
+void deform_in_place(const Rig& rig, PointsView points, VertexWeights weights = {},
+                     Mat3* jacobians = nullptr, const RunOptions& run = {});
+
 /// The weight w of stage `stage` at every bound point, as deform() applies it: on the stage's
 /// input (the output of the enabled stages before it), per-vertex weights from the binding;
 /// 1 everywhere when the stage has no weight. Runs (and rebinds) only the stages before it.
@@ -168,5 +181,10 @@ std::vector<double> stage_weights(const Rig& rig, RigBinding& binding, std::size
 /// deform(); unless the binding is a stored one, RigBinding::reuse_only).
 std::vector<StageReport> check_domain_stages(const Rig& rig, RigBinding& binding,
                                              const RunOptions& run = {});
+
+/// As check_domain_stages(rig, bind(rig, points, weights)), without the binding's copy of the
+/// points (the domain check before deform_in_place). \throw as bind.
+std::vector<StageReport> check_domain_stages(const Rig& rig, ConstPointsView points,
+                                             VertexWeights weights, const RunOptions& run = {});
 
 }  // namespace warpkit

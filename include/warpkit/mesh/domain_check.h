@@ -16,6 +16,7 @@ namespace warpkit {
 class Rig;
 struct Mesh;
 struct RigBinding;
+struct VertexWeights;
 
 /// One stage's finding.
 struct DomainFinding {
@@ -49,6 +50,10 @@ std::vector<DomainFinding> check_domain(const Rig& rig, const Mesh& mesh);
 /// check_domain on the points `binding` holds (bind(rig, points)), rebinding only what
 /// deform() would (check_domain_stages(rig, binding), core/rig.h).
 std::vector<DomainFinding> check_domain(const Rig& rig, RigBinding& binding);
+
+/// check_domain on `points` with their per-vertex weights, as through bind(rig, points,
+/// weights) but without its copy of the points (check_domain_stages, core/rig.h).
+std::vector<DomainFinding> check_domain(const Rig& rig, ConstPointsView points, VertexWeights weights);
 
 /// The finding's message without the file and path: "<what> at 12 of 482 vertices of mesh.obj
 /// (first: vertex 3)".

@@ -29,6 +29,7 @@ namespace warpkit {
 class Warp;
 class Rig;
 struct RigBinding;
+struct VertexWeights;
 
 /// The mesh file formats warpkit reads and writes.
 enum class MeshFormat { obj, ply, stl, off, gltf };  ///< gltf: .gltf and .glb
@@ -126,6 +127,12 @@ void deform_mesh(Mesh& mesh, const Warp& warp);
 /// \pre binding = bind(rig, the mesh's positions). \throw Error when the binding is for
 /// another number of points, or from a stage; Cancelled through `run`.
 void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptions& run = {});
+
+/// As deform_mesh once, with the per-vertex weights of the mesh's vertices, without a binding
+/// to keep: deform_in_place (core/rig.h), so a rig that binds nothing copies no positions (the
+/// one-shot `warpkit deform`). A deform that fails or is cancelled half-way leaves the mesh
+/// partly deformed (the command then writes nothing). \throw as bind and deform.
+void deform_mesh_once(Mesh& mesh, const Rig& rig, VertexWeights weights, const RunOptions& run = {});
 
 /// Counts and bounding box of a mesh, for `warpkit info`.
 struct MeshInfo {
