@@ -40,6 +40,8 @@ Rig full_strength(const Rig& rig) {
 
 }  // namespace
 
+PointSetName vertices_of(const Mesh& mesh) { return {"vertices", "vertex", mesh.source_name}; }
+
 void check_rig_domain(const std::vector<DomainFinding>& findings, const PointSetName& points,
                       const std::string& rig_path, const GlobalOptions& global) {
   for (const DomainFinding& f : findings) {
@@ -51,7 +53,7 @@ void check_rig_domain(const std::vector<DomainFinding>& findings, const PointSet
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global, RigBinding* binding) {
   check_rig_domain(binding ? check_domain(rig, *binding) : check_domain(rig, mesh),
-                   {"vertices", "vertex", mesh.source_name}, rig_path, global);
+                   vertices_of(mesh), rig_path, global);
 }
 
 void refuse_to_overwrite_inputs(const std::string& output, const std::vector<std::string>& inputs) {
@@ -108,13 +110,12 @@ void add_deform_command(CLI::App& app, const GlobalOptions& global) {
     const RunOptions run = run_options(&printer);
     VertexWeights weights = read_vertex_weights(rig, mesh, args->rig);
     // A rig that binds nothing (global warps, lattices, weights) is deformed once in place: no
-    // binding, so no copy of the positions (docs/performance.md, "End to end").
+    // binding, so no copy of the positions (docs/performance.md, "Mesh I/O near memory speed").
     const bool once = args->binding.empty() && binds_nothing(rig);
     RigBinding binding;
-    if (once)
-      check_rig_domain(check_domain(rig, vertices(), weights),
-                       {"vertices", "vertex", mesh.source_name}, args->rig, global);
-    else {
+    if (once) {
+      check_rig_domain(check_domain(rig, vertices(), weights), vertices_of(mesh), args->rig, global);
+    } else {
       binding = args->binding.empty()
                     ? bind(rig, vertices(), weights, run)
                     : reuse_binding(read_binding(args->binding), rig, vertices(), weights);

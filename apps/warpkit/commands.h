@@ -46,6 +46,8 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global);
 /// a warning line for each stage before it that folds them.
 void check_rig_domain(const std::vector<DomainFinding>& findings, const PointSetName& points,
                       const std::string& rig_path, const GlobalOptions& global);
+/// How messages name a mesh's vertices: "vertices of <file> (first: vertex K)".
+PointSetName vertices_of(const Mesh& mesh);
 /// check_rig_domain on a mesh's vertices (through `binding`, bind(rig, vertices), if given).
 void check_rig_domain(const Rig& rig, const Mesh& mesh, const std::string& rig_path,
                       const GlobalOptions& global, RigBinding* binding = nullptr);
