@@ -268,7 +268,7 @@ TEST(SimdTest, float32_twist_and_bend_of_many_turns) {
   // The float32 loops take the angle in float64 and reduce it by multiples of π before rounding
   // it (global_simd.cpp): at 40 rad a unit the float32 rounding of the unreduced angle is off by
   // 4e-6 of the box (this test fails so). 6e5: reductions by n up to 2e5, every vector in the
-  // loops' range; 1.5e6: vectors past it (the float64-arithmetic loop) among ones within; 1e20:
+  // loops' range; 1e6: vectors past it (the float64-arithmetic loop) among ones within; 1e20:
   // every vector past it, where a float64 reduction would have no digit left (this test fails
   // when the loops reduce every vector).
   const TargetGuard guard;
@@ -276,7 +276,7 @@ TEST(SimdTest, float32_twist_and_bend_of_many_turns) {
     set_simd_target(target);
     const Vec3 origin(0.3, -0.2, 0.1);
     unsigned seed = 40;
-    for (double rate : {40.0, 6e5, 1.5e6, 1e20}) {
+    for (double rate : {40.0, 6e5, 1e6, 1e20}) {
       for (const AxisRange& range : {AxisRange{}, AxisRange{-1.0, 1.25}}) {
         for (const Case& c : {make_case("twist", Twist({Axis::z, origin, rate, range}), rate, range),
                               make_case("bend", Bend({Axis::y, Axis::z, origin, rate, range}), rate, range)}) {
@@ -325,7 +325,9 @@ TEST(SimdTest, same_bits_for_any_thread_count_and_in_place) {
   const int threads = omp_get_max_threads();
   const Twist twist({Axis::y, Vec3(0.3, -0.2, 0.1), 1e290, {}});  // lanes past SLEEF's range too
   const Bend bend({Axis::z, Axis::x, Vec3(0.3, -0.2, 0.1), 0.5, {-1.0, 1.25}});
-  for (const Case& c : {make_case("twist", twist, 1e290, {}), make_case("bend", bend, 0.5, bend.options().range)}) {
+  const Twist turns({Axis::x, Vec3(0.3, -0.2, 0.1), 1e6, {}});  // float32: both loops, mixed
+  for (const Case& c : {make_case("twist", twist, 1e290, {}), make_case("bend", bend, 0.5, bend.options().range),
+                        make_case("twist of many turns", turns, 1e6, {})}) {
     const std::size_t n = 100'003;  // not a multiple of any block or vector width
     const std::vector<double> in = special_points(n, c.rate, c.range, 11);
     std::vector<double> one(in.size()), many(in.size()), in_place = in;
@@ -342,6 +344,21 @@ TEST(SimdTest, same_bits_for_any_thread_count_and_in_place) {
     }
     c.warp->apply(as_const(points_view(in_place.data(), n)), points_view(in_place.data(), n));
     EXPECT_EQ(std::memcmp(one.data(), in_place.data(), one.size() * sizeof(double)), 0) << c.name << " in place";
+    // float32: the twist at 1e290 is past float32's range (all the float64-arithmetic loop), the
+    // bend all float32 arithmetic, the twist of many turns both, vector by vector.
+    const std::vector<float> in32(in.begin(), in.end());
+    std::vector<float> one32(in32.size()), many32(in32.size()), in_place32 = in32;
+    omp_set_num_threads(1);
+    c.warp->apply(points_view(in32.data(), n), points_view(one32.data(), n));
+    for (int t : {2, 3, 7}) {
+      omp_set_num_threads(t);
+      c.warp->apply(points_view(in32.data(), n), points_view(many32.data(), n));
+      EXPECT_EQ(std::memcmp(one32.data(), many32.data(), one32.size() * sizeof(float)), 0)
+          << c.name << " float32, threads " << t;
+    }
+    c.warp->apply(as_const(points_view(in_place32.data(), n)), points_view(in_place32.data(), n));
+    EXPECT_EQ(std::memcmp(one32.data(), in_place32.data(), one32.size() * sizeof(float)), 0)
+        << c.name << " float32 in place";
     omp_set_num_threads(threads);
   }
 }
