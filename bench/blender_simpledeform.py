@@ -13,10 +13,14 @@ really runs, timing the depsgraph update. Blender 3.4 exposes no per-modifier ti
 modifier's warping is the update with it minus the idle update (the update minus the disabled
 one is also reported: an upper bound, with the mesh copy in it); then `warpkit bench` of the
 matching twist and bend rigs in float64 and float32 (one process per figure, its own median of
---repeat). Interleaving the rounds spreads a busy machine's noise over both sides. Prints and
-writes medians over the rounds, the resolution of the timing and, where the warp is above it,
-the ratios Blender / warpkit (issue 11: ≥ 5 in float32, ≥ 3 in float64).
+--repeat). Interleaving the rounds spreads a busy machine's noise over both sides; each round
+times Blender --blender-repeats times (its update costs half a second, warpkit's a few ms).
+Prints and writes medians, the 95 % confidence interval of Blender's warp (the median of the
+paired differences, distribution-free: order statistics of the binomial), and the ratios
+Blender / warpkit at the median and at that interval's lower end; a target (issue 11: ≥ 5 in
+float32, ≥ 3 in float64) is claimed only from the lower end.
 """
+import math
 import argparse
 import json
 import os
@@ -37,6 +41,7 @@ def parse_args():
     p.add_argument("--out", required=True, help="JSON file to write")
     p.add_argument("--segments", type=int, default=1000, help="UV sphere segments = rings (1000: ~1M vertices)")
     p.add_argument("--rounds", type=int, default=7)
+    p.add_argument("--blender-repeats", type=int, default=4, help="Blender samples per round")
     p.add_argument("--repeat", type=int, default=5, help="warpkit bench --repeat per round")
     return p.parse_args(argv)
 
@@ -73,6 +78,22 @@ def evaluation_ms(obj, modifier, angle, expect_moved):
     return ms
 
 
+def median_interval(values, confidence=0.95):
+    """A distribution-free confidence interval of the median: the k-th smallest and k-th largest
+    of n values, k the largest with P(Binomial(n, 1/2) < k) <= (1 - confidence) / 2 (the
+    interval's coverage is at least `confidence`; None below 6 values, where none exists)."""
+    n = len(values)
+    tail = (1 - confidence) / 2
+    k, below = 0, 0.0
+    while k < n and below + math.comb(n, k) / 2 ** n <= tail:
+        below += math.comb(n, k) / 2 ** n
+        k += 1
+    if k == 0:
+        return None
+    v = sorted(values)
+    return v[k - 1], v[n - k]
+
+
 def warpkit_ms(exe, rig, mesh, repeat, float32):
     cmd = [exe, "bench", rig, mesh, "--repeat", str(repeat)] + (["--float32"] if float32 else [])
     out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
@@ -107,52 +128,60 @@ def main():
     samples = {k: [] for k in ("blender_twist", "blender_bend", "blender_idle", "blender_none",
                                "warpkit_twist_f64", "warpkit_twist_f32", "warpkit_bend_f64", "warpkit_bend_f32")}
     for r in range(args.rounds):
-        jitter = 1e-4 * (r + 1)
-        modifier.show_viewport = True
-        for kind, method, value in (("twist", "TWIST", angle + jitter), ("bend", "BEND", angle - jitter)):
-            modifier.deform_method = method
-            samples["blender_" + kind].append(evaluation_ms(obj, modifier, value, True))
-        modifier.deform_method = "TWIST"
-        modifier.vertex_group = "idle"
-        samples["blender_idle"].append(evaluation_ms(obj, modifier, angle + 3 * jitter, False))
-        modifier.vertex_group = ""
-        modifier.show_viewport = False
-        samples["blender_none"].append(evaluation_ms(obj, modifier, angle + 2 * jitter, False))
+        for b in range(args.blender_repeats):
+            jitter = 1e-4 * (r * args.blender_repeats + b + 1)
+            modifier.show_viewport = True
+            for kind, method, value in (("twist", "TWIST", angle + jitter), ("bend", "BEND", angle - jitter)):
+                modifier.deform_method = method
+                samples["blender_" + kind].append(evaluation_ms(obj, modifier, value, True))
+            modifier.deform_method = "TWIST"
+            modifier.vertex_group = "idle"
+            samples["blender_idle"].append(evaluation_ms(obj, modifier, angle + 3 * jitter, False))
+            modifier.vertex_group = ""
+            modifier.show_viewport = False
+            samples["blender_none"].append(evaluation_ms(obj, modifier, angle + 2 * jitter, False))
         for kind in ("twist", "bend"):
             samples["warpkit_%s_f64" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, False))
             samples["warpkit_%s_f32" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, True))
 
     shutil.rmtree(work)
     med = {k: statistics.median(v) for k, v in samples.items()}
-    result = {"vertices": vertices, "rounds": args.rounds, "blender": bpy.app.version_string,
+    result = {"vertices": vertices, "rounds": args.rounds, "blender_samples": len(samples["blender_idle"]),
+              "blender": bpy.app.version_string,
               "median_ms": med, "samples_ms": samples}
     # Blender 3.4 has no per-modifier timing in Python (Modifier.execution_time came later): the
-    # modifier's warping is the depsgraph update with it minus the idle update of the same round
-    # (the same modifier, mesh copy and vertex loop, warping no vertex); the update minus the
-    # disabled one is an upper bound (the mesh copy is in it). Where the paired differences'
-    # median is not above twice the idle updates' median absolute deviation, the warping is below
-    # what this timing resolves: it is reported, and no ratio is claimed from it.
+    # modifier's warping is the depsgraph update with it minus the idle update of the same
+    # sample (the same modifier, mesh copy and vertex loop, warping no vertex); the update minus
+    # the disabled one is an upper bound (the mesh copy is in it). The warp is the median of the
+    # paired differences, with its 95 % interval; a ratio is claimed from the interval's lower
+    # end, the least that Blender's warp costs at that confidence. The idle updates' spread
+    # (twice their median absolute deviation) is reported as each sample's resolution.
     idle = samples["blender_idle"]
-    resolution = 2 * statistics.median(abs(x - med["blender_idle"]) for x in idle)
-    result["resolution_ms"] = resolution
-    ratios = {}
+    result["resolution_ms"] = 2 * statistics.median(abs(x - med["blender_idle"]) for x in idle)
+    ratios, lower_ratios = {}, {}
     for kind in ("twist", "bend"):
         paired = [w - i for w, i in zip(samples["blender_" + kind], idle)]
         modifier_ms = statistics.median(paired)
+        interval = median_interval(paired)
         result["blender_%s_modifier_ms" % kind] = modifier_ms
+        result["blender_%s_modifier_interval_ms" % kind] = interval
         result["blender_%s_upper_bound_ms" % kind] = med["blender_" + kind] - med["blender_none"]
-        if modifier_ms <= resolution:
-            print("SimpleDeform %s: with the warp minus idle %.2f ms (paired rounds), within the timing's "
-                  "resolution %.2f ms: no ratio claimed" % (kind, modifier_ms, resolution))
-            continue
         for precision in ("f64", "f32"):
-            ratios["blender_%s_over_warpkit_%s" % (kind, precision)] = modifier_ms / med["warpkit_%s_%s" % (kind, precision)]
+            name = "blender_%s_over_warpkit_%s" % (kind, precision)
+            warpkit = med["warpkit_%s_%s" % (kind, precision)]
+            if modifier_ms > 0:
+                ratios[name] = modifier_ms / warpkit
+            if interval and interval[0] > 0:
+                lower_ratios[name] = interval[0] / warpkit
+        print("SimpleDeform %s: warp %.2f ms (update minus idle, %d paired samples), 95%% interval %s" % (
+            kind, modifier_ms, len(paired), "[%.2f, %.2f] ms" % interval if interval else "none"))
+    result["lower_ratios"] = lower_ratios
     result["ratios"] = ratios
     result["targets"] = {"float32": 5.0, "float64": 3.0}
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(result, f, indent=2)
-    print(json.dumps({"vertices": vertices, "median_ms": med, "resolution_ms": resolution, "ratios": ratios,
+    print(json.dumps({"vertices": vertices, "median_ms": med, "ratios": ratios, "lower_ratios": lower_ratios,
                       "modifier_ms": {k: result["blender_%s_modifier_ms" % k] for k in ("twist", "bend")},
                       "upper_bound_ms": {k: result["blender_%s_upper_bound_ms" % k] for k in ("twist", "bend")}},
                      indent=2))

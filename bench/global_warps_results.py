@@ -79,9 +79,13 @@ def main():
         with open(args.blender) as f:
             blender = json.load(f)
         section["blender_simpledeform"] = blender
-        for name, value in blender["ratios"].items():
+        # Claimed from the lower end of the 95 % interval of Blender's warp (blender_simpledeform.py);
+        # the median's ratio is shown beside it.
+        for name, value in blender.get("lower_ratios", {}).items():
             target = 5.0 if name.endswith("f32") else 3.0
-            section["targets"][name] = {"value": value, "target": ">= %g" % target, "holds": value >= target}
+            section["targets"][name + " (interval's lower end)"] = {
+                "value": value, "target": ">= %g" % target, "holds": value >= target,
+                "at_the_median": blender["ratios"].get(name)}
 
     merge_results(args.out, "global_warps", section)
 
@@ -96,10 +100,13 @@ def main():
     if "blender_simpledeform" in section:
         b = section["blender_simpledeform"]
         for kind in ("twist", "bend"):
+            interval = b.get("blender_%s_modifier_interval_ms" % kind)
+            claimed = any(k.startswith("blender_" + kind) for k in b.get("lower_ratios", {}))
             print(f"  Blender SimpleDeform {kind}: warp {b.get('blender_%s_modifier_ms' % kind, float('nan')):.2f} ms "
-                  f"(update minus idle, paired rounds), resolution {b.get('resolution_ms', float('nan')):.2f} ms, "
-                  f"upper bound {b.get('blender_%s_upper_bound_ms' % kind, float('nan')):.1f} ms"
-                  + ("" if any(k.startswith("blender_" + kind) for k in b["ratios"]) else ": below the resolution, no ratio claimed"))
+                  f"(update minus idle, {b.get('blender_samples', '?')} paired samples), 95% interval "
+                  + (f"[{interval[0]:.2f}, {interval[1]:.2f}] ms" if interval else "none")
+                  + f", upper bound {b.get('blender_%s_upper_bound_ms' % kind, float('nan')):.1f} ms"
+                  + ("" if claimed else ": the interval reaches 0, no ratio claimed"))
     print(f"written to {args.out} (global_warps)")
 
 
