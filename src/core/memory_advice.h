@@ -31,12 +31,23 @@ inline void advise_huge_pages(const void* data, std::size_t bytes) {
 #endif
 }
 
-/// v.reserve(n), then the advice over the storage it reserved, before anything is written to it
-/// (a std::vector or std::string; capacity is not touched memory).
+/// v.reserve(n), with the advice over the new storage before anything is written to it (a
+/// std::vector or std::string; capacity is not touched memory). When v holds elements they are
+/// copied after the advice: reserve() would copy them into fresh 4-KiB pages first (the wires
+/// bind's growing influence list spent 48 ms so, 2026-12-24).
 template <class Container>
 void reserve_huge(Container& v, std::size_t n) {
-  v.reserve(n);
-  advise_huge_pages(v.data(), v.capacity() * sizeof(*v.data()));
+  if (n <= v.capacity()) return;
+  if (v.empty()) {
+    v.reserve(n);
+    advise_huge_pages(v.data(), v.capacity() * sizeof(*v.data()));
+    return;
+  }
+  Container grown;
+  grown.reserve(n);
+  advise_huge_pages(grown.data(), grown.capacity() * sizeof(*grown.data()));
+  grown.insert(grown.end(), v.begin(), v.end());
+  v.swap(grown);
 }
 
 }  // namespace warpkit::memory

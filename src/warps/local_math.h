@@ -422,9 +422,10 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     if (needed > b.influences.capacity()) {
       const double done = static_cast<double>(std::min(n, c1 * chunk));
       const double projected = 1.125 * static_cast<double>(needed) * static_cast<double>(n) / done;
-      b.influences.reserve(
-          std::max(needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
-      memory::advise_huge_pages(b.influences.data(), b.influences.capacity() * sizeof(Influence));
+      // The influences so far are copied into storage advised before the copy touches it
+      // (reserve_huge): a plain reserve() then advice was 48 of the bind's 60 serial ms.
+      memory::reserve_huge(b.influences,
+                           std::max(needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
     }
     for (std::size_t c = c0; c < c1; ++c)
       b.influences.insert(b.influences.end(), parts[c - c0].value.begin(),
