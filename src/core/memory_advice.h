@@ -17,11 +17,12 @@
 namespace warpkit::memory {
 
 /// Advises transparent huge pages over the whole 2-MiB pages inside [data, data + bytes); does
-/// nothing for less than 8 MiB (a few pages' faults are cheap) or without Linux's madvise.
+/// nothing for less than 4 MiB or without Linux's madvise. (The bind's 8,000,008-byte offsets
+/// of a million points, under the 8 MiB this was, took 18 ms of 4-KiB faults to zero here.)
 inline void advise_huge_pages(const void* data, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
-  if (bytes < 4 * huge) return;
+  if (bytes < 2 * huge) return;
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
