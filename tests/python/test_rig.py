@@ -170,6 +170,25 @@ def test_float32_in_float32_out_within_the_bound(wire_rig):
         np.testing.assert_array_equal(inplace, result)
 
 
+def test_float32_of_one_global_warp_is_float32_arithmetic_within_the_bound():
+    # A rig of one global warp hands C-contiguous float32 to the warp's float32 loop, which
+    # computes in float32 (its angle in float64; docs/performance.md); other layouts go through
+    # float64 and are rounded once. Both are within the bound of the float64 result, in place too.
+    for text in ['{"deformers": [{"type": "twist", "axis": "z", "rate": 3.7}]}',
+                 '{"deformers": [{"type": "bend", "axis": "y", "toward": "x", "rate": 0.6}]}',
+                 '{"deformers": [{"type": "shear", "axis": "z", "direction": "x", "rate": 0.4}]}']:
+        rig = warpkit.Rig.from_json(text)
+        p32 = cube_points(5003, dtype=np.float32)  # not a multiple of any vector width
+        reference = rig.apply(p32.astype(np.float64))
+        bound = FLOAT32_BOUND * diagonal(reference)
+        for result in (rig.apply(p32), rig.apply(np.asfortranarray(p32))):
+            assert result.dtype == np.float32
+            assert np.abs(result.astype(np.float64) - reference).max() <= bound, text
+        inplace = p32.copy()
+        assert rig.apply(inplace, out=inplace) is inplace
+        np.testing.assert_array_equal(inplace, rig.apply(p32))
+
+
 def test_out_is_written_without_a_copy(wire_rig):
     points = cube_points(1000)
     expected = wire_rig.apply(points)
