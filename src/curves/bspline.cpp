@@ -216,9 +216,17 @@ std::vector<BezierSpan> bezier_spans(const BSpline& s) {
   return spans;
 }
 
-void homogeneous_bezier_derivatives(const std::array<double, 4>* control, int p, double t,
-                                    int order, double length, std::array<double, 4>* out) {
-  std::array<double, 4> w[max_spline_degree + 1];
+namespace {
+
+/// homogeneous_bezier_derivatives for degree P (0: the run-time `degree`). With P fixed the
+/// loops are unrolled and the arrays small, for the same operations in the same order (the same
+/// bits): the cubic spans of wires and paths take it on every influence of a deform with
+/// Jacobians, where the generic loops and their 16-point copies were 15 % of the time.
+template <int P>
+void homogeneous_derivatives_of_degree(const std::array<double, 4>* control, int degree, double t,
+                                       int order, double length, std::array<double, 4>* out) {
+  const int p = P > 0 ? P : degree;
+  std::array<double, 4> w[(P > 0 ? P : max_spline_degree) + 1];
   for (int k = 0; k <= order; ++k) {
     if (k > p) {
       out[k] = {0, 0, 0, 0};
@@ -239,12 +247,29 @@ void homogeneous_bezier_derivatives(const std::array<double, 4>* control, int p,
   }
 }
 
+}  // namespace
+
+void homogeneous_bezier_derivatives(const std::array<double, 4>* control, int p, double t,
+                                    int order, double length, std::array<double, 4>* out) {
+  switch (p) {
+    case 1:
+      return homogeneous_derivatives_of_degree<1>(control, p, t, order, length, out);
+    case 2:
+      return homogeneous_derivatives_of_degree<2>(control, p, t, order, length, out);
+    case 3:
+      return homogeneous_derivatives_of_degree<3>(control, p, t, order, length, out);
+    default:
+      return homogeneous_derivatives_of_degree<0>(control, p, t, order, length, out);
+  }
+}
+
 void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) {
-  // Homogeneous derivatives A^(k), w^(k) with respect to u.
-  std::array<std::array<double, 4>, max_spline_degree + 1> h{};
+  // Homogeneous derivatives A^(k), w^(k) with respect to u (entries 0..order written before
+  // any is read: no zero-fill of the 16 entries on every call).
+  std::array<std::array<double, 4>, max_spline_degree + 1> h;
   homogeneous_bezier_derivatives(span.control.data(), span.degree, t, order, span.end - span.begin,
                                  h.data());
-  std::array<H, max_spline_degree + 1> a{};
+  std::array<H, max_spline_degree + 1> a;
   for (int k = 0; k <= order; ++k)
     a[static_cast<std::size_t>(k)] =
         H(h[static_cast<std::size_t>(k)][0], h[static_cast<std::size_t>(k)][1],
