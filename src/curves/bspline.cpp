@@ -269,6 +269,17 @@ void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) 
   std::array<std::array<double, 4>, max_spline_degree + 1> h;
   homogeneous_bezier_derivatives(span.control.data(), span.degree, t, order, span.end - span.begin,
                                  h.data());
+  // A polynomial span (every weight 1, so w = 1 and w^(k) = 0 exactly) is its homogeneous
+  // derivatives: the quotient rule below would subtract zero terms and divide by 1 (the same
+  // values; only a −0 coordinate could come out +0 there). Wires deform with Jacobians: −3 %.
+  bool polynomial = h[0][3] == 1;
+  for (int k = 1; k <= order && polynomial; ++k) polynomial = h[static_cast<std::size_t>(k)][3] == 0;
+  if (polynomial) {
+    for (int k = 0; k <= order; ++k)
+      out[k] = Vec3(h[static_cast<std::size_t>(k)][0], h[static_cast<std::size_t>(k)][1],
+                    h[static_cast<std::size_t>(k)][2]);
+    return;
+  }
   std::array<H, max_spline_degree + 1> a;
   for (int k = 0; k <= order; ++k)
     a[static_cast<std::size_t>(k)] =
