@@ -626,6 +626,33 @@ void jacobian(const GlobalParams& params, const double* in, double* jacobians, s
   const size_t lanes = hn::Lanes(d);
   // Mat3 is column-major: lane l's 9 entries are contiguous, j[e] holds entry e of each lane.
   const auto write = [&](size_t at, size_t count, const V* j) {
+#if HWY_TARGET != HWY_SCALAR
+    if constexpr (hn::MaxLanes(D()) == 4) {
+      if (count == 4) {
+        // 4 × 4 transposes of entries 0–3 and 4–7: each point's first 8 entries in two stores,
+        // the 9th alone (where the entries went out lane by lane, 36 scalar stores a vector).
+        V rows[2][4];
+        for (int h = 0; h < 2; ++h) {
+          const V* e = j + 4 * h;
+          const V t0 = hn::InterleaveLower(d, e[0], e[1]), t1 = hn::InterleaveUpper(d, e[0], e[1]);
+          const V t2 = hn::InterleaveLower(d, e[2], e[3]), t3 = hn::InterleaveUpper(d, e[2], e[3]);
+          rows[h][0] = hn::ConcatLowerLower(d, t2, t0);
+          rows[h][1] = hn::ConcatLowerLower(d, t3, t1);
+          rows[h][2] = hn::ConcatUpperUpper(d, t2, t0);
+          rows[h][3] = hn::ConcatUpperUpper(d, t3, t1);
+        }
+        HWY_ALIGN double last[4];
+        hn::Store(j[8], d, last);
+        for (size_t l = 0; l < 4; ++l) {
+          double* out = jacobians + 9 * (at + l);
+          hn::StoreU(rows[0][l], d, out);
+          hn::StoreU(rows[1][l], d, out + 4);
+          out[8] = last[l];
+        }
+        return;
+      }
+    }
+#endif
     HWY_ALIGN double lane_values[9][hn::MaxLanes(d)];
     for (int e = 0; e < 9; ++e) hn::Store(j[e], d, lane_values[e]);
     for (size_t l = 0; l < count; ++l)
