@@ -49,59 +49,87 @@ using VecOf = hn::Vec<D>;
 // lane takes libm's sin and cos, as the scalar path does.
 constexpr double kSleefRange = 1e299;
 
-/// (sin t, cos t) of every lane, within 1 ulp.
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
+/// SLEEF's sincos loop of sleef_wide.h (why pointers: there) over n angles of type T, a
+/// multiple of kBytes / sizeof(T): AVX-512's for 64-byte vectors, AVX2's for 32 (every AVX-512
+/// CPU has AVX2 and FMA). s may be t.
+template <size_t kBytes, class T>
+HWY_INLINE void wide_sincos(const T* t, T* s, T* c, size_t n) {
+  static_assert(kBytes == 64 || kBytes == 32, "AVX-512 or AVX2 vectors");
+  constexpr bool kDouble = std::is_same_v<T, double>;
+  if constexpr (kBytes == 64 && kDouble)
+    sincos_avx512(t, s, c, n);
+  else if constexpr (kBytes == 64)
+    sincosf_avx512(t, s, c, n);
+  else if constexpr (kDouble)
+    sincos_avx2(t, s, c, n);
+  else
+    sincosf_avx2(t, s, c, n);
+}
+#endif
+
+/// (sin t, cos t) of every lane (float64 or float32) by SLEEF's u10 function of the target's
+/// width, within 1 ulp where SLEEF's range holds (the callers see to it).
+template <class D, class V = VecOf<D>>
+HWY_INLINE void sleef_sincos(D d, V t, V& sn, V& cs) {
+  using T = hn::TFromD<D>;
+  constexpr bool kDouble = std::is_same_v<T, double>;
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_SSE4 || HWY_TARGET == HWY_SSSE3)
+  (void)d;
+  if constexpr (kDouble) {
+    const auto r = HWY_TARGET == HWY_SSE4 ? Sleef_sincosd2_u10sse4(t.raw) : Sleef_sincosd2_u10sse2(t.raw);
+    sn = V{r.x};
+    cs = V{r.y};
+  } else {
+    const auto r = HWY_TARGET == HWY_SSE4 ? Sleef_sincosf4_u10sse4(t.raw) : Sleef_sincosf4_u10sse2(t.raw);
+    sn = V{r.x};
+    cs = V{r.y};
+  }
+#else
+  HWY_ALIGN T t_lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
+  hn::Store(t, d, t_lanes);
+#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
+  wide_sincos<hn::MaxLanes(D()) * sizeof(T)>(t_lanes, s_lanes, c_lanes, hn::MaxLanes(d));
+#elif HWY_ARCH_X86 && HWY_TARGET == HWY_EMU128
+  // Highway's portable 128-bit target (its vectors are arrays), compiled to the SSE2 of every
+  // x86-64: SLEEF's SSE2 functions through memory.
+  if constexpr (kDouble) {
+    const Sleef___m128d_2 r = Sleef_sincosd2_u10sse2(_mm_load_pd(t_lanes));
+    _mm_store_pd(s_lanes, r.x);
+    _mm_store_pd(c_lanes, r.y);
+  } else {
+    const Sleef___m128_2 r = Sleef_sincosf4_u10sse2(_mm_load_ps(t_lanes));
+    _mm_store_ps(s_lanes, r.x);
+    _mm_store_ps(c_lanes, r.y);
+  }
+#else
+  // Any other target: SLEEF's scalar function lane by lane.
+  for (size_t i = 0; i < hn::Lanes(d); ++i) {
+    if constexpr (kDouble) {
+      const Sleef_double2 r = Sleef_sincos_u10(t_lanes[i]);
+      s_lanes[i] = r.x;
+      c_lanes[i] = r.y;
+    } else {
+      const Sleef_float2 r = Sleef_sincosf_u10(t_lanes[i]);
+      s_lanes[i] = r.x;
+      c_lanes[i] = r.y;
+    }
+  }
+#endif
+  sn = hn::Load(d, s_lanes);
+  cs = hn::Load(d, c_lanes);
+#endif
+}
+
+/// (sin t, cos t) of every float64 lane, within 1 ulp: SLEEF's for |t| ≤ kSleefRange, libm's
+/// sin and cos beyond (and for inf, NaN), as the scalar path.
 template <class D, class V = VecOf<D>>
 HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
   const auto valid = hn::Abs(t) <= hn::Set(d, kSleefRange);
   const bool all_valid = hn::AllTrue(d, valid);
   // Invalid lanes go to SLEEF as 0 (no floating-point exception from inf or NaN) and are
   // replaced below.
-  const V t_safe = all_valid ? t : hn::IfThenElseZero(valid, t);
-#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
-  // Through the pointer wrappers of sleef_wide.h (why: there).
-  HWY_ALIGN double t_lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
-  hn::Store(t_safe, d, t_lanes);
-#if HWY_TARGET == HWY_AVX2
-  sincos_avx2(t_lanes, s_lanes, c_lanes, 4);
-#else
-  if constexpr (hn::MaxLanes(D()) == 8) {
-    sincos_avx512(t_lanes, s_lanes, c_lanes, 8);
-  } else {
-    static_assert(hn::MaxLanes(D()) == 4, "the AVX-512 target runs 512- or 256-bit loops");
-    sincos_avx2(t_lanes, s_lanes, c_lanes, 4);  // every AVX-512 CPU has AVX2 and FMA
-  }
-#endif
-  sn = hn::Load(d, s_lanes);
-  cs = hn::Load(d, c_lanes);
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSE4
-  const Sleef___m128d_2 r = Sleef_sincosd2_u10sse4(t_safe.raw);
-  sn = V{r.x};
-  cs = V{r.y};
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSSE3
-  const Sleef___m128d_2 r = Sleef_sincosd2_u10sse2(t_safe.raw);
-  sn = V{r.x};
-  cs = V{r.y};
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_EMU128
-  // Highway's portable 128-bit target, compiled to the SSE2 of every x86-64: SLEEF's SSE2 sincos.
-  HWY_ALIGN double lanes[2], s_lanes[2], c_lanes[2];
-  hn::Store(t_safe, d, lanes);
-  const Sleef___m128d_2 r = Sleef_sincosd2_u10sse2(_mm_load_pd(lanes));
-  _mm_store_pd(s_lanes, r.x);
-  _mm_store_pd(c_lanes, r.y);
-  sn = hn::Load(d, s_lanes);
-  cs = hn::Load(d, c_lanes);
-#else
-  // Any other target: SLEEF's scalar function lane by lane.
-  HWY_ALIGN double lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
-  hn::Store(t_safe, d, lanes);
-  for (size_t i = 0; i < hn::Lanes(d); ++i) {
-    const Sleef_double2 r = Sleef_sincos_u10(lanes[i]);
-    s_lanes[i] = r.x;
-    c_lanes[i] = r.y;
-  }
-  sn = hn::Load(d, s_lanes);
-  cs = hn::Load(d, c_lanes);
-#endif
+  sleef_sincos(d, all_valid ? t : hn::IfThenElseZero(valid, t), sn, cs);
   if (!all_valid) {
     HWY_ALIGN double lanes[hn::MaxLanes(d)], s_lanes[hn::MaxLanes(d)], c_lanes[hn::MaxLanes(d)];
     hn::Store(t, d, lanes);
@@ -117,82 +145,31 @@ HWY_INLINE void sincos(D d, V t, V& sn, V& cs) {
   }
 }
 
-/// (sin t, cos t) of float32 lanes with |t| ≤ π/2 (the float32 loops reduce their angles
-/// first: `reduced_half_angle`), within 1 ulp: SLEEF's u10 functions of the same width.
-template <class DF, class V = VecOf<DF>>
-HWY_INLINE void sincos_reduced(DF df, V t, V& sn, V& cs) {
-#if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
-  HWY_ALIGN float t_lanes[hn::MaxLanes(df)], s_lanes[hn::MaxLanes(df)], c_lanes[hn::MaxLanes(df)];
-  hn::Store(t, df, t_lanes);
-#if HWY_TARGET == HWY_AVX2
-  sincosf_avx2(t_lanes, s_lanes, c_lanes, 8);
-#else
-  static_assert(hn::MaxLanes(DF()) == 16, "the AVX-512 target's float32 loops run 512 bits");
-  sincosf_avx512(t_lanes, s_lanes, c_lanes, 16);
-#endif
-  sn = hn::Load(df, s_lanes);
-  cs = hn::Load(df, c_lanes);
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSE4
-  const Sleef___m128_2 r = Sleef_sincosf4_u10sse4(t.raw);
-  sn = V{r.x};
-  cs = V{r.y};
-#elif HWY_ARCH_X86 && HWY_TARGET == HWY_SSSE3
-  const Sleef___m128_2 r = Sleef_sincosf4_u10sse2(t.raw);
-  sn = V{r.x};
-  cs = V{r.y};
-#else
-  // EMU128 (whose vectors are arrays, not __m128) and any other target: SLEEF's scalar
-  // function lane by lane.
-  HWY_ALIGN float lanes[hn::MaxLanes(df)], s_lanes[hn::MaxLanes(df)], c_lanes[hn::MaxLanes(df)];
-  hn::Store(t, df, lanes);
-  for (size_t i = 0; i < hn::Lanes(df); ++i) {
-    const Sleef_float2 r = Sleef_sincosf_u10(lanes[i]);
-    s_lanes[i] = r.x;
-    c_lanes[i] = r.y;
-  }
-  sn = hn::Load(df, s_lanes);
-  cs = hn::Load(df, c_lanes);
-#endif
-}
-
 /// s[j], c[j] = sin t, cos t of the angles t = s[j] (overwritten) for j < m, a multiple of the
-/// full width's lanes: sincos of each vector, or on AVX2 and AVX-512 one call of SLEEF's loop
-/// for the whole run when every angle is within its range (a call per vector stored and
+/// full width's lanes: float64 through `sincos`, float32 (reduced to |t| ≤ π/2 by the float32
+/// loops, `reduced_half_angle`) through `sleef_sincos`; on AVX2 and AVX-512 one call of SLEEF's
+/// loop for the whole run when every angle is within its range (a call per vector stored and
 /// reloaded every live register around it: `perf annotate`, 2026-12-24).
 template <class T>
 HWY_INLINE void sincos_of_run(T* s, T* c, size_t m) {
   const hn::ScalableTag<T> full;
+  constexpr bool kDouble = std::is_same_v<T, double>;
 #if HWY_ARCH_X86 && (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2)
-  bool all_valid = true;  // float32 runs are reduced already (|t| ≤ π/2)
-  if constexpr (std::is_same_v<T, double>) {
+  bool all_valid = true;
+  if constexpr (kDouble) {
     auto valid = hn::FirstN(full, hn::Lanes(full));
     for (size_t j = 0; j < m; j += hn::Lanes(full))
       valid = hn::And(valid, hn::Abs(hn::Load(full, s + j)) <= hn::Set(full, kSleefRange));
     all_valid = hn::AllTrue(full, valid);
   }
-  if (all_valid) {
-    if constexpr (std::is_same_v<T, double>) {
-#if HWY_TARGET == HWY_AVX2
-      sincos_avx2(s, s, c, m);
-#else
-      sincos_avx512(s, s, c, m);
-#endif
-    } else {
-#if HWY_TARGET == HWY_AVX2
-      sincosf_avx2(s, s, c, m);
-#else
-      sincosf_avx512(s, s, c, m);
-#endif
-    }
-    return;
-  }
+  if (all_valid) return wide_sincos<hn::MaxLanes(decltype(full)()) * sizeof(T)>(s, s, c, m);
 #endif
   for (size_t j = 0; j < m; j += hn::Lanes(full)) {
     VecOf<decltype(full)> sn, cs;
-    if constexpr (std::is_same_v<T, double>)
+    if constexpr (kDouble)
       sincos(full, hn::Load(full, s + j), sn, cs);
     else
-      sincos_reduced(full, hn::Load(full, s + j), sn, cs);
+      sleef_sincos(full, hn::Load(full, s + j), sn, cs);
     hn::Store(sn, full, s + j);
     hn::Store(cs, full, c + j);
   }
