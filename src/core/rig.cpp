@@ -389,8 +389,7 @@ void deform_in_place(const Rig& rig, PointsView points, VertexWeights weights, M
                      const RunOptions& run) {
   if (!binds_nothing(rig)) {
     RigBinding b = bind(rig, as_const(points), std::move(weights), run);
-    run_stages(rig, b, rest_of(b), points, jacobians, run);
-    return;
+    return deform(rig, b, points, jacobians, run);
   }
   // Nothing binds: the stages read the points themselves (no copy of them).
   RigBinding b;

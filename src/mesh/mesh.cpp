@@ -86,6 +86,13 @@ bool has_normals(const Mesh& mesh) {
          !mesh.tangents.empty();
 }
 
+/// The normals and tangents of `mesh` carried by the Jacobians of its deform (none: unchanged).
+void transform_attributes(Mesh& mesh, const std::vector<Mat3>& jacobians) {
+  if (jacobians.empty()) return;
+  if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
+  transform_tangents(mesh, jacobians);
+}
+
 }  // namespace
 
 void deform_mesh(Mesh& mesh, const Warp& warp) {
@@ -108,10 +115,7 @@ void deform_mesh(Mesh& mesh, const Warp& warp) {
     if (!jacobians.empty()) warp.jacobian(rest, jacobians.data());
     warp.apply(rest, PointsView(moved.data(), moved.rows(), 3));
   }
-  if (!jacobians.empty()) {
-    if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
-    transform_tangents(mesh, jacobians);
-  }
+  transform_attributes(mesh, jacobians);
   std::copy(moved.data(), moved.data() + 3 * n, mesh.positions.data());
 }
 
@@ -132,10 +136,7 @@ void deform_mesh(Mesh& mesh, const Rig& rig, RigBinding& binding, const RunOptio
     std::copy(binding.rest.data(), binding.rest.data() + 3 * n, mesh.positions.data());
     throw;
   }
-  if (!jacobians.empty()) {
-    if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
-    transform_tangents(mesh, jacobians);
-  }
+  transform_attributes(mesh, jacobians);
 }
 
 void deform_mesh_once(Mesh& mesh, const Rig& rig, VertexWeights weights, const RunOptions& run) {
@@ -144,10 +145,7 @@ void deform_mesh_once(Mesh& mesh, const Rig& rig, VertexWeights weights, const R
   std::vector<Mat3> jacobians(has_normals(mesh) ? n : 0);
   deform_in_place(rig, points_view(mesh.positions.data(), n), std::move(weights),
                   jacobians.empty() ? nullptr : jacobians.data(), run);
-  if (!jacobians.empty()) {
-    if (mesh.normal_binding != AttributeBinding::none) transform_normals(mesh, jacobians);
-    transform_tangents(mesh, jacobians);
-  }
+  transform_attributes(mesh, jacobians);
 }
 
 MeshInfo mesh_info(const Mesh& mesh) {

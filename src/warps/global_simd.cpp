@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 #undef HWY_TARGET_INCLUDE
@@ -532,7 +533,7 @@ HWY_INLINE V reduced_half_angle(DD dd, V t) {
 /// float32's range (the range ends may be infinite; finite ones past it clamp nothing a
 /// float32 point can reach).
 inline bool float_arithmetic_holds(const GlobalParams& g) {
-  constexpr double kMax = 3.4e38;
+  constexpr double kMax = std::numeric_limits<float>::max();
   bool ok = std::fabs(g.rate) <= kMax;
   for (double o : g.origin) ok = ok && std::fabs(o) <= kMax;
   return ok;
@@ -567,7 +568,7 @@ void apply_float_arithmetic(const GlobalParams& params, const float* in, float* 
     for (size_t i = 0; i < whole; i += kRun) {
       const size_t m = std::min(kRun, whole - i);
       HWY_ALIGN float s[kRun], c[kRun];
-      bool near[kRun];  // per vector: its angles reduced here
+      bool near[kRun / 4];  // per vector (4 float32 lanes or more): its angles reduced here
       for (size_t j = 0; j < m; j += lanes) {
         VF x, y, z;
         hn::LoadInterleaved3(df, in + 3 * (i + j), x, y, z);
