@@ -258,8 +258,11 @@ struct StoredSinCos {
   }
 };
 
-/// Points per run of `with_sincos_run`: a multiple of every lane count, its two arrays in L1.
-constexpr size_t kRun = 512;
+/// Points per run of `with_sincos_run`: a multiple of every lane count. 64 rather than 512: a
+/// Jacobian run then writes 4.6 KB instead of 37 KB, and its input, sines and cosines stay in
+/// L1 between the sincos and the body (1M points, two threads: twist Jacobian 2.03 → 1.41 ms,
+/// shear Jacobian 1.0 ms; apply 1.12 → 1.08 ms; runs of 32 pay SLEEF's call more often: 1.50).
+constexpr size_t kRun = 64;
 
 /// For the vectors j = 0, lanes, … < m of a run (m ≤ kRun, a multiple of D's lanes): the angles
 /// angle_at(j) first, then their sincos in one loop at the target's full width, then
