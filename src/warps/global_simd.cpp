@@ -263,6 +263,10 @@ struct StoredSinCos {
 /// L1 between the sincos and the body (1M points, two threads: twist Jacobian 2.03 → 1.41 ms,
 /// shear Jacobian 1.0 ms; apply 1.12 → 1.08 ms; runs of 32 pay SLEEF's call more often: 1.50).
 constexpr size_t kRun = 64;
+/// The float32 loop's runs (apply_float_arithmetic): it writes no Jacobians, and there runs of
+/// 512 were faster than runs of 64 (float32 twist 0.67–0.68 against 0.69–0.71 ms; 1024: the same
+/// as 512).
+constexpr size_t kFloatRun = 512;
 
 /// For the vectors j = 0, lanes, … < m of a run (m ≤ kRun, a multiple of D's lanes): the angles
 /// angle_at(j) first, then their sincos in one loop at the target's full width, then
@@ -568,10 +572,10 @@ void apply_float_arithmetic(const GlobalParams& params, const float* in, float* 
       return sincos_argument<false>(dd, gd, hn::PromoteTo(dd, half));
     };
     const auto in_range = [&](auto t) { return hn::AllTrue(dd, hn::Abs(t) <= hn::Set(dd, kFloatAngleRange)); };
-    for (size_t i = 0; i < whole; i += kRun) {
-      const size_t m = std::min(kRun, whole - i);
-      HWY_ALIGN float s[kRun], c[kRun];
-      bool near[kRun / 4];  // per vector (4 float32 lanes or more): its angles reduced here
+    for (size_t i = 0; i < whole; i += kFloatRun) {
+      const size_t m = std::min(kFloatRun, whole - i);
+      HWY_ALIGN float s[kFloatRun], c[kFloatRun];
+      bool near[kFloatRun / 4];  // per vector (4 float32 lanes or more): its angles reduced here
       for (size_t j = 0; j < m; j += lanes) {
         VF x, y, z;
         hn::LoadInterleaved3(df, in + 3 * (i + j), x, y, z);
