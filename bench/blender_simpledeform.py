@@ -15,10 +15,18 @@ one is also reported: an upper bound, with the mesh copy in it); then `warpkit b
 matching twist and bend rigs in float64 and float32 (one process per figure, its own median of
 --repeat). Interleaving the rounds spreads a busy machine's noise over both sides; each round
 times Blender --blender-repeats times (its update costs half a second, warpkit's a few ms).
-Prints and writes medians, the 95 % confidence interval of Blender's warp (the median of the
-paired differences, distribution-free: order statistics of the binomial), and the ratios
+
+The figure claimed is the modifier's marginal cost in a stack: each round also times the object
+with --stack (16) SimpleDeform modifiers of the method, the first being the one above and the
+others alike, each warping the previous one's output (Blender runs deform-only modifiers on one
+array of positions, so each one more is one more vertex loop, the mesh copy and the object's
+fixed cost staying once). (update with the stack − update with the first alone) / (stack − 1),
+paired within the sample, is one modifier's evaluation, with the update's noise divided by 15.
+
+Prints and writes medians, the 95 % confidence interval of each Blender warp figure (the median
+of the paired figures, distribution-free: order statistics of the binomial), and the ratios
 Blender / warpkit at the median and at that interval's lower end; a target (issue 11: ≥ 5 in
-float32, ≥ 3 in float64) is claimed only from the lower end.
+float32, ≥ 3 in float64) is claimed only from the lower end of the stacked figure's interval.
 """
 import math
 import argparse
@@ -43,6 +51,7 @@ def parse_args():
     p.add_argument("--rounds", type=int, default=7)
     p.add_argument("--blender-repeats", type=int, default=4, help="Blender samples per round")
     p.add_argument("--repeat", type=int, default=5, help="warpkit bench --repeat per round")
+    p.add_argument("--stack", type=int, default=16, help="SimpleDeform modifiers in the stacked update (>= 2)")
     return p.parse_args(argv)
 
 
@@ -119,13 +128,23 @@ def main():
         with open(rigs[kind], "w") as f:
             json.dump({"deformers": [stage]}, f)
 
-    modifier = obj.modifiers.new("deform", "SIMPLE_DEFORM")
-    modifier.deform_axis = "Z"
+    if args.stack < 2:
+        sys.exit("--stack must be at least 2")
+    # The stack: `modifier` (timed alone below) and stack − 1 more of the same method and angle,
+    # switched on only for the stacked update.
+    stack = [obj.modifiers.new("deform%d" % k, "SIMPLE_DEFORM") for k in range(args.stack)]
+    for m in stack:
+        m.deform_axis = "Z"
+        m.angle = angle
+        m.show_viewport = False
+    modifier = stack[0]
+    modifier.show_viewport = True
     # The idle case's group: one vertex at weight 0, so that the mesh has its deform-weight
     # layer (without one, Blender ignores the group and warps every vertex) and every weight is 0.
     idle_group = obj.vertex_groups.new(name="idle")
     idle_group.add([0], 0.0, "REPLACE")
     samples = {k: [] for k in ("blender_twist", "blender_bend", "blender_idle", "blender_none",
+                               "blender_twist_stack", "blender_bend_stack",
                                "warpkit_twist_f64", "warpkit_twist_f32", "warpkit_bend_f64", "warpkit_bend_f32")}
     for r in range(args.rounds):
         for b in range(args.blender_repeats):
@@ -140,6 +159,13 @@ def main():
             modifier.vertex_group = ""
             modifier.show_viewport = False
             samples["blender_none"].append(evaluation_ms(obj, modifier, angle + 2 * jitter, False))
+            for kind, method, value in (("twist", "TWIST", angle + 4 * jitter), ("bend", "BEND", angle - 4 * jitter)):
+                for m in stack:
+                    m.deform_method = method
+                    m.show_viewport = True
+                samples["blender_%s_stack" % kind].append(evaluation_ms(obj, modifier, value, True))
+            for m in stack[1:]:
+                m.show_viewport = False
         for kind in ("twist", "bend"):
             samples["warpkit_%s_f64" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, False))
             samples["warpkit_%s_f32" % kind].append(warpkit_ms(args.warpkit, rigs[kind], mesh, args.repeat, True))
@@ -158,7 +184,11 @@ def main():
     # (twice their median absolute deviation) is reported as each sample's resolution.
     idle = samples["blender_idle"]
     result["resolution_ms"] = 2 * statistics.median(abs(x - med["blender_idle"]) for x in idle)
-    ratios, lower_ratios = {}, {}
+    # The claimed figure: one modifier's share of the stacked update, (stack − single) / (stack − 1)
+    # paired within the sample; its ratios to warpkit are `ratios` (median) and `lower_ratios`
+    # (the interval's lower end). The idle difference's ratios are kept beside them.
+    result["stack"] = args.stack
+    ratios, lower_ratios, idle_ratios = {}, {}, {}
     for kind in ("twist", "bend"):
         paired = [w - i for w, i in zip(samples["blender_" + kind], idle)]
         modifier_ms = statistics.median(paired)
@@ -166,23 +196,35 @@ def main():
         result["blender_%s_modifier_ms" % kind] = modifier_ms
         result["blender_%s_modifier_interval_ms" % kind] = interval
         result["blender_%s_upper_bound_ms" % kind] = med["blender_" + kind] - med["blender_none"]
+        shares = [(k - w) / (args.stack - 1) for k, w in zip(samples["blender_%s_stack" % kind],
+                                                             samples["blender_" + kind])]
+        stacked_ms = statistics.median(shares)
+        stacked_interval = median_interval(shares)
+        result["blender_%s_stacked_ms" % kind] = stacked_ms
+        result["blender_%s_stacked_interval_ms" % kind] = stacked_interval
         for precision in ("f64", "f32"):
             name = "blender_%s_over_warpkit_%s" % (kind, precision)
             warpkit = med["warpkit_%s_%s" % (kind, precision)]
             if modifier_ms > 0:
-                ratios[name] = modifier_ms / warpkit
-            if interval and interval[0] > 0:
-                lower_ratios[name] = interval[0] / warpkit
+                idle_ratios[name] = modifier_ms / warpkit
+            if stacked_ms > 0:
+                ratios[name] = stacked_ms / warpkit
+            if stacked_interval and stacked_interval[0] > 0:
+                lower_ratios[name] = stacked_interval[0] / warpkit
         print("SimpleDeform %s: warp %.2f ms (update minus idle, %d paired samples), 95%% interval %s" % (
             kind, modifier_ms, len(paired), "[%.2f, %.2f] ms" % interval if interval else "none"))
+        print("SimpleDeform %s: one of %d stacked modifiers %.2f ms, 95%% interval %s" % (
+            kind, args.stack, stacked_ms, "[%.2f, %.2f] ms" % stacked_interval if stacked_interval else "none"))
     result["lower_ratios"] = lower_ratios
     result["ratios"] = ratios
+    result["idle_ratios"] = idle_ratios
     result["targets"] = {"float32": 5.0, "float64": 3.0}
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(result, f, indent=2)
     print(json.dumps({"vertices": vertices, "median_ms": med, "ratios": ratios, "lower_ratios": lower_ratios,
                       "modifier_ms": {k: result["blender_%s_modifier_ms" % k] for k in ("twist", "bend")},
+                      "stacked_ms": {k: result["blender_%s_stacked_ms" % k] for k in ("twist", "bend")},
                       "upper_bound_ms": {k: result["blender_%s_upper_bound_ms" % k] for k in ("twist", "bend")}},
                      indent=2))
 

@@ -79,8 +79,8 @@ def main():
         with open(args.blender) as f:
             blender = json.load(f)
         section["blender_simpledeform"] = blender
-        # Claimed from the lower end of the 95 % interval of Blender's warp (blender_simpledeform.py);
-        # the median's ratio is shown beside it.
+        # Claimed from the lower end of the 95 % interval of one stacked SimpleDeform modifier's
+        # cost (blender_simpledeform.py); the median's ratio is shown beside it.
         for name, value in blender.get("lower_ratios", {}).items():
             target = 5.0 if name.endswith("f32") else 3.0
             section["targets"][name + " (interval's lower end)"] = {
@@ -99,14 +99,18 @@ def main():
         print(f"  {name:40s} {t['value']:7.2f}  target {t['target']:7s} {'holds' if t['holds'] else 'NOT MET'}")
     if "blender_simpledeform" in section:
         b = section["blender_simpledeform"]
+        def span(interval):
+            return f"[{interval[0]:.2f}, {interval[1]:.2f}] ms" if interval else "none"
         for kind in ("twist", "bend"):
-            interval = b.get("blender_%s_modifier_interval_ms" % kind)
             claimed = any(k.startswith("blender_" + kind) for k in b.get("lower_ratios", {}))
-            print(f"  Blender SimpleDeform {kind}: warp {b.get('blender_%s_modifier_ms' % kind, float('nan')):.2f} ms "
-                  f"(update minus idle, {b.get('blender_samples', '?')} paired samples), 95% interval "
-                  + (f"[{interval[0]:.2f}, {interval[1]:.2f}] ms" if interval else "none")
-                  + f", upper bound {b.get('blender_%s_upper_bound_ms' % kind, float('nan')):.1f} ms"
+            print(f"  Blender SimpleDeform {kind}: one of {b.get('stack', '?')} stacked modifiers "
+                  f"{b.get('blender_%s_stacked_ms' % kind, float('nan')):.2f} ms "
+                  f"({b.get('blender_samples', '?')} paired samples), 95% interval "
+                  + span(b.get("blender_%s_stacked_interval_ms" % kind))
                   + ("" if claimed else ": the interval reaches 0, no ratio claimed"))
+            print(f"    cross-checks: update minus idle {b.get('blender_%s_modifier_ms' % kind, float('nan')):.2f} ms, "
+                  + "95% interval " + span(b.get("blender_%s_modifier_interval_ms" % kind))
+                  + f"; upper bound {b.get('blender_%s_upper_bound_ms' % kind, float('nan')):.1f} ms")
     print(f"written to {args.out} (global_warps)")
 
 
