@@ -394,7 +394,10 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
   memory::advise_huge_pages(b.offsets.data(), (n + 1) * sizeof(std::size_t));
   b.offsets.resize(n + 1);
   b.offsets[0] = 0;
-  const std::size_t chunk = 1024, block = 32;  // a block: ~32k points, a few ms
+  // A block (the step of progress and cancellation): 128 chunks of 1024 points, tens of ms.
+  // Blocks of 32 waited at four times as many barriers, and grew the influence list more often
+  // (bind on 2 threads 144–147 → 128–132 ms, on 1 248–250 → 225–232; 512 chunks: 1 thread 318).
+  const std::size_t chunk = 1024, block = 128;
   const std::size_t chunks = (n + chunk - 1) / chunk;
   std::vector<Padded<std::vector<Influence>>> parts(std::min(chunks, block));
   for (std::size_t c0 = 0; c0 < chunks; c0 += block) {
