@@ -373,8 +373,8 @@ inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend m
 /// chunks it reports progress ("binding") and checks for cancellation (run_options.h).
 /// Memory: each chunk gathers into a buffer reused from block to block (no growth, no fresh
 /// pages after the first blocks) that is appended to the binding after its block; the
-/// binding's capacity is extrapolated from the influences per point so far, so evenly spread
-/// influences are copied once and written to fresh memory once.
+/// binding's capacity is twice the extrapolation from the influences per point so far, so
+/// influences spread not too unevenly are copied once and written to fresh memory once.
 template <class F>
 Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t fingerprint,
                     F influences_of) {
@@ -424,9 +424,13 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
     for (std::size_t c = c0; c < c1; ++c) needed += parts[c - c0].value.size();
     if (needed > b.influences.capacity()) {
       const double done = static_cast<double>(std::min(n, c1 * chunk));
-      const double projected = 1.125 * static_cast<double>(needed) * static_cast<double>(n) / done;
-      // The influences so far are copied into storage advised before the copy touches it
-      // (reserve_huge): a plain reserve() then advice was 48 of the bind's 60 serial ms.
+      // Twice the projection: the capacity past the size is never touched, so it costs address
+      // space only, while a projection short of the end copies the whole list on one thread
+      // (1.125× fell short on the benchmark's sphere, denser at the equator: 42 MB copied at
+      // three quarters of the bind). The influences so far are copied into storage advised
+      // before the copy touches it (reserve_huge): a plain reserve() then advice was 48 of the
+      // bind's 60 serial ms.
+      const double projected = 2.0 * static_cast<double>(needed) * static_cast<double>(n) / done;
       memory::reserve_huge(b.influences,
                            std::max(needed, std::min(static_cast<std::size_t>(projected), 8 * needed)));
     }
