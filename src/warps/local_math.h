@@ -394,11 +394,14 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
   memory::advise_huge_pages(b.offsets.data(), (n + 1) * sizeof(std::size_t));
   b.offsets.resize(n + 1);
   b.offsets[0] = 0;
-  // A block (the step of progress and cancellation): 128 chunks of 1024 points, tens of ms.
-  // Blocks of 32 waited at four times as many barriers, and grew the influence list more often
-  // (bind on 2 threads 144–147 → 128–132 ms, on 1 248–250 → 225–232; 512 chunks: 1 thread 318).
-  const std::size_t chunk = 1024, block = 128;
+  // A block (the step of progress and cancellation): an eighth of the chunks of 1024 points, at
+  // least 32 and at most 128 (tens of ms), so that a bind reports progress several times. On a
+  // million points blocks of 32 waited at four times as many barriers, and grew the influence
+  // list more often (bind on 2 threads 144–147 → 128–132 ms with 128, on 1 248–250 → 225–232;
+  // 512 chunks a block: 1 thread 318).
+  const std::size_t chunk = 1024;
   const std::size_t chunks = (n + chunk - 1) / chunk;
+  const std::size_t block = std::clamp<std::size_t>(chunks / 8, 32, 128);
   std::vector<Padded<std::vector<Influence>>> parts(std::min(chunks, block));
   for (std::size_t c0 = 0; c0 < chunks; c0 += block) {
     run.check_cancel();
