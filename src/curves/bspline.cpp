@@ -295,9 +295,14 @@ void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) 
   }
 }
 
-void bezier_point_derivative(const BezierSpan& span, double t, Vec3& point, Vec3& derivative) {
-  const int p = span.degree;
-  double w[max_spline_degree + 1][4];
+namespace {
+
+/// bezier_point_derivative for degree P (1–3: fixed trip counts, the same operations in the same
+/// order as the generic P = 0, so the same bits; the wires deform evaluates W so per influence).
+template <int P>
+void point_derivative_of_degree(const BezierSpan& span, double t, Vec3& point, Vec3& derivative) {
+  const int p = P > 0 ? P : span.degree;
+  double w[(P > 0 ? P : max_spline_degree) + 1][4];
   for (int i = 0; i <= p; ++i)
     for (int e = 0; e < 4; ++e)
       w[i][e] = span.control[static_cast<std::size_t>(i)][static_cast<std::size_t>(e)];
@@ -314,6 +319,21 @@ void bezier_point_derivative(const BezierSpan& span, double t, Vec3& point, Vec3
   const double inv_h = 1.0 / (span.end - span.begin);
   point = Vec3(A[0], A[1], A[2]) / A[3];
   derivative = (Vec3(dA[0], dA[1], dA[2]) - dA[3] * point) / A[3] * inv_h;
+}
+
+}  // namespace
+
+void bezier_point_derivative(const BezierSpan& span, double t, Vec3& point, Vec3& derivative) {
+  switch (span.degree) {
+    case 1:
+      return point_derivative_of_degree<1>(span, t, point, derivative);
+    case 2:
+      return point_derivative_of_degree<2>(span, t, point, derivative);
+    case 3:
+      return point_derivative_of_degree<3>(span, t, point, derivative);
+    default:
+      return point_derivative_of_degree<0>(span, t, point, derivative);
+  }
 }
 
 }  // namespace warpkit
