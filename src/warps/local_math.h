@@ -283,6 +283,13 @@ inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp,
 /// the largest |Δ_i| so |Δ|^m neither overflows nor underflows.
 inline Vec3 blend(const Vec3* d, std::size_t n, Blend mode, double m, double skip) {
   if (n == 1 && mode != Blend::biased) return d[0];
+  if (n == 1) {
+    // Biased, one displacement (most bound points): w = 1, so the loops below give
+    // (0 + 1·Δ)/1, or 0 when skipped; the same operations, so the same bits (−0 included).
+    const double length = d[0].norm();
+    if (!(length >= skip) || length == 0) return Vec3::Zero();
+    return (Vec3::Zero() + 1.0 * d[0]) / 1.0;
+  }
   Vec3 sum = Vec3::Zero();
   double largest = 0;
   for (std::size_t i = 0; i < n; ++i) {
