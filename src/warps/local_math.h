@@ -21,10 +21,33 @@ namespace warpkit::local {
 /// Tangents (or normals) closer to parallel than this (|t̂_R × t̂_W|) count as parallel.
 constexpr double parallel_tolerance = 1e-12;
 
+/// Rodrigues: v rotated about the unit axis a by the angle whose cosine and sine are c, s.
+inline Vec3 rotate(const Vec3& a, double c, double s, const Vec3& v) {
+  return c * v + s * a.cross(v) + (1 - c) * a.dot(v) * a;
+}
 /// Rodrigues: v rotated about the unit axis a by angle phi.
 inline Vec3 rotate(const Vec3& a, double phi, const Vec3& v) {
-  const double c = std::cos(phi), s = std::sin(phi);
-  return c * v + s * a.cross(v) + (1 - c) * a.dot(v) * a;
+  return rotate(a, std::cos(phi), std::sin(phi), v);
+}
+
+/// Rot(â, φ) as a matrix from c = cos φ, s = sin φ: Eigen's AngleAxis::toRotationMatrix term
+/// for term (the same bits), for the Jacobians, which need c and s again (rotate,
+/// left_jacobian) and so take one sine and cosine where they took three.
+inline Mat3 rotation_matrix(const Vec3& axis, double c, double s) {
+  const Vec3 sin_axis = s * axis;
+  const Vec3 cos1_axis = (1 - c) * axis;
+  Mat3 r;
+  double t = cos1_axis.x() * axis.y();
+  r(0, 1) = t - sin_axis.z();
+  r(1, 0) = t + sin_axis.z();
+  t = cos1_axis.x() * axis.z();
+  r(0, 2) = t + sin_axis.y();
+  r(2, 0) = t - sin_axis.y();
+  t = cos1_axis.y() * axis.z();
+  r(1, 2) = t - sin_axis.x();
+  r(2, 1) = t + sin_axis.x();
+  r.diagonal() = (cos1_axis.cwiseProduct(axis)).array() + c;
+  return r;
 }
 
 /// The rotation turning unit r into unit w: axis unit(r × w), angle atan2(|r × w|, r·w).
@@ -143,15 +166,16 @@ struct DisplacementDerivatives {
 /// The coefficients (k₁, k₂) of the left Jacobian of the rotation vector φ·â,
 /// J_l = I + k₁·[â]× + k₂·[â]×², k₁ = (1 − cos φ)/φ, k₂ = 1 − sin φ/φ (Rot(ω + δ) ≈
 /// Rot(J_l·δ)·Rot(ω)); the series where |φ| is small (terms below 1e-20 relative dropped).
-inline Mat3 left_jacobian(const Vec3& axis, double phi) {
+/// c = cos φ and s = sin φ are given (the caller has them; they enter only where |φ| ≥ 1e-4).
+inline Mat3 left_jacobian(const Vec3& axis, double phi, double c, double s) {
   double k1, k2;
   if (std::abs(phi) < 1e-4) {
     const double phi2 = phi * phi;
     k1 = phi * (0.5 - phi2 / 24);
     k2 = phi2 * (1.0 / 6 - phi2 / 120);
   } else {
-    k1 = (1 - std::cos(phi)) / phi;
-    k2 = 1 - std::sin(phi) / phi;
+    k1 = (1 - c) / phi;
+    k2 = 1 - s / phi;
   }
   const Mat3 ax = cross_matrix(axis);
   return Mat3::Identity() + k1 * ax + k2 * ax * ax;
@@ -231,13 +255,14 @@ inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp,
     darm0 += f * v * dd.scale.transpose();
     if (rotation > 0 && tr.squaredNorm() > 0) {
       const double phi = rotation * f * roll;
-      const Mat3 rot = Eigen::AngleAxisd(phi, tr).toRotationMatrix();
+      const double cphi = std::cos(phi), sphi = std::sin(phi);
+      const Mat3 rot = rotation_matrix(tr, cphi, sphi);
       const Vec3 turned = rot * arm0;
       const Mat3 domega =
           tr * (rotation * roll * dd.falloff + rotation * f * dd.roll).transpose() +
           phi * dd.reference_direction;
-      darm0 = rot * darm0 - cross_matrix(turned) * left_jacobian(tr, phi) * domega;
-      arm0 = roll != 0 ? rotate(tr, phi, arm0) : arm0;
+      darm0 = rot * darm0 - cross_matrix(turned) * left_jacobian(tr, phi, cphi, sphi) * domega;
+      arm0 = roll != 0 ? rotate(tr, cphi, sphi, arm0) : arm0;
     }
   }
   Mat3 j = dd.closest + (wp - rp) * dd.falloff.transpose() + f * (dd.deformed - dd.closest);
@@ -257,15 +282,17 @@ inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp,
     double angle = 0;
     turn(tr, tw, axis, angle);
     const double phi = rotation * angle * f;
-    const Vec3 arm = rotate(axis, phi, arm0);
-    const Mat3 rot = Eigen::AngleAxisd(phi, axis).toRotationMatrix();
+    const double cphi = std::cos(phi), sphi = std::sin(phi);
+    const Vec3 arm = rotate(axis, cphi, sphi, arm0);
+    const Mat3 rot = rotation_matrix(axis, cphi, sphi);
     // ∂(Rot(φ·â)·arm0)/∂φ = â × (Rot·arm0) for a fixed axis.
     return j + rot * darm0 + axis.cross(arm) * (rotation * angle) * dd.falloff.transpose();
   }
   const Vec3 axis = c / sine;
   const double angle = std::atan2(sine, cosine);
   const double phi = rotation * angle * f;
-  const Mat3 rot = Eigen::AngleAxisd(phi, axis).toRotationMatrix();
+  const double cphi = std::cos(phi), sphi = std::sin(phi);
+  const Mat3 rot = rotation_matrix(axis, cphi, sphi);
   const Vec3 arm = rot * arm0;
   const double q = sine * sine + cosine * cosine;
   const Mat3 aa = axis * axis.transpose();
@@ -275,7 +302,7 @@ inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp,
       (cosine / q * aa + angle / sine * (I - aa)) * dc - (sine / q) * axis * dcos;
   const Mat3 domega =
       (rotation * angle) * axis * dd.falloff.transpose() + rotation * f * dtheta_axis;
-  return j + rot * darm0 - cross_matrix(arm) * left_jacobian(axis, phi) * domega;
+  return j + rot * darm0 - cross_matrix(arm) * left_jacobian(axis, phi, cphi, sphi) * domega;
 }
 
 /// Blends d[0..n): biased p' = p + Σ Δ_i |Δ_i|^m / Σ |Δ_i|^m skipping |Δ_i| < skip (all
