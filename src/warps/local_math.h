@@ -72,18 +72,31 @@ inline bool turn(const Vec3& r, const Vec3& w, Vec3& axis, double& angle) {
   return true;
 }
 
+/// The tangent turn that displacement() applied, for displacement_jacobian to reuse (the same
+/// values, so the same bits, with one atan2 and one sine and cosine fewer): turn()'s θ and
+/// cos φ, sin φ of φ = ρ·θ·F. `turned` is false where it did not turn.
+struct Turned {
+  bool turned = false;
+  double angle = 0, c = 1, s = 0;
+};
+
 /// Δp of one reference set (issue 3, with issue 10's roll of wires):
 /// p' = R_p + F·(W_p − R_p) + Rot(â, ρ·θ·F)·Rot(t̂_R, ρ·F·roll)·[(1 + (s − 1)·F)·(p − R_p)],
 /// Δp = p' − p; roll = ψ + τ(t*) (radians, 0 for every deformer but keyed or framed wires).
 inline Vec3 displacement(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr,
                          const Vec3& tw, double f, double scale, double rotation,
-                         double roll = 0) {
+                         double roll = 0, Turned* turned = nullptr) {
   Vec3 arm = (1 + (scale - 1) * f) * (p - rp);
   if (roll != 0 && rotation > 0 && tr.squaredNorm() > 0)
     arm = rotate(tr, rotation * f * roll, arm);
   Vec3 axis;
   double angle = 0;
-  if (rotation > 0 && turn(tr, tw, axis, angle)) arm = rotate(axis, rotation * angle * f, arm);
+  if (rotation > 0 && turn(tr, tw, axis, angle)) {
+    const double phi = rotation * angle * f;
+    const double c = std::cos(phi), s = std::sin(phi);
+    arm = rotate(axis, c, s, arm);
+    if (turned) *turned = Turned{true, angle, c, s};
+  }
   return rp + f * (wp - rp) + arm - p;
 }
 
@@ -243,7 +256,10 @@ inline Vec3 frame_roll_gradient(const Vec3& tr, const Vec3& tw, const Vec3& nr, 
 /// [(1 + (s − 1)·F)·(p − R_p)], ∂ by the left Jacobian of ω_t = ρ·F·roll·t̂_R, and ∂s enters ∂a.
 inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp, const Vec3& tr,
                                   const Vec3& tw, double f, double scale, double rotation,
-                                  const DisplacementDerivatives& dd, double roll = 0) {
+                                  const DisplacementDerivatives& dd, double roll = 0,
+                                  const Turned* turned = nullptr) {
+  // The turn's angle and its φ's cosine and sine: displacement()'s where it reports them.
+  const bool reuse = turned && turned->turned;
   const Mat3 I = Mat3::Identity();
   const Vec3 v = p - rp;
   const double a = 1 + (scale - 1) * f;
@@ -282,16 +298,16 @@ inline Mat3 displacement_jacobian(const Vec3& p, const Vec3& rp, const Vec3& wp,
     double angle = 0;
     turn(tr, tw, axis, angle);
     const double phi = rotation * angle * f;
-    const double cphi = std::cos(phi), sphi = std::sin(phi);
+    const double cphi = reuse ? turned->c : std::cos(phi), sphi = reuse ? turned->s : std::sin(phi);
     const Vec3 arm = rotate(axis, cphi, sphi, arm0);
     const Mat3 rot = rotation_matrix(axis, cphi, sphi);
     // ∂(Rot(φ·â)·arm0)/∂φ = â × (Rot·arm0) for a fixed axis.
     return j + rot * darm0 + axis.cross(arm) * (rotation * angle) * dd.falloff.transpose();
   }
   const Vec3 axis = c / sine;
-  const double angle = std::atan2(sine, cosine);
+  const double angle = reuse ? turned->angle : std::atan2(sine, cosine);
   const double phi = rotation * angle * f;
-  const double cphi = std::cos(phi), sphi = std::sin(phi);
+  const double cphi = reuse ? turned->c : std::cos(phi), sphi = reuse ? turned->s : std::sin(phi);
   const Mat3 rot = rotation_matrix(axis, cphi, sphi);
   const Vec3 arm = rot * arm0;
   const double q = sine * sine + cosine * cosine;

@@ -416,8 +416,9 @@ void WireDeformer::deform(const WiresBinding& binding, PointsView out, Mat3* jac
     Vec3 wp, tw, nw = Vec3::Zero();
     bool unit_tw = false;
     double scale = 1, roll = 0;
+    local::Turned turned;  // the displacement's tangent turn, for its Jacobian (`record`)
   };
-  auto evaluate = [this](const Vec3& p, const Influence& inf, Evaluation& e) {
+  auto evaluate = [this](const Vec3& p, const Influence& inf, Evaluation& e, bool record) {
     const WireData& d = wires_[inf.source];
     const Curve& W = d.wire.deformed;
     const BezierSpan& span = W.spans()[inf.span];
@@ -443,11 +444,11 @@ void WireDeformer::deform(const WiresBinding& binding, PointsView out, Mat3* jac
       e.roll += roll_of(d, inf, e.tw, e.nw);
     }
     return local::displacement(p, inf.closest, e.wp, inf.direction, e.tw, inf.falloff, e.scale,
-                               o.rotation, e.roll);
+                               o.rotation, e.roll, record ? &e.turned : nullptr);
   };
   auto delta = [&evaluate](const Vec3& p, const Influence& inf) {
     Evaluation e;
-    return evaluate(p, inf, e);
+    return evaluate(p, inf, e, false);
   };
   // docs/jacobians.md: u* moves by ∂u*/∂p (0 where held), R_p by R'·∂u*ᵀ, W_p by W'·∂u*ᵀ,
   // unit tangents by (I − t̂t̂ᵀ)·C''/|C'|·∂u*ᵀ; at a corner R_p stays and the directions follow
@@ -455,7 +456,7 @@ void WireDeformer::deform(const WiresBinding& binding, PointsView out, Mat3* jac
   // (the RMF's N' = −(N·T')T, in the wedge too, plus the closing roll).
   auto delta_jacobian = [this, &evaluate](const Vec3& p, const Influence& inf, Mat3& j) {
     Evaluation e;
-    const Vec3 result = evaluate(p, inf, e);
+    const Vec3 result = evaluate(p, inf, e, true);
     const WireData& d = wires_[inf.source];
     const Curve& R = d.wire.reference;
     const Curve& W = d.wire.deformed;
@@ -508,7 +509,7 @@ void WireDeformer::deform(const WiresBinding& binding, PointsView out, Mat3* jac
       }
     }
     j = local::displacement_jacobian(p, inf.closest, e.wp, inf.direction, e.tw, inf.falloff,
-                                     e.scale, o.rotation, dd, e.roll);
+                                     e.scale, o.rotation, dd, e.roll, &e.turned);
     return result;
   };
   local::deform_points(binding, out, jacobians, options_.blend, options_.localization, skip_, delta,
