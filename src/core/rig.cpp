@@ -1,5 +1,6 @@
 #include "warpkit/core/rig.h"
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <stdexcept>
@@ -68,9 +69,31 @@ void run_weighted(std::size_t s, const StageWeight& weight, PointsView out, Mat3
   apply_weights(p, w.data(), out);
 }
 
+/// Points per block of the passes below: on both threads, a million points' serial copy,
+/// comparison or Jacobian product was 2–10 ms of a 19-ms wires deform.
+constexpr Eigen::Index kPassBlock = 65536;
+
 bool same_points(const PointMatrix& a, ConstPointsView b) {
-  return a.rows() == b.rows() &&
-         (a.rows() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * 3 * a.rows()) == 0);
+  if (a.rows() != b.rows()) return false;
+  const Eigen::Index n = a.rows();
+  bool same = true;
+#pragma omp parallel for reduction(&& : same) if (n > kPassBlock)
+  for (Eigen::Index i = 0; i < n; i += kPassBlock) {
+    const Eigen::Index m = std::min(kPassBlock, n - i);
+    same = same && std::memcmp(a.data() + 3 * i, b.data() + 3 * i, sizeof(double) * 3 * m) == 0;
+  }
+  return same;
+}
+
+/// out = rest, in blocks on all threads (a no-op where they are the same array).
+void copy_points(ConstPointsView rest, PointsView out) {
+  if (out.data() == rest.data()) return;
+  const Eigen::Index n = rest.rows();
+#pragma omp parallel for if (n > kPassBlock)
+  for (Eigen::Index i = 0; i < n; i += kPassBlock) {
+    const Eigen::Index m = std::min(kPassBlock, n - i);
+    std::memcpy(out.data() + 3 * i, rest.data() + 3 * i, sizeof(double) * 3 * m);
+  }
 }
 
 /// A stored binding (RigBinding::reuse_only) that deform() would have to rebind at stage s.
@@ -128,14 +151,23 @@ void run_stages(const Rig& rig, RigBinding& binding, ConstPointsView rest, Point
                 " points but the rig is bound to " + std::to_string(n));
   binding.rebound.clear();
   binding.stages.resize(rig.size());
+  // Jacobians: the first stage that runs writes its own into `jacobians`; each later one
+  // writes into stage_jacobians and is chained on. No stage at all: the identity (at the end).
   std::vector<Mat3>& stage_jacobians = binding.scratch.jacobians;
-  if (jacobians) {
-    for (Eigen::Index i = 0; i < n; ++i) jacobians[i].setIdentity();
-    stage_jacobians.resize(static_cast<std::size_t>(n));
-  }
+  bool chained = false;
+  struct IdentityUnlessChained {  // on every return, a throw included
+    Mat3* jacobians;
+    Eigen::Index n;
+    const bool& chained;
+    ~IdentityUnlessChained() {
+      if (!jacobians || chained) return;
+#pragma omp parallel for if (n > kPassBlock)
+      for (Eigen::Index i = 0; i < n; ++i) jacobians[i].setIdentity();
+    }
+  } identity{jacobians, n, chained};
   const std::size_t last_bound = end_of_bound_stages(rig);
   if (bind_only && last_bound == 0) return;  // nothing binds: no pass over the points
-  if (out.data() != rest.data()) out = rest;
+  copy_points(rest, out);
   for (std::size_t s = 0; s < rig.size(); ++s) {
     const Stage& stage = rig.stage(s);
     if (!stage.enabled) continue;
@@ -143,7 +175,8 @@ void run_stages(const Rig& rig, RigBinding& binding, ConstPointsView rest, Point
     run.check_cancel();
     const ConstPointsView input(out.data(), n, 3);
     if (before && !before(s, input)) return;
-    Mat3* js = jacobians ? stage_jacobians.data() : nullptr;
+    if (jacobians && chained) stage_jacobians.resize(static_cast<std::size_t>(n));
+    Mat3* js = !jacobians ? nullptr : chained ? stage_jacobians.data() : jacobians;
     std::function<void(PointsView, Mat3*)> unweighted;
     if (const auto* bound = dynamic_cast<const BoundDeformer*>(stage.warp.get())) {
       Binding& b = binding.stages[s];
@@ -172,10 +205,13 @@ void run_stages(const Rig& rig, RigBinding& binding, ConstPointsView rest, Point
     } else {
       unweighted(out, js);
     }
-    // Chain rule: J = J_s(p_{s−1}) · … · J_1(p_0).
-    if (js)
+    // Chain rule: J = J_s(p_{s−1}) · … · J_1(p_0); the first stage's J_1 is already there.
+    if (js && chained) {
+#pragma omp parallel for if (n > kPassBlock)
       for (Eigen::Index i = 0; i < n; ++i)
         jacobians[i] = stage_jacobians[static_cast<std::size_t>(i)] * jacobians[i];
+    }
+    if (js) chained = true;
   }
 }
 
