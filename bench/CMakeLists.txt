@@ -4,4 +4,5 @@ foreach(src ${WARPKIT_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(warpkit_${name} ${src})
   target_link_libraries(warpkit_${name} PRIVATE warpkit benchmark::benchmark)
+  target_include_directories(warpkit_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/memory_advice.h
 endforeach()

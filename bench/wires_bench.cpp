@@ -12,16 +12,13 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "core/memory_advice.h"
 #include "warpkit/core/warp.h"
 #include "warpkit/warps/shear.h"
 #include "warpkit/warps/wires.h"
@@ -320,15 +317,11 @@ BENCHMARK(BM_BruteForceClosestPoints)
     ->UseRealTime();
 
 int main(int argc, char** argv) {
-#if defined(__GLIBC__)
-  // The CLI's allocation policy (apps/warpkit/main.cpp, keep_freed_memory): freed memory stays
-  // in the process, so every benchmark finds the same warm heap whatever ran before it. Without
-  // it the one-thread bind read 221–267 ms, depending on how many threads the benchmark before
-  // it had used (docs/performance.md). A fresh process's first touch is not in these figures.
-  constexpr int kThreshold = 256 << 20;
-  mallopt(M_MMAP_THRESHOLD, kThreshold);
-  mallopt(M_TRIM_THRESHOLD, kThreshold);
-#endif
+  // The CLI's allocation policy: freed memory stays in the process, so every benchmark finds
+  // the same warm heap whatever ran before it. Without it the one-thread bind read 221–267 ms,
+  // depending on how many threads the benchmark before it had used (docs/performance.md). A
+  // fresh process's first touch is not in these figures.
+  memory::keep_freed_memory();
   for (int i = 1; i < argc; ++i)
     if (std::strncmp(argv[i], "--write=", 8) == 0) {
       write_files(argv[i] + 8);

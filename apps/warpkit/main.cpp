@@ -1,11 +1,8 @@
 // warpkit command line: a thin layer over the library; see commands.h for the exit-code contract.
 #include <iostream>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include "commands.h"
+#include "core/memory_advice.h"
 #include "interrupt.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/mesh/mesh.h"
@@ -23,25 +20,9 @@ void warn_if_empty(const Mesh& mesh, const GlobalOptions& global) {
 // AddressSanitizer, LeakSanitizer would report them at exit. Harmless without ASan.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
 
-namespace {
-/// Keeps freed memory in the process (docs/performance.md, "Allocation in the frame loop"):
-/// glibc hands a freed buffer of megabytes back to the kernel when its heuristics say so, and
-/// the next frame's, repeat's or file's buffer of the same size then faults every page in
-/// again — on these VMs several microseconds a page, more than the warp itself. A command
-/// runs once and exits, so holding on to its peak is what it wants. Process policy of the CLI,
-/// not of the library: Python, Blender and the browser keep their own allocators' settings.
-void keep_freed_memory() {
-#if defined(__GLIBC__)
-  constexpr int kThreshold = 256 << 20;   // 256 MiB: larger buffers still come from mmap
-  mallopt(M_MMAP_THRESHOLD, kThreshold);  // (fixes it, so glibc no longer adapts it)
-  mallopt(M_TRIM_THRESHOLD, kThreshold);
-#endif
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace warpkit::cli;
-  keep_freed_memory();
+  warpkit::memory::keep_freed_memory();  // process policy of the CLI (core/memory_advice.h)
   CLI::App app{"warpkit: space warps (Barr, Wires, point and surface warps) for polygon meshes, "
                "parametric and implicit surfaces"};
   app.set_version_flag("--version", std::string("warpkit ") + WARPKIT_VERSION);

@@ -5,13 +5,18 @@
 // their first write. On Linux (THP in "madvise" mode) that turns some 20,000 4-KiB page
 // faults of a million-point bind or a 256³ grid into a few dozen; anywhere else — the WebAssembly
 // build, other systems — the call compiles to nothing and the results are the same, so the
-// core stays portable C++17. Advice only: it never changes what is computed.
+// core stays portable C++17. Advice only: it never changes what is computed. Beside it, the
+// allocation policy that the CLI's process (and the benchmarks measuring it) sets at start-up,
+// keep_freed_memory; the library itself never sets it.
 
 #include <cstddef>
 #include <cstdint>
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+#if defined(__GLIBC__)
+#include <malloc.h>
 #endif
 
 namespace warpkit::memory {
@@ -49,6 +54,21 @@ void reserve_huge(Container& v, std::size_t n) {
   advise_huge_pages(grown.data(), grown.capacity() * sizeof(*grown.data()));
   grown.insert(grown.end(), v.begin(), v.end());
   v.swap(grown);
+}
+
+/// Keeps freed memory in the process (docs/performance.md, "Allocation in the frame loop"):
+/// glibc hands a freed buffer of megabytes back to the kernel when its heuristics say so, and
+/// the next frame's, repeat's or file's buffer of the same size then faults every page in
+/// again — on these VMs several microseconds a page, more than the warp itself. A policy for a
+/// process that runs once and exits, called by the CLI's main and by the benchmarks that
+/// measure it: the library never calls it, and Python, Blender and the browser keep their own
+/// allocators' settings. Nothing without glibc.
+inline void keep_freed_memory() {
+#if defined(__GLIBC__)
+  constexpr int kThreshold = 256 << 20;   // 256 MiB: larger buffers still come from mmap
+  mallopt(M_MMAP_THRESHOLD, kThreshold);  // (fixes it, so glibc no longer adapts it)
+  mallopt(M_TRIM_THRESHOLD, kThreshold);
+#endif
 }
 
 }  // namespace warpkit::memory
