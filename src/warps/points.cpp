@@ -196,21 +196,26 @@ PointsBinding PointDeformer::bind(ConstPointsView points, const RunOptions& run)
 void PointDeformer::deform(const PointsBinding& binding, PointsView out, Mat3* jacobians) const {
   local::check_binding(binding, out, fingerprint_);
   const bool tangents = !options_.reference_tangents.empty();
-  auto delta = [&](const Vec3& p, const Influence& inf) {
+  // `turned` (for the Jacobian): the displacement's tangent turn, reused by displacement_jacobian.
+  auto displace = [&](const Vec3& p, const Influence& inf, local::Turned* turned) {
     const std::size_t j = inf.source;
     const Vec3 tw = tangents ? deformed_units_[j] : Vec3::Zero();
     return local::displacement(p, inf.closest, deformed_[j], inf.direction, tw, inf.falloff,
-                               scale(j), options_.rotation);
+                               scale(j), options_.rotation, 0, turned);
   };
+  auto delta = [&](const Vec3& p, const Influence& inf) { return displace(p, inf, nullptr); };
   // R_j, W_j and the tangents are fixed: only F depends on p (docs/jacobians.md).
   auto delta_jacobian = [&](const Vec3& p, const Influence& inf, Mat3& jacobian) {
+    local::Turned turned;
+    const Vec3 result = displace(p, inf, &turned);
     const std::size_t j = inf.source;
     const Vec3 tw = tangents ? deformed_units_[j] : Vec3::Zero();
     local::DisplacementDerivatives dd;
     dd.falloff = inf.falloff_gradient;
     jacobian = local::displacement_jacobian(p, inf.closest, deformed_[j], inf.direction, tw,
-                                            inf.falloff, scale(j), options_.rotation, dd);
-    return delta(p, inf);
+                                            inf.falloff, scale(j), options_.rotation, dd, 0,
+                                            &turned);
+    return result;
   };
   local::deform_points(binding, out, jacobians, Blend::biased, options_.localization, skip_, delta,
                        delta_jacobian);

@@ -97,22 +97,25 @@ SurfaceBinding SurfaceDeformer::bind(ConstPointsView points, const RunOptions& r
 
 void SurfaceDeformer::deform(const SurfaceBinding& binding, PointsView out, Mat3* jacobians) const {
   local::check_binding(binding, out, fingerprint_);
-  auto evaluate = [this](const Vec3& p, const Influence& inf, Vec3& wp, Vec3& nw) {
+  // `turned` (for the Jacobian): the displacement's tangent turn, reused by displacement_jacobian.
+  auto evaluate = [this](const Vec3& p, const Influence& inf, Vec3& wp, Vec3& nw,
+                         local::Turned* turned) {
     const BezierPatch& patch = deformed_.patches()[inf.span];
     wp = patch_point(patch, inf.u, inf.v);
     nw = patch_normal(patch, inf.u, inf.v, deformed_.scale());
     return local::displacement(p, inf.closest, wp, inf.direction, nw, inf.falloff, options_.scale,
-                               options_.rotation);
+                               options_.rotation, 0, turned);
   };
   auto delta = [&evaluate](const Vec3& p, const Influence& inf) {
     Vec3 wp, nw;
-    return evaluate(p, inf, wp, nw);
+    return evaluate(p, inf, wp, nw, nullptr);
   };
   // docs/jacobians.md: (u*, v*) move by closest_parameters_gradient, R_p and W_p by
   // S_u·∂u*ᵀ + S_v·∂v*ᵀ, the unit normals by ∂ unit(S_u × S_v).
   auto delta_jacobian = [this, &evaluate](const Vec3& p, const Influence& inf, Mat3& j) {
     Vec3 wp, nw;
-    const Vec3 result = evaluate(p, inf, wp, nw);
+    local::Turned turned;
+    const Vec3 result = evaluate(p, inf, wp, nw, &turned);
     Vec3 rd[3][3], wd[3][3];
     patch_derivatives(tree_->surface().patches()[inf.span], inf.u, inf.v, rd);
     patch_derivatives(deformed_.patches()[inf.span], inf.u, inf.v, wd);
@@ -132,7 +135,7 @@ void SurfaceDeformer::deform(const SurfaceBinding& binding, PointsView out, Mat3
     if (inf.direction.squaredNorm() > 0) dd.reference_direction = normal_derivative(rd);
     if (nw.squaredNorm() > 0) dd.deformed_direction = normal_derivative(wd);
     j = local::displacement_jacobian(p, inf.closest, wp, inf.direction, nw, inf.falloff,
-                                     options_.scale, options_.rotation, dd);
+                                     options_.scale, options_.rotation, dd, 0, &turned);
     return result;
   };
   // One influence per point: the sum blend returns it unchanged.
