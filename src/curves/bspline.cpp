@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "core/number_text.h"
 #include "curves/curve_errors.h"
@@ -247,20 +248,30 @@ void homogeneous_derivatives_of_degree(const std::array<double, 4>* control, int
   }
 }
 
+/// f(std::integral_constant<int, P>) with P = degree for degrees 1–3, P = 0 (the run-time degree)
+/// otherwise: the one dispatch of the fixed-degree loops (homogeneous_derivatives_of_degree,
+/// point_derivative_of_degree).
+template <class F>
+void with_degree(int degree, const F& f) {
+  switch (degree) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
+  }
+}
+
 }  // namespace
 
 void homogeneous_bezier_derivatives(const std::array<double, 4>* control, int p, double t,
                                     int order, double length, std::array<double, 4>* out) {
-  switch (p) {
-    case 1:
-      return homogeneous_derivatives_of_degree<1>(control, p, t, order, length, out);
-    case 2:
-      return homogeneous_derivatives_of_degree<2>(control, p, t, order, length, out);
-    case 3:
-      return homogeneous_derivatives_of_degree<3>(control, p, t, order, length, out);
-    default:
-      return homogeneous_derivatives_of_degree<0>(control, p, t, order, length, out);
-  }
+  with_degree(p, [&](auto P) {
+    homogeneous_derivatives_of_degree<decltype(P)::value>(control, p, t, order, length, out);
+  });
 }
 
 void bezier_derivatives(const BezierSpan& span, double t, int order, Vec3* out) {
@@ -324,16 +335,9 @@ void point_derivative_of_degree(const BezierSpan& span, double t, Vec3& point, V
 }  // namespace
 
 void bezier_point_derivative(const BezierSpan& span, double t, Vec3& point, Vec3& derivative) {
-  switch (span.degree) {
-    case 1:
-      return point_derivative_of_degree<1>(span, t, point, derivative);
-    case 2:
-      return point_derivative_of_degree<2>(span, t, point, derivative);
-    case 3:
-      return point_derivative_of_degree<3>(span, t, point, derivative);
-    default:
-      return point_derivative_of_degree<0>(span, t, point, derivative);
-  }
+  with_degree(span.degree, [&](auto P) {
+    point_derivative_of_degree<decltype(P)::value>(span, t, point, derivative);
+  });
 }
 
 }  // namespace warpkit
