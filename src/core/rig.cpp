@@ -69,8 +69,10 @@ void run_weighted(std::size_t s, const StageWeight& weight, PointsView out, Mat3
   apply_weights(p, w.data(), out);
 }
 
-/// Points per block of the passes below: on both threads, a million points' serial copy,
-/// comparison or Jacobian product was 2–10 ms of a 19-ms wires deform.
+/// Points per block of the rig's own passes over every point (the copy of the rest points, the
+/// binding's same-points check, the Jacobians' identity and chain), which run on all threads:
+/// on one, the copy and the check were about 1 ms of `warpkit bench`'s 19-ms wires deform of a
+/// million points (docs/performance.md, "The rig's own passes on both threads").
 constexpr Eigen::Index kPassBlock = 65536;
 
 bool same_points(const PointMatrix& a, ConstPointsView b) {
