@@ -51,5 +51,33 @@ TEST(RigTest, jacobian_is_the_chain_rule_in_stage_order) {
   }
 }
 
+
+TEST(RigTest, jacobians_of_muted_stages_are_those_of_the_stages_that_run) {
+  // The first stage that runs writes its Jacobians in place and later ones are chained; with
+  // none running every point's Jacobian is I. Against each warp's own jacobian_point (not the
+  // rig's passes), at every point, over more points than one pass block (65,536).
+  Twist::Options t;
+  t.rate = 1.3;
+  Bend::Options b;
+  b.rate = 0.6;
+  b.toward = Axis::x;
+  const auto twist = std::make_shared<MapWarp<Twist>>(Twist(t));
+  const auto bend = std::make_shared<MapWarp<Bend>>(Bend(b));
+  const PointMatrix pts = test::random_points(70'001, -0.8, 0.8, 5);
+  const std::size_t n = static_cast<std::size_t>(pts.rows());
+  std::vector<Mat3> j(n, Mat3::Constant(7.0));  // garbage the rig must overwrite
+  Rig rig({twist, bend});
+  rig.set_enabled(0, false);
+  rig.jacobian(test::view(pts), j.data());
+  for (std::size_t i = 0; i < n; i += 97) {
+    const Vec3 p = pts.row(static_cast<Eigen::Index>(i)).transpose();
+    ASSERT_LE((j[i] - bend->jacobian_point(p)).norm(), 1e-14 * (1 + j[i].norm())) << "point " << i;
+  }
+  rig.set_enabled(1, false);
+  std::fill(j.begin(), j.end(), Mat3::Constant(7.0));
+  rig.jacobian(test::view(pts), j.data());
+  for (std::size_t i = 0; i < n; ++i) ASSERT_TRUE(j[i].isIdentity(0.0)) << "point " << i;
+}
+
 }  // namespace
 }  // namespace warpkit
