@@ -5,23 +5,23 @@ Run headless (Debian's `blender`):
       --warpkit build/release/apps/warpkit/warpkit --out build/bench/blender.json
 
 Blender builds a UV sphere of about a million vertices and writes it as an OBJ, so both sides
-warp the same points. Each round times, in this order: Blender's depsgraph evaluation of the
-object with a twist modifier, then with a bend modifier, then with the twist limited to a vertex
-group whose every weight is 0 ("idle": the modifier runs, Blender copies the mesh and loops over
-the vertices, but warps none), then with the modifier disabled, each after a parameter change so the modifier
-really runs, timing the depsgraph update. Blender 3.4 exposes no per-modifier time: the
-modifier's warping is the update with it minus the idle update (the update minus the disabled
-one is also reported: an upper bound, with the mesh copy in it); then `warpkit bench` of the
-matching twist and bend rigs in float64 and float32 (one process per figure, its own median of
---repeat). Interleaving the rounds spreads a busy machine's noise over both sides; each round
-times Blender --blender-repeats times (its update costs half a second, warpkit's a few ms).
+warp the same points. Blender 3.4 exposes no per-modifier time, so each sample times Blender's
+depsgraph update, after a parameter change so the modifier really runs, in this order: the
+object with a twist modifier; with a bend; with the twist limited to a vertex group whose every
+weight is 0 ("idle": the modifier runs, Blender copies the mesh and loops over the vertices, but
+warps none); with the modifier disabled; and with --stack (16) twist, then bend modifiers, the
+first being the one above and the others alike, each warping the previous one's output. Each
+round takes --blender-repeats such samples (an update costs half a second), then runs `warpkit
+bench` of the matching twist and bend rigs in float64 and float32 (one process per figure, its
+own median of --repeat). Interleaving the rounds spreads a busy machine's noise over both sides.
 
-The figure claimed is the modifier's marginal cost in a stack: each round also times the object
-with --stack (16) SimpleDeform modifiers of the method, the first being the one above and the
-others alike, each warping the previous one's output (Blender runs deform-only modifiers on one
-array of positions, so each one more is one more vertex loop, the mesh copy and the object's
-fixed cost staying once). (update with the stack − update with the first alone) / (stack − 1),
-paired within the sample, is one modifier's evaluation, with the update's noise divided by 15.
+The figure claimed is the modifier's marginal cost in the stack. Blender runs deform-only
+modifiers on one array of positions, so each extra modifier is one more vertex loop, while the
+mesh copy and the object's fixed cost are paid once. (update with the stack − update with the
+first alone) / (stack − 1), paired within the sample, is one modifier's evaluation, with the
+update's noise divided by 15. Two cross-checks are reported: the update minus the idle update
+(it leaves out the modifier's own loop), and the update minus the disabled one (an upper bound,
+with the mesh copy in it).
 
 Prints and writes medians, the 95 % confidence interval of each Blender warp figure (the median
 of the paired figures, distribution-free: order statistics of the binomial), and the ratios
@@ -175,15 +175,12 @@ def main():
     result = {"vertices": vertices, "rounds": args.rounds, "blender_samples": len(samples["blender_idle"]),
               "blender": bpy.app.version_string,
               "median_ms": med, "samples_ms": samples}
-    # Blender 3.4 has no per-modifier timing in Python (Modifier.execution_time came later): the
-    # modifier's warping is the depsgraph update with it minus the idle update of the same
-    # sample (the same modifier, mesh copy and vertex loop, warping no vertex); the update minus
-    # the disabled one is an upper bound (the mesh copy is in it). The warp is the median of the
-    # paired differences, with its 95 % interval; a ratio is claimed from the interval's lower
-    # end, the least that Blender's warp costs at that confidence. The idle updates' spread
-    # (twice their median absolute deviation) is reported as each sample's resolution.
+    # Blender 3.4 has no per-modifier timing in Python (Modifier.execution_time came later). Two
+    # cross-checks of the claimed figure (below): the update with the modifier minus the idle
+    # update of the same sample (the same modifier, mesh copy and vertex loop, warping no
+    # vertex), the median of the paired differences with its 95 % interval; and the update
+    # minus the disabled one, an upper bound (the mesh copy is in it).
     idle = samples["blender_idle"]
-    result["resolution_ms"] = 2 * statistics.median(abs(x - med["blender_idle"]) for x in idle)
     # The claimed figure: one modifier's share of the stacked update, (stack − single) / (stack − 1)
     # paired within the sample; its ratios to warpkit are `ratios` (median) and `lower_ratios`
     # (the interval's lower end). The idle difference's ratios are kept beside them.
