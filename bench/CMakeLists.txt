@@ -5,4 +5,7 @@ foreach(src ${WARPKIT_BENCH_SOURCES})
   add_executable(warpkit_${name} ${src})
   target_link_libraries(warpkit_${name} PRIVATE warpkit benchmark::benchmark)
   target_include_directories(warpkit_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/memory_advice.h
+  if(WARPKIT_HAVE_SIMD)  # warps_bench's sincos floor calls warps/sleef_wide.h
+    target_compile_definitions(warpkit_${name} PRIVATE WARPKIT_HAVE_SIMD=1)
+  endif()
 endforeach()

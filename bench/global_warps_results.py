@@ -60,6 +60,10 @@ def main():
     for warp in ("twist", "bend", "taper", "shear"):
         ratio(f"{warp}_f64_over_f32", f"{warp}_apply", f"{warp}_apply_f32", 1.5, at_most=False)
         ratio(f"{warp}_scalar_over_vector", f"{warp}_apply_scalar", f"{warp}_apply")
+    if "sincos_floor" in ms:
+        # The floor under target 1's twist/bend ≤ 2× a shear: SLEEF's 1-ulp sincos alone, one per
+        # point, with no load or store (warps_bench.cpp BM_sincos_floor).
+        ratio("sincos_floor_over_shear", "sincos_floor", "shear_apply")
     ratio("shear_over_copy", "shear_apply", "copy_baseline")
     ratio("shear_in_place_over_copy", "shear_apply_in_place", "copy_baseline")
 
@@ -94,6 +98,9 @@ def main():
         print(f"  {name:28s} {value:8.3f}")
     for name, value in sorted(cli.items()):
         print(f"  warpkit bench {name:28s} {value:8.3f}")
+    if "sincos_floor_over_shear" in ratios:
+        print(f"  floor: SLEEF's sincos alone is {ratios['sincos_floor_over_shear']:.2f} shears "
+              "(twist and bend cannot be within 2 shears while it is above 2)")
     print("targets (issue 11):")
     for name, t in section["targets"].items():
         print(f"  {name:40s} {t['value']:7.2f}  target {t['target']:7s} {'holds' if t['holds'] else 'NOT MET'}")

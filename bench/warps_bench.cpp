@@ -5,12 +5,16 @@
 // against the shear, vector against scalar, float32 against float64.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <random>
 #include <vector>
 
 #include "warpkit/warps/barr.h"
 #include "warpkit/warps/shear.h"
 #include "warpkit/warps/simd.h"
+#if WARPKIT_HAVE_SIMD && defined(__x86_64__)
+#include "warps/sleef_wide.h"
+#endif
 
 namespace {
 
@@ -108,6 +112,42 @@ warpkit::MapWarp<warpkit::Shear> shear() {
   return warpkit::MapWarp<warpkit::Shear>(warpkit::Shear(o));
 }
 
+#if WARPKIT_HAVE_SIMD && defined(__x86_64__)
+/// The floor under the vectorised twist: SLEEF's 1-ulp sincos alone (what the twist calls, at
+/// the widest width the CPU has) of a million angles in (−0.4, 0.4) (the twist's half-angles
+/// 0.4·z), in the twist's runs of 64 and blocks of 4096 over the threads. Nothing is read from
+/// memory or written to it: the angles are made in L1 from their index. Target 1's "twist within 2× a shear" needs sincos + the warp's loads, arithmetic and
+/// stores within two shears (docs/performance.md, "The twist's floor").
+void BM_sincos_floor(benchmark::State& state) {
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (!avx512 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) {
+    state.SkipWithError("SLEEF's wide sincos needs AVX2 and FMA or AVX-512");
+    return;
+  }
+  constexpr std::size_t kRun = 64, kBlock = 4096;
+  double checksum = 0;
+  for (auto _ : state) {
+#pragma omp parallel for schedule(static) reduction(+ : checksum)
+    for (std::size_t b = 0; b < kPoints / kBlock; ++b) {
+      alignas(64) double t[kRun], sn[kRun], cs[kRun];
+      double sum = 0;
+      for (std::size_t r = b * kBlock; r < (b + 1) * kBlock; r += kRun) {
+        const double first = 0.8 / kPoints * static_cast<double>(r) - 0.4;
+        for (int j = 0; j < static_cast<int>(kRun); ++j) t[j] = first + 0.8 / kPoints * j;
+        if (avx512)
+          warpkit::simd::sincos_avx512(t, sn, cs, kRun);
+        else
+          warpkit::simd::sincos_avx2(t, sn, cs, kRun);
+        sum += sn[0] + cs[kRun - 1];
+      }
+      checksum += sum;
+    }
+    benchmark::DoNotOptimize(checksum);
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * (kPoints / kBlock) * kBlock));
+}
+#endif
+
 void BM_twist_apply(benchmark::State& s) { run_apply(s, twist()); }
 void BM_twist_jacobian(benchmark::State& s) { run_jacobian(s, twist()); }
 void BM_bend_apply(benchmark::State& s) { run_apply(s, bend()); }
@@ -145,6 +185,9 @@ BENCHMARK(BM_copy_baseline_f32)->Unit(benchmark::kMillisecond)->Repetitions(5)->
 BENCHMARK(BM_shear_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_shear_apply_in_place)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_shear_jacobian)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+#if WARPKIT_HAVE_SIMD && defined(__x86_64__)
+BENCHMARK(BM_sincos_floor)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+#endif
 BENCHMARK(BM_twist_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_twist_jacobian)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
 BENCHMARK(BM_bend_apply)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();

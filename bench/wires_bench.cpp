@@ -133,6 +133,33 @@ void BM_WiresDeformJacobians(benchmark::State& state) {
   deform_scene(state, true);
 }
 
+/// The floor under any deform of this binding: the pass every deform makes, with no arithmetic.
+/// Each point's rest position is read and written to the output, and every cache line of its
+/// influence records is read (a record is 152 bytes; `u`, `closest`, `falloff_gradient` and
+/// `normal` lie on its three lines). Same schedule as local::deform_points. Target 3's "deform
+/// within 4× a shear" cannot be met below this (docs/performance.md, "The deform's floor").
+void BM_WiresDeformMemoryFloor(benchmark::State& state) {
+  const WireDeformer d(scene().wires);
+  const WiresBinding b = d.bind(sphere_view());
+  PointMatrix out(sphere_view().rows(), 3);
+  const Eigen::Index n = out.rows();
+  for (auto _ : state) {
+#pragma omp parallel for schedule(dynamic, 1024)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Vec3 p = b.rest.row(i).transpose();
+      for (std::size_t k = b.offsets[static_cast<std::size_t>(i)];
+           k < b.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+        const Influence& f = b.influences[k];
+        p += (f.u + f.arc) * f.closest + f.falloff_gradient + f.normal;
+      }
+      out.row(i) = p.transpose();
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["influence_bytes"] =
+      static_cast<double>(b.influences.size() * sizeof(Influence));
+}
+
 /// The memory-bound reference pass: a shear (one add per point) of the same points into a
 /// reused output, as deform writes its output.
 void BM_Shear(benchmark::State& state) {
@@ -278,6 +305,12 @@ BENCHMARK(BM_WiresDeformJacobians)
     ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_WiresDeformMemoryFloor)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true)
     ->UseRealTime();

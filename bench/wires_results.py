@@ -4,7 +4,8 @@
   bench/wires_results.py BUILD_DIR [--out build/bench/results.json]
 
 Runs BUILD_DIR/bench/warpkit_wires_bench (Google Benchmark, medians: bind and deform on all
-cores, 1 and 2 threads, deform with Jacobians, a shear of the same points, the brute-force
+cores, 1 and 2 threads, deform with Jacobians, a shear of the same points, the deform's memory
+floor (the binding read and the output written, no arithmetic), the brute-force
 closest-point baseline), prints every figure with its same-run ratio and target, and merges them
 under "wires" into the results file (other sections of it are kept).
 """
@@ -49,6 +50,9 @@ def main():
     ratio("brute_force_over_bind", "BruteForceClosestPoints", "WiresBind/threads:0", 250, at_most=False)
     ratio("deform_over_shear", "WiresDeform/threads:0", "Shear/threads:0", 4, at_most=True)
     ratio("deform_jacobians_over_deform", "WiresDeformJacobians/threads:0", "WiresDeform/threads:0", 2, at_most=True)
+    # The floor under "deform within 4× a shear": reading the binding and writing the output,
+    # with no arithmetic (wires_bench.cpp BM_WiresDeformMemoryFloor). Reported, not a target.
+    ratios["deform_memory_floor_over_shear"] = ms["WiresDeformMemoryFloor"] / ms["Shear/threads:0"]
     ratio("bind_1_over_2_threads", "WiresBind/threads:1", "WiresBind/threads:2", 1.8, at_most=False)
     ratio("deform_1_over_2_threads", "WiresDeform/threads:1", "WiresDeform/threads:2", 1.8, at_most=False)
 
@@ -56,6 +60,9 @@ def main():
         print(f"{name:40s} {value:12.3f} ms")
     for name, value, target, holds in checks:
         print(f"{name:40s} {value:12.2f}   target {target:8s} {'holds' if holds else 'MISSED'}")
+
+    print(f"floor: the deform's memory pass alone is {ratios['deform_memory_floor_over_shear']:.2f} shears "
+          "(the deform cannot be within 4 shears while it is above 4)")
 
     merge_results(args.out, "wires", {
         "ms": ms,
