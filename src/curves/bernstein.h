@@ -15,19 +15,26 @@ namespace warpkit::bernstein {
 /// Degree of the critical-point polynomial: 2p − 1 (polynomial), 3p − 1 (rational).
 constexpr int max_degree = 3 * max_spline_degree;
 
-/// Binomial coefficients C(n, k), n ≤ max_degree.
+/// Binomial coefficients C(n, k), n ≤ max_degree, built at compile time (every product and
+/// quotient is an integer below 2⁵³, so exact).
 struct Binomials {
-  double c[max_degree + 1][max_degree + 1];
-  Binomials() {
+  double c[max_degree + 1][max_degree + 1] = {};
+  constexpr Binomials() {
     for (int n = 0; n <= max_degree; ++n) {
       c[n][0] = 1;
       for (int k = 1; k <= max_degree; ++k) c[n][k] = k > n ? 0.0 : c[n][k - 1] * (n - k + 1) / k;
     }
   }
 };
-inline const Binomials& binomials() {
-  static const Binomials table;
-  return table;
+inline constexpr Binomials kBinomials{};
+inline const Binomials& binomials() { return kBinomials; }
+
+/// The degree the loops below run to: D when it is fixed at compile time (D > 0), else the
+/// run-time d. With D fixed the loops unroll (the closest point on cubic spans, the wires
+/// bind's inner loop); the operations are the same, so are the results.
+template <int D>
+constexpr int degree_of(int d) {
+  return D > 0 ? D : d;
 }
 
 /// Point of a Bézier span at local t (homogeneous de Casteljau).
@@ -72,8 +79,10 @@ inline void basis(int d, double s, double* values, double* derivatives) {
   if (d >= 1) raise(d);
 }
 
-/// Value and derivative of the degree-d Bernstein polynomial c at s ∈ [0, 1].
-inline double evaluate(const double* c, int d, double s, double& derivative) {
+/// Value and derivative of the degree-d Bernstein polynomial c at s ∈ [0, 1] (D: degree_of).
+template <int D = 0>
+inline double evaluate(const double* c, int d_, double s, double& derivative) {
+  const int d = degree_of<D>(d_);
   double w[max_degree + 1];
   std::copy(c, c + d + 1, w);
   const double r = 1 - s;
@@ -87,8 +96,10 @@ inline double evaluate(const double* c, int d, double s, double& derivative) {
   return r * w[0] + s * w[1];
 }
 
-/// Splits c (degree d, on [0, 1]) at ½ into left and right halves (de Casteljau).
-inline void split(const double* c, int d, double* left, double* right) {
+/// Splits c (degree d, on [0, 1]) at ½ into left and right halves (de Casteljau; D: degree_of).
+template <int D = 0>
+inline void split(const double* c, int d_, double* left, double* right) {
+  const int d = degree_of<D>(d_);
   double w[max_degree + 1];
   std::copy(c, c + d + 1, w);
   for (int level = 0; level <= d; ++level) {
@@ -106,12 +117,14 @@ constexpr double converged_step = 1e-15;
 /// kept inside a shrinking bracket, bisection where Newton leaves it. A Newton step below
 /// converged_step ends it (without that test a root approached from one side, where the step
 /// lands on the bracket's end in rounding, fell back to bisection: ~30 more evaluations).
-inline double refine_root(const double* c, int d) {
+template <int D = 0>
+inline double refine_root(const double* c, int d_) {
+  const int d = degree_of<D>(d_);
   double lo = 0, hi = 1;
   double s = c[0] / (c[0] - c[d]);  // regula falsi start, inside (0, 1)
   for (int it = 0; it < 100; ++it) {
     double df = 0;
-    const double f = evaluate(c, d, s, df);
+    const double f = evaluate<D>(c, d, s, df);
     if (f == 0) return s;
     if (f < 0)
       lo = s;
@@ -137,10 +150,11 @@ inline double refine_root(const double* c, int d) {
 /// `noise`: coefficients all within it mean g vanishes on the interval up to rounding (e.g. P
 /// at the centre of a circular arc): the distance is constant there, the ends are reported and
 /// the interval is not split (noise signs would split it without end). `budget` caps the
-/// number of sub-intervals visited in any case.
-template <class F>
-void isolate(const double* c, int d, double a, double b, int depth, F& minimum, double noise,
+/// number of sub-intervals visited in any case. D: degree_of.
+template <int D = 0, class F>
+void isolate(const double* c, int d_, double a, double b, int depth, F& minimum, double noise,
              int& budget) {
+  const int d = degree_of<D>(d_);
   if (--budget < 0) {
     minimum(0.5 * (a + b));
     return;
@@ -164,7 +178,7 @@ void isolate(const double* c, int d, double a, double b, int depth, F& minimum, 
   if (changes == 0) return;
   if (changes == 1 && c[0] != 0 && c[d] != 0) {
     // Descartes' rule for the Bernstein basis: one sign change, exactly one simple root.
-    if (c[0] < 0) minimum(a + (b - a) * refine_root(c, d));
+    if (c[0] < 0) minimum(a + (b - a) * refine_root<D>(c, d));
     return;
   }
   if (depth >= 60 || b - a <= 1e-15) {
@@ -172,10 +186,10 @@ void isolate(const double* c, int d, double a, double b, int depth, F& minimum, 
     return;
   }
   double left[max_degree + 1], right[max_degree + 1];
-  split(c, d, left, right);
+  split<D>(c, d, left, right);
   const double m = 0.5 * (a + b);
-  isolate(left, d, a, m, depth + 1, minimum, noise, budget);
-  isolate(right, d, m, b, depth + 1, minimum, noise, budget);
+  isolate<D>(left, d, a, m, depth + 1, minimum, noise, budget);
+  isolate<D>(right, d, m, b, depth + 1, minimum, noise, budget);
 }
 
 /// Builds the Bernstein coefficients of the critical-point polynomial of a span for the query
@@ -184,9 +198,11 @@ void isolate(const double* c, int d, double a, double b, int depth, F& minimum, 
 ///  polynomial (equal weights): g = Q·Q', Q = C − P, degree 2p − 1;
 ///  rational: g = Q·(Q'w − Qw'), Q = w·(C − P) (homogeneous), degree 3p − 1, since
 ///  d/dt |Q/w|² = 2 Q·(Q'w − Qw')/w³ and w > 0.
+/// Degree: the span's degree, fixed at compile time when > 0 (\pre then equal to span.degree).
+template <int Degree = 0>
 inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g,
                                double& magnitude) {
-  const int p = span.degree;
+  const int p = degree_of<Degree>(span.degree);
   const Binomials& B = binomials();
   double q[max_spline_degree + 1][3], w[max_spline_degree + 1];
   bool rational = false;
@@ -242,14 +258,37 @@ inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g,
   return d;
 }
 
-/// Calls minimum(t) for each interior local minimum t ∈ (0, 1) of |C(t) − P|² on the span.
-template <class F>
-void critical_point_minima(const BezierSpan& span, const Vec3& P, F& minimum) {
+/// critical_point_minima for spans of degree Degree (> 0: fixed at compile time, the
+/// polynomial's degree 2·Degree − 1 or, rational, 3·Degree − 1 with it; 0: any degree).
+template <int Degree, class F>
+void critical_point_minima_of_degree(const BezierSpan& span, const Vec3& P, F& minimum) {
   double g[max_degree + 1];
   double magnitude = 0;
-  const int d = critical_polynomial(span, P, g, magnitude);
+  const int d = critical_polynomial<Degree>(span, P, g, magnitude);
   int budget = 4096;
-  isolate(g, d, 0.0, 1.0, 0, minimum, 1e-13 * magnitude, budget);
+  const double noise = 1e-13 * magnitude;
+  if constexpr (Degree == 0)
+    isolate(g, d, 0.0, 1.0, 0, minimum, noise, budget);
+  else if (d == 2 * Degree - 1)
+    isolate<2 * Degree - 1>(g, d, 0.0, 1.0, 0, minimum, noise, budget);
+  else
+    isolate<3 * Degree - 1>(g, d, 0.0, 1.0, 0, minimum, noise, budget);
+}
+
+/// Calls minimum(t) for each interior local minimum t ∈ (0, 1) of |C(t) − P|² on the span.
+/// Degrees 1–3 (every curve of the benchmarks and demos) run loops of fixed length.
+template <class F>
+void critical_point_minima(const BezierSpan& span, const Vec3& P, F& minimum) {
+  switch (span.degree) {
+    case 1:
+      return critical_point_minima_of_degree<1>(span, P, minimum);
+    case 2:
+      return critical_point_minima_of_degree<2>(span, P, minimum);
+    case 3:
+      return critical_point_minima_of_degree<3>(span, P, minimum);
+    default:
+      return critical_point_minima_of_degree<0>(span, P, minimum);
+  }
 }
 
 }  // namespace warpkit::bernstein

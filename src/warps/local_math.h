@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/memory_advice.h"
@@ -418,8 +420,21 @@ inline Mat3 blend_jacobian(const Vec3* d, const Mat3* dd, std::size_t n, Blend m
   return j;
 }
 
+/// Consecutive points whose box bind_points shows a deformer's `group` hook.
+constexpr std::size_t kBindGroup = 32;
+
+/// Whether F has the hook group(lo, hi) (bind_points).
+template <class F, class = void>
+struct HasGroupHook : std::false_type {};
+template <class F>
+struct HasGroupHook<F, std::void_t<decltype(std::declval<F&>().group(Vec3(), Vec3()))>>
+    : std::true_type {};
+
 /// Runs influences_of(i, p, out) for every point (appending its influences to out) in
-/// parallel chunks and assembles the binding, influences sorted by point. Between blocks of
+/// parallel chunks and assembles the binding, influences sorted by point. When influences_of
+/// has a member group(lo, hi), it is called before each run of kBindGroup consecutive points
+/// with their bounding box, on a copy of influences_of per chunk (its state for the group: the
+/// sources that cannot reach any point of the box, skipped for all of them). Between blocks of
 /// chunks it reports progress ("binding") and checks for cancellation (run_options.h).
 /// Memory: each chunk gathers into a buffer reused from block to block (no growth, no fresh
 /// pages after the first blocks) that is appended to the binding after its block; the
@@ -466,11 +481,23 @@ Binding bind_points(ConstPointsView points, const RunOptions& run, std::uint64_t
       const Eigen::Index first = static_cast<Eigen::Index>(c * chunk);
       b.rest.middleRows(first, static_cast<Eigen::Index>(end) - first) =
           points.middleRows(first, static_cast<Eigen::Index>(end) - first);
-      for (std::size_t i = c * chunk; i < end; ++i) {
-        const std::size_t before = part.size();
-        influences_of(static_cast<std::uint32_t>(i),
-                      Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), part);
-        b.offsets[i + 1] = part.size() - before;  // the count, summed below
+      F of = influences_of;  // this chunk's copy: the group hook's state
+      for (std::size_t g0 = c * chunk; g0 < end; g0 += kBindGroup) {
+        const std::size_t g1 = std::min(end, g0 + kBindGroup);
+        if constexpr (HasGroupHook<F>::value) {
+          Vec3 lo = points.row(static_cast<Eigen::Index>(g0)).transpose(), hi = lo;
+          for (std::size_t i = g0 + 1; i < g1; ++i) {
+            lo = lo.cwiseMin(points.row(static_cast<Eigen::Index>(i)).transpose());
+            hi = hi.cwiseMax(points.row(static_cast<Eigen::Index>(i)).transpose());
+          }
+          of.group(lo, hi);
+        }
+        for (std::size_t i = g0; i < g1; ++i) {
+          const std::size_t before = part.size();
+          of(static_cast<std::uint32_t>(i),
+             Vec3(points.row(static_cast<Eigen::Index>(i)).transpose()), part);
+          b.offsets[i + 1] = part.size() - before;  // the count, summed below
+        }
       }
     }
     std::size_t needed = b.influences.size();

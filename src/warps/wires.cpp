@@ -325,87 +325,111 @@ void WireDeformer::set_deformed(std::size_t wire, Curve deformed) {
 }
 
 WiresBinding WireDeformer::bind(ConstPointsView points, const RunOptions& run) const {
-  return local::bind_points(
-      points, run, fingerprint_,
-      [this](std::uint32_t i, const Vec3& p, std::vector<Influence>& out) {
-        for (std::size_t w = 0; w < wires_.size(); ++w) {
-          const WireData& d = wires_[w];
-          const WireOptions& o = d.wire.options;
-          const double reach = o.radius_keys ? o.radius * largest_value(*o.radius_keys) : o.radius;
-          const std::optional<CurvePoint> cp = d.tree->closest_point(p, reach);
-          if (!cp) continue;
-          const Vec3 v = p - cp->point;
-          const bool held = held_at(d.wire.reference, *cp);
-          // t* (issue 10 §1), and the radius r·k_r(t*) with the keys.
-          const double length = d.length->length();
-          const double arc = length > 0 ? d.length->at(cp->parameter) / length : 0.0;
-          double radius = o.radius;
-          double key = 1, key_slope = 0;
-          if (o.radius_keys) {
-            o.radius_keys->evaluate(arc, key, key_slope);
-            radius = o.radius * key;
-          }
-          double x = cp->distance / radius;
-          // ∂x/∂p of |v|/r is v̂ᵀ/r: ∂v/∂p = I − R'·∂u*ᵀ and v ⊥ R' at u* (stationarity), or
-          // ∂u* = 0 where held.
-          Vec3 dx = cp->distance > 0 ? Vec3(v / (cp->distance * radius)) : Vec3::Zero();
-          if (key_slope != 0 && !held) {
-            // |v|/(r·k_r(t*)): −x·k_r'/k_r·∂t*, ∂t* = |R'|/L·∂u*.
-            Vec3 rd[3];
-            const Vec3 g = parameter_gradient(d.wire.reference, cp->span, cp->local, held, p,
-                                              cp->point, rd);
-            dx -= (x * key_slope / key) * (rd[1].norm() / d.length->length()) * g;
-          }
-          if (d.holder) {
-            // Holder: the influence ends on the plane through H(R_p) normal to h (wires.h).
-            const std::optional<CurvePoint> hp = d.holder->closest_point(cp->point);
-            const Vec3 h = hp->point - cp->point;
-            const double hh = h.squaredNorm();
-            const double xh = hh > 0 ? v.dot(h) / hh : 1.0;
-            if (hh > 0 && xh > x) {
-              // ∂x/∂p of v·h/h·h, with R_p moving by R'·∂u*ᵀ and H(R_p) by H'·∂u_Hᵀ·∂R_p.
-              Vec3 rd[3], hd[3];
-              const Vec3 g =
-                  parameter_gradient(d.wire.reference, cp->span, cp->local, held, p, cp->point, rd);
-              const Vec3 gh = parameter_gradient(*o.holder, hp->span, hp->local,
-                                                 held_at(*o.holder, *hp), cp->point, hp->point, hd);
-              const Mat3 drp = rd[1] * g.transpose();
-              const Mat3 dh = (hd[1] * gh.transpose() - Mat3::Identity()) * drp;
-              const Mat3 dv = Mat3::Identity() - drp;
-              dx = ((dv.transpose() * h + dh.transpose() * v) / hh -
-                    (2 * v.dot(h) / (hh * hh)) * (dh.transpose() * h));
-            }
-            x = std::max(x, xh);
-          }
-          const double f = falloff(o.falloff, x);
-          if (!(f > 0)) continue;
-          Influence inf;
-          inf.point = i;
-          inf.source = static_cast<std::uint32_t>(w);
-          inf.span = static_cast<std::uint32_t>(cp->span);
-          inf.held = held ? Influence::held_u : 0;
-          inf.u = cp->local;
-          inf.falloff = f;
-          inf.falloff_gradient = falloff_derivative(o.falloff, x) * dx;
-          inf.closest = cp->point;
-          if (cp->corner) {
-            // Corner rule: t = (v·d₁)/(v·d₁ − v·d₂), ½ when the denominator is 0; in the corner's
-            // wedge v·d₁ ≥ 0 ≥ v·d₂, so t ∈ [0, 1] (clamped against rounding).
-            const double a = v.dot(cp->incoming), b = v.dot(cp->outgoing);
-            const double den = a - b;
-            const double t = den > 0 ? std::clamp(a / den, 0.0, 1.0) : 0.5;
-            inf.corner = t;
-            inf.direction = corner_blend(cp->incoming, cp->outgoing, t);
-          } else {
-            inf.direction = cp->outgoing;
-          }
-          inf.arc = arc;
-          if (d.reference_frame)
-            inf.normal = frame_normal(*d.reference_frame, cp->span, cp->local, cp->corner,
-                                      inf.direction, cp->incoming);
-          out.push_back(inf);
-        }
-      });
+  // How far each wire reaches: its radius, times its largest radius key.
+  std::vector<double> reach(wires_.size());
+  for (std::size_t w = 0; w < wires_.size(); ++w) {
+    const WireOptions& o = wires_[w].wire.options;
+    reach[w] = o.radius_keys ? o.radius * largest_value(*o.radius_keys) : o.radius;
+  }
+  // The influence of wire w on point i at p, if any, appended to out.
+  const auto one_wire = [this, &reach](std::size_t w, std::uint32_t i, const Vec3& p,
+                                       std::vector<Influence>& out) {
+    const WireData& d = wires_[w];
+    const WireOptions& o = d.wire.options;
+    const std::optional<CurvePoint> cp = d.tree->closest_point(p, reach[w]);
+    if (!cp) return;
+    const Vec3 v = p - cp->point;
+    const bool held = held_at(d.wire.reference, *cp);
+    // t* (issue 10 §1), and the radius r·k_r(t*) with the keys.
+    const double length = d.length->length();
+    const double arc = length > 0 ? d.length->at(cp->parameter) / length : 0.0;
+    double radius = o.radius;
+    double key = 1, key_slope = 0;
+    if (o.radius_keys) {
+      o.radius_keys->evaluate(arc, key, key_slope);
+      radius = o.radius * key;
+    }
+    double x = cp->distance / radius;
+    // ∂x/∂p of |v|/r is v̂ᵀ/r: ∂v/∂p = I − R'·∂u*ᵀ and v ⊥ R' at u* (stationarity), or
+    // ∂u* = 0 where held.
+    Vec3 dx = cp->distance > 0 ? Vec3(v / (cp->distance * radius)) : Vec3::Zero();
+    if (key_slope != 0 && !held) {
+      // |v|/(r·k_r(t*)): −x·k_r'/k_r·∂t*, ∂t* = |R'|/L·∂u*.
+      Vec3 rd[3];
+      const Vec3 g =
+          parameter_gradient(d.wire.reference, cp->span, cp->local, held, p, cp->point, rd);
+      dx -= (x * key_slope / key) * (rd[1].norm() / d.length->length()) * g;
+    }
+    if (d.holder) {
+      // Holder: the influence ends on the plane through H(R_p) normal to h (wires.h).
+      const std::optional<CurvePoint> hp = d.holder->closest_point(cp->point);
+      const Vec3 h = hp->point - cp->point;
+      const double hh = h.squaredNorm();
+      const double xh = hh > 0 ? v.dot(h) / hh : 1.0;
+      if (hh > 0 && xh > x) {
+        // ∂x/∂p of v·h/h·h, with R_p moving by R'·∂u*ᵀ and H(R_p) by H'·∂u_Hᵀ·∂R_p.
+        Vec3 rd[3], hd[3];
+        const Vec3 g =
+            parameter_gradient(d.wire.reference, cp->span, cp->local, held, p, cp->point, rd);
+        const Vec3 gh = parameter_gradient(*o.holder, hp->span, hp->local, held_at(*o.holder, *hp),
+                                           cp->point, hp->point, hd);
+        const Mat3 drp = rd[1] * g.transpose();
+        const Mat3 dh = (hd[1] * gh.transpose() - Mat3::Identity()) * drp;
+        const Mat3 dv = Mat3::Identity() - drp;
+        dx = ((dv.transpose() * h + dh.transpose() * v) / hh -
+              (2 * v.dot(h) / (hh * hh)) * (dh.transpose() * h));
+      }
+      x = std::max(x, xh);
+    }
+    const double f = falloff(o.falloff, x);
+    if (!(f > 0)) return;
+    Influence inf;
+    inf.point = i;
+    inf.source = static_cast<std::uint32_t>(w);
+    inf.span = static_cast<std::uint32_t>(cp->span);
+    inf.held = held ? Influence::held_u : 0;
+    inf.u = cp->local;
+    inf.falloff = f;
+    inf.falloff_gradient = falloff_derivative(o.falloff, x) * dx;
+    inf.closest = cp->point;
+    if (cp->corner) {
+      // Corner rule: t = (v·d₁)/(v·d₁ − v·d₂), ½ when the denominator is 0; in the corner's
+      // wedge v·d₁ ≥ 0 ≥ v·d₂, so t ∈ [0, 1] (clamped against rounding).
+      const double a = v.dot(cp->incoming), b = v.dot(cp->outgoing);
+      const double den = a - b;
+      const double t = den > 0 ? std::clamp(a / den, 0.0, 1.0) : 0.5;
+      inf.corner = t;
+      inf.direction = corner_blend(cp->incoming, cp->outgoing, t);
+    } else {
+      inf.direction = cp->outgoing;
+    }
+    inf.arc = arc;
+    if (d.reference_frame)
+      inf.normal = frame_normal(*d.reference_frame, cp->span, cp->local, cp->corner, inf.direction,
+                                cp->incoming);
+    out.push_back(inf);
+  };
+  // Every wire on every point, with bind_points' group hook: a wire whose box lies beyond its
+  // reach from a whole group's box finds nothing for any point of it (CurveTree::beyond) and is
+  // skipped for all of them (bit w of `near` clear; wires past the 64th are always searched).
+  // On the benchmark's million points most of the eight million queries ended so, one at a time.
+  struct Influences {
+    const decltype(one_wire)* of_wire;
+    const std::vector<WireData>* wires;
+    const std::vector<double>* reach;
+    std::uint64_t near = ~std::uint64_t{0};
+    void group(const Vec3& lo, const Vec3& hi) {
+      near = ~std::uint64_t{0};
+      const std::size_t n = std::min<std::size_t>(wires->size(), 64);
+      for (std::size_t w = 0; w < n; ++w)
+        if ((*wires)[w].tree->beyond(lo, hi, (*reach)[w])) near &= ~(std::uint64_t{1} << w);
+    }
+    void operator()(std::uint32_t i, const Vec3& p, std::vector<Influence>& out) const {
+      for (std::size_t w = 0; w < wires->size(); ++w)
+        if (w >= 64 || ((near >> w) & 1)) (*of_wire)(w, i, p, out);
+    }
+  };
+  return local::bind_points(points, run, fingerprint_, Influences{&one_wire, &wires_, &reach});
 }
 
 void WireDeformer::deform(const WiresBinding& binding, PointsView out, Mat3* jacobians) const {

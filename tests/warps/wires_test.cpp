@@ -261,6 +261,60 @@ TEST(WiresTest, bind_once_deform_many_matches_a_fresh_deformer) {
   EXPECT_THROW(d.deform(b, PointsView(wrong.data(), 3, 3)), Error);
 }
 
+// bind_points shows the wires bind each run of 32 consecutive points' box, and a wire beyond
+// its reach from the whole box is skipped for all of them (CurveTree::beyond). Bound alone, a
+// point is its own box, so the skip is the per-point search's own first test: the bindings must
+// agree field for field.
+TEST(WiresTest, binding_a_group_of_points_is_binding_each_alone) {
+  std::vector<Wire> wires;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<Vec3> r;
+    for (int i = 0; i < 7; ++i) r.emplace_back(i * 0.3, 0.8 * k + 0.1 * std::sin(i + k), 0.2 * k);
+    const Curve R = Curve::bspline(3, r);
+    std::vector<Vec3> w = r;
+    for (auto& q : w) q += Vec3(0, 0.1, 0.05 * k);
+    Wire wire{R, R.with_points(w), {}};
+    wire.options.radius = 0.25;
+    wires.push_back(std::move(wire));
+  }
+  const WireDeformer d(wires);
+  // A random walk: runs of 32 points stay together, some wholly beyond a wire, some across
+  // its reach.
+  const int n = 6000;
+  PointMatrix pts(n, 3);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> step(0, 0.03);
+  Vec3 p(0.9, 0.8, 0.2);
+  for (int i = 0; i < n; ++i) {
+    p += Vec3(step(rng), step(rng), step(rng));
+    p = p.cwiseMax(Vec3(-0.5, -0.5, -0.5)).cwiseMin(Vec3(2.3, 2.1, 0.9));
+    pts.row(i) = p.transpose();
+  }
+  const WiresBinding all = d.bind(ConstPointsView(pts.data(), n, 3));
+  int skipped_groups = 0;  // runs of 32 wholly beyond wire 0 while another wire binds some
+  for (int g = 0; g + 32 <= n; g += 32) {
+    bool wire0 = false, other = false;
+    for (std::size_t k = all.offsets[g]; k < all.offsets[g + 32]; ++k)
+      (all.influences[k].source == 0 ? wire0 : other) = true;
+    skipped_groups += !wire0 && other;
+  }
+  EXPECT_GT(skipped_groups, 5);
+  for (int i = 0; i < n; ++i) {
+    const WiresBinding one = d.bind(ConstPointsView(pts.data() + 3 * i, 1, 3));
+    ASSERT_EQ(one.influences.size(), all.offsets[i + 1] - all.offsets[i]) << "point " << i;
+    for (std::size_t k = 0; k < one.influences.size(); ++k) {
+      const Influence& a = one.influences[k];
+      const Influence& b = all.influences[all.offsets[i] + k];
+      EXPECT_EQ(a.source, b.source);
+      EXPECT_EQ(a.span, b.span);
+      EXPECT_EQ(a.u, b.u);
+      EXPECT_EQ(a.falloff, b.falloff);
+      EXPECT_EQ(a.closest, b.closest);
+      EXPECT_EQ(a.falloff_gradient, b.falloff_gradient);
+    }
+  }
+}
+
 TEST(WiresTest, jacobian_is_identity_far_away_and_matches_differences_nearby) {
   const WireDeformer d(
       {straight_wire(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0.2), Vec3(1, 0.1, 0.2), 0.5)});

@@ -30,6 +30,15 @@ class BoxTree {
   /// beyond it are skipped). Depth-first, the nearer child first, so that the nearest boxes
   /// tend to come first and tighten the bound early; an explicit stack of the farther children
   /// (no heap, no allocation). Thread-safe.
+  /// Whether every point of the box [lo, hi] is farther than √bound2 from the whole hierarchy,
+  /// so that search() from any of them with that bound visits nothing. The test search()
+  /// starts with, for a box of points: per axis the box's gap is at most each point's (rounded
+  /// subtraction is monotone), so true here means false there, bit for bit.
+  bool beyond(const Vec3& lo, const Vec3& hi, double bound2) const {
+    const Node& root = nodes_[0];
+    return (root.lo - hi).cwiseMax(lo - root.hi).cwiseMax(0.0).squaredNorm() > bound2;
+  }
+
   template <class Bound, class Leaf>
   void search(const Vec3& p, Bound bound2, Leaf leaf) const {
     // At most one entry per level: a median-split tree of n < 2³² boxes is ≤ 33 levels deep.

@@ -47,6 +47,12 @@ class CurveTree {
   std::optional<CurvePoint> closest_point(
       const Vec3& p, double max_distance = std::numeric_limits<double>::infinity()) const;
 
+  /// Whether closest_point(p, max_distance) finds nothing for every p in the box [lo, hi]
+  /// (a sufficient test, for a group of points at once: the curve's box lies beyond reach).
+  bool beyond(const Vec3& lo, const Vec3& hi, double max_distance) const {
+    return boxes_.beyond(lo, hi, max_distance * max_distance);
+  }
+
  private:
   /// A span's chord a + t·d, t ∈ [0, 1] (its end points), and a bound on the distance of any
   /// of its points from the chord (the farthest control point's, rounding included).
