@@ -1,8 +1,5 @@
 // `warpkit polygonize RIG SCENE OUT [--resolution N | --cell H] [--bounds ...] [--mode field|mesh]
 // [--dense] [--threads N] [--stats]`: triangle mesh of a warped implicit surface (docs/implicit.md).
-//
-// PENDING: compiled once io/rig.h (read_rig), io/mesh_io.h (write_mesh) and mesh/mesh.h
-// (mesh_from_triangles) are on main; rename to cmd_polygonize.cpp at merge.
 #include <omp.h>
 
 #include <cstdio>
