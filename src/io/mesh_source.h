@@ -285,12 +285,12 @@ inline void append_unsigned(std::string& out, std::uint64_t v) {
 }
 
 /// Records 0 … count − 1 written to `out` in order, record i being what `format(i, text)` appends
-/// to a text, on all threads. Rounds of kChunks chunks of kChunk records are formatted into one
-/// of two sets of buffers (reused), chunks taken dynamically, while the first thread free hands
-/// the previous round's buffers on in record order: the writing (the sink's system calls, the
-/// kernel's copy into the page cache) overlaps the formatting instead of leaving the other
-/// threads idle. The bytes are those of the one-thread loop, whatever the thread count or
-/// schedule. `format` must not throw; an exception of the sink is rethrown here, after the
+/// to a text, on all threads. Chunks of kChunk records are formatted by whichever thread is free,
+/// each into that thread's own buffer (reused), and handed on in record order (`omp ordered`) as
+/// soon as the chunk before them has been: the writing (the sink's system calls, the kernel's copy
+/// into the page cache) overlaps the formatting of the next chunks, and no thread waits for a
+/// round of chunks to end. The bytes are those of the one-thread loop, whatever the thread count
+/// or schedule. `format` must not throw; an exception of the sink is rethrown here, after the
 /// threads have stopped (nothing after the failed write is handed on).
 template <class Format>
 void write_records(std::size_t count, const Format& format, Output& out) {
@@ -305,40 +305,33 @@ void write_records(std::size_t count, const Format& format, Output& out) {
     }
     return;
   }
-  constexpr std::size_t kChunk = 8192, kChunks = 8, kRound = kChunk * kChunks;
-  const std::size_t rounds = (count + kRound - 1) / kRound;
-  std::vector<Padded<std::string>> buffers(2 * kChunks);  // round r uses set r mod 2
+  // 4096 records (100–200 KB of text): small enough that the threads end within a fraction of a
+  // millisecond of each other, large enough to go to the sink directly (Output::kDirect).
+  constexpr std::size_t kChunk = 4096;
+  const long long chunks = static_cast<long long>((count + kChunk - 1) / kChunk);
   std::exception_ptr error;
-  std::atomic<bool> failed{false};
-  auto hand_on = [&](std::size_t r) {
-    try {
-      for (std::size_t c = 0; c < kChunks; ++c) {
-        const std::string& text = buffers[(r % 2) * kChunks + c].value;
-        out.append(text.data(), text.size());
-      }
-      out.flush_if_full();
-    } catch (...) {
-      error = std::current_exception();
-      failed = true;
-    }
-  };
+  std::atomic<bool> failed{false};  // after a failed write the chunks left are not formatted
 #pragma omp parallel num_threads(threads)
-  for (std::size_t r = 0; r <= rounds; ++r) {
-    // Round r − 1 is complete (the barrier ending the loop below); set (r − 1) mod 2 is reused
-    // only in round r + 1, after the next barrier, which the writing thread reaches when done.
-    if (r > 0) {
-#pragma omp single nowait
-      if (!failed) hand_on(r - 1);
-    }
-    if (r == rounds) break;
-#pragma omp for schedule(dynamic, 1)
-    for (long long c = 0; c < static_cast<long long>(kChunks); ++c) {
-      std::string& text = buffers[(r % 2) * kChunks + static_cast<std::size_t>(c)].value;
+  {
+    std::string text;
+#pragma omp for ordered schedule(dynamic, 1)
+    for (long long c = 0; c < chunks; ++c) {
       text.clear();
-      if (failed) continue;
-      const std::size_t b = r * kRound + static_cast<std::size_t>(c) * kChunk;
-      const std::size_t e = std::min(count, b + kChunk);
-      for (std::size_t i = b; i < e; ++i) format(i, text);
+      if (!failed.load(std::memory_order_relaxed)) {
+        const std::size_t b = static_cast<std::size_t>(c) * kChunk;
+        const std::size_t e = std::min(count, b + kChunk);
+        for (std::size_t i = b; i < e; ++i) format(i, text);
+      }
+#pragma omp ordered
+      if (!failed.load(std::memory_order_relaxed)) {
+        try {
+          out.append(text.data(), text.size());
+          out.flush_if_full();
+        } catch (...) {
+          error = std::current_exception();
+          failed = true;
+        }
+      }
     }
   }
   if (error) std::rethrow_exception(error);
