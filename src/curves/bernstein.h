@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 
+#include "curves/fixed_degree.h"
 #include "warpkit/curves/bspline.h"
 
 namespace warpkit::bernstein {
@@ -27,7 +28,6 @@ struct Binomials {
   }
 };
 inline constexpr Binomials kBinomials{};
-inline const Binomials& binomials() { return kBinomials; }
 
 /// The degree the loops below run to: D when it is fixed at compile time (D > 0), else the
 /// run-time d. With D fixed the loops unroll (the closest point on cubic spans, the wires
@@ -203,7 +203,7 @@ template <int Degree = 0>
 inline int critical_polynomial(const BezierSpan& span, const Vec3& P, double* g,
                                double& magnitude) {
   const int p = degree_of<Degree>(span.degree);
-  const Binomials& B = binomials();
+  const Binomials& B = kBinomials;
   double q[max_spline_degree + 1][3], w[max_spline_degree + 1];
   bool rational = false;
   for (int i = 0; i <= p; ++i) {
@@ -275,20 +275,13 @@ void critical_point_minima_of_degree(const BezierSpan& span, const Vec3& P, F& m
     isolate<3 * Degree - 1>(g, d, 0.0, 1.0, 0, minimum, noise, budget);
 }
 
-/// Calls minimum(t) for each interior local minimum t ∈ (0, 1) of |C(t) − P|² on the span.
-/// Degrees 1–3 (every curve of the benchmarks and demos) run loops of fixed length.
+/// Calls minimum(t) for each interior local minimum t ∈ (0, 1) of |C(t) − P|² on the span
+/// (degrees 1–3 in loops of fixed length: with_degree).
 template <class F>
 void critical_point_minima(const BezierSpan& span, const Vec3& P, F& minimum) {
-  switch (span.degree) {
-    case 1:
-      return critical_point_minima_of_degree<1>(span, P, minimum);
-    case 2:
-      return critical_point_minima_of_degree<2>(span, P, minimum);
-    case 3:
-      return critical_point_minima_of_degree<3>(span, P, minimum);
-    default:
-      return critical_point_minima_of_degree<0>(span, P, minimum);
-  }
+  with_degree(span.degree, [&](auto D) {
+    critical_point_minima_of_degree<decltype(D)::value>(span, P, minimum);
+  });
 }
 
 }  // namespace warpkit::bernstein

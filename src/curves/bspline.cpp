@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <type_traits>
 
 #include "core/number_text.h"
 #include "curves/curve_errors.h"
+#include "curves/fixed_degree.h"
 #include "warpkit/core/errors.h"
 
 namespace warpkit {
@@ -245,23 +245,6 @@ void homogeneous_derivatives_of_degree(const std::array<double, 4>* control, int
     double factor = 1;
     for (int i = 0; i < k; ++i) factor *= static_cast<double>(p - i) / length;
     for (std::size_t e = 0; e < 4; ++e) out[k][e] = factor * w[0][e];
-  }
-}
-
-/// f(std::integral_constant<int, P>) with P = degree for degrees 1–3, P = 0 (the run-time degree)
-/// otherwise: the one dispatch of the fixed-degree loops (homogeneous_derivatives_of_degree,
-/// point_derivative_of_degree).
-template <class F>
-void with_degree(int degree, const F& f) {
-  switch (degree) {
-    case 1:
-      return f(std::integral_constant<int, 1>{});
-    case 2:
-      return f(std::integral_constant<int, 2>{});
-    case 3:
-      return f(std::integral_constant<int, 3>{});
-    default:
-      return f(std::integral_constant<int, 0>{});
   }
 }
 
