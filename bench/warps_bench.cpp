@@ -117,7 +117,7 @@ warpkit::MapWarp<warpkit::Shear> shear() {
 /// the widest width the CPU has) of a million angles in (−0.4, 0.4) (the twist's half-angles
 /// 0.4·z), in the twist's runs of 64 and blocks of 4096 over the threads. Nothing is read from
 /// memory or written to it: the angles are made in L1 from their index. Target 1's "twist within 2× a shear" needs sincos + the warp's loads, arithmetic and
-/// stores within two shears (docs/performance.md, "The twist's floor").
+/// stores within two shears (docs/performance.md, "The floors under two targets").
 void BM_sincos_floor(benchmark::State& state) {
   const bool avx512 = __builtin_cpu_supports("avx512f");
   if (!avx512 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) {

@@ -137,7 +137,7 @@ void BM_WiresDeformJacobians(benchmark::State& state) {
 /// Each point's rest position is read and written to the output, and every cache line of its
 /// influence records is read (a record is 152 bytes; `u`, `closest`, `falloff_gradient` and
 /// `normal` lie on its three lines). Same schedule as local::deform_points. Target 3's "deform
-/// within 4× a shear" cannot be met below this (docs/performance.md, "The deform's floor").
+/// within 4× a shear" cannot be met below this (docs/performance.md, "The floors under two targets").
 void BM_WiresDeformMemoryFloor(benchmark::State& state) {
   const WireDeformer d(scene().wires);
   const WiresBinding b = d.bind(sphere_view());

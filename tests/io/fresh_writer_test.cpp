@@ -17,8 +17,8 @@ namespace warpkit {
 namespace {
 
 /// A mesh of `n` vertices with random coordinates of every magnitude, per-corner uvs and
-/// normals, and n − 2 faces of 3 to 5 corners: more records than one round of write_records
-/// (8 chunks of 8192).
+/// normals, and n − 2 faces of 3 to 5 corners: more records than several chunks of
+/// write_records (4,096 records each).
 Mesh random_mesh(std::size_t n) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> mantissa(-1, 1);
@@ -76,10 +76,10 @@ TEST(FreshWriterTest, ascii_ply_on_any_thread_count_is_one_file_and_reads_back_e
 
 TEST(FreshWriterTest,
      records_on_two_threads_are_the_one_thread_bytes_and_a_failing_sink_stops_them) {
-  // write_records hands one round on while the threads format the next: the bytes must be
-  // those of one thread, and a sink that fails mid-file must surface its exception with only
+  // write_records hands each chunk on in order while the threads format the next ones: the
+  // bytes must be those of one thread, and a sink that fails mid-file must surface its exception with only
   // a prefix of those bytes handed on.
-  const std::size_t count = 500'001;  // several rounds and a partial last chunk
+  const std::size_t count = 500'001;  // 123 chunks, the last one partial
   const auto format = [](std::size_t i, std::string& text) {
     text += "r ";
     mesh_io_detail::append_unsigned(text, i * 2654435761u % 1000003);

@@ -219,10 +219,10 @@ TEST(ObjChunkedTest, relative_index_before_the_first_vertex_is_reported_at_its_l
 }
 
 TEST(ObjChunkedTest, parallel_vertex_rewrite_changes_exactly_the_moved_numbers) {
-  // Enough vertex lines for several rounds of pieces on every thread (write_vertex_edits): each
+  // Enough vertex lines for several chunks on every thread (write_vertex_edits): each
   // line of the output is the input line, or a vertex line whose moved numbers read back as
   // exactly the moved values and whose other tokens keep their text.
-  constexpr int kVertices = 70000;  // one round of write_records (65,536 records) and part of the next
+  constexpr int kVertices = 70000;  // 17 chunks of write_records (4,096 records) and part of another
   std::string text = "# many vertices\r\n";
   for (int k = 0; k < kVertices; ++k)
     text += "v " + std::to_string(k) + ".5 1.000000e+00 -" + std::to_string(k % 97) + "  # c" +
