@@ -291,14 +291,25 @@ TEST(WiresTest, binding_a_group_of_points_is_binding_each_alone) {
     pts.row(i) = p.transpose();
   }
   const WiresBinding all = d.bind(ConstPointsView(pts.data(), n, 3));
-  int skipped_groups = 0;  // runs of 32 wholly beyond wire 0 while another wire binds some
-  for (int g = 0; g + 32 <= n; g += 32) {
-    bool wire0 = false, other = false;
-    for (std::size_t k = all.offsets[g]; k < all.offsets[g + 32]; ++k)
-      (all.influences[k].source == 0 ? wire0 : other) = true;
-    skipped_groups += !wire0 && other;
+  // The skip is taken: runs of 32 whose box lies beyond wire 0's reach from the box of its
+  // B-spline control points (which holds its Bézier control points, so its tree's root box),
+  // while another wire binds some of their points.
+  Vec3 lo0 = wires[0].reference.points()[0], hi0 = lo0;
+  for (const Vec3& q : wires[0].reference.points()) {
+    lo0 = lo0.cwiseMin(q);
+    hi0 = hi0.cwiseMax(q);
   }
-  EXPECT_GT(skipped_groups, 5);
+  int skipped_groups = 0;
+  for (int g = 0; g + 32 <= n; g += 32) {
+    Vec3 lo = pts.row(g).transpose(), hi = lo;
+    for (int i = g + 1; i < g + 32; ++i) {
+      lo = lo.cwiseMin(pts.row(i).transpose());
+      hi = hi.cwiseMax(pts.row(i).transpose());
+    }
+    const double gap = (lo0 - hi).cwiseMax(lo - hi0).cwiseMax(0.0).norm();
+    skipped_groups += gap > 1.01 * wires[0].options.radius && all.offsets[g + 32] > all.offsets[g];
+  }
+  EXPECT_GT(skipped_groups, 30);  // 61 of the 187
   for (int i = 0; i < n; ++i) {
     const WiresBinding one = d.bind(ConstPointsView(pts.data() + 3 * i, 1, 3));
     ASSERT_EQ(one.influences.size(), all.offsets[i + 1] - all.offsets[i]) << "point " << i;
@@ -307,10 +318,14 @@ TEST(WiresTest, binding_a_group_of_points_is_binding_each_alone) {
       const Influence& b = all.influences[all.offsets[i] + k];
       EXPECT_EQ(a.source, b.source);
       EXPECT_EQ(a.span, b.span);
+      EXPECT_EQ(a.held, b.held);
       EXPECT_EQ(a.u, b.u);
       EXPECT_EQ(a.falloff, b.falloff);
+      EXPECT_EQ(a.corner, b.corner);
       EXPECT_EQ(a.closest, b.closest);
+      EXPECT_EQ(a.direction, b.direction);
       EXPECT_EQ(a.falloff_gradient, b.falloff_gradient);
+      EXPECT_EQ(a.arc, b.arc);
     }
   }
 }
