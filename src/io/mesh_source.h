@@ -22,7 +22,6 @@
 
 #include "core/branch_hint.h"
 #include "core/number_text.h"
-#include "core/padded.h"
 #include "core/printable_text.h"
 #include "warpkit/core/errors.h"
 #include "warpkit/io/atomic_file.h"  // ByteSink
