@@ -43,7 +43,9 @@ TEST(RigTest, jacobian_is_the_chain_rule_in_stage_order) {
   // Twist then bend: J = J_bend(twist(p))·J_twist(p) differs from J_twist(bend(p))·J_bend(p) and
   // from J_twist(p)·J_bend(twist(p)). Compared with Richardson differences of the composed map
   // (independent of every stage's Jacobian).
-  const auto [twist, bend] = TwistAndBend();
+  const TwistAndBend warps;
+  const auto& twist = warps.twist;
+  const auto& bend = warps.bend;
   const Rig rig({twist, bend});
   const PointMatrix pts = test::random_points(40, -0.8, 0.8, 3);
   std::vector<Mat3> j(static_cast<std::size_t>(pts.rows()));
@@ -64,7 +66,9 @@ TEST(RigTest, jacobians_of_muted_stages_are_those_of_the_stages_that_run) {
   // The first stage that runs writes its Jacobians in place and later ones are chained (in
   // parallel blocks); with none running every point's Jacobian is I. Against each warp's own
   // jacobian_point (not the rig's passes), over more points than one pass block (65,536).
-  const auto [twist, bend] = TwistAndBend();
+  const TwistAndBend warps;  // named members: clang 14 cannot capture structured bindings
+  const auto& twist = warps.twist;
+  const auto& bend = warps.bend;
   const PointMatrix pts = test::random_points(70'001, -0.8, 0.8, 5);
   const std::size_t n = static_cast<std::size_t>(pts.rows());
   std::vector<Mat3> j(n, Mat3::Constant(7.0));  // garbage the rig must overwrite
